@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.18)
+project(quadwind VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(QUADWIND_WERROR "Treat warnings as errors" OFF)
+option(QUADWIND_TESTS "Build the tests" ON)
+
+# determinism: no fused multiply-add contraction, no fast-math
+add_compile_options(-ffp-contract=off -fno-fast-math)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(QUADWIND_WERROR)
+  add_compile_options(-Werror)
+endif()
+# POSIX for the tools (strtok_r, strcasecmp, mkdir, ...)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+set(QW_CORE_SOURCES
+  src/rng.c src/rotation.c src/shear.c src/gust.c src/dryden_paper.c src/wind.c
+  src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c
+  src/model.c src/params.c src/sim.c src/stats.c)
+
+add_library(quadwind_obj OBJECT ${QW_CORE_SOURCES})
+target_include_directories(quadwind_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(quadwind_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(quadwind_static STATIC $<TARGET_OBJECTS:quadwind_obj>)
+set_target_properties(quadwind_static PROPERTIES OUTPUT_NAME quadwind)
+target_include_directories(quadwind_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(quadwind_static PUBLIC m)
+
+add_library(quadwind_shared SHARED $<TARGET_OBJECTS:quadwind_obj>)
+set_target_properties(quadwind_shared PROPERTIES OUTPUT_NAME quadwind VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(quadwind_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(quadwind_shared PUBLIC m)

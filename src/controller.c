@@ -1,0 +1,120 @@
+// Cascade controller: P position -> PID velocity -> P attitude -> PID rate
+// -> mixer (docs/model.md, "Controller").
+#include <math.h>
+
+#include "internal.h"
+
+// PID with derivative on the measurement y through a first-order low-pass,
+// conditional integration and clamping of the integral and the output
+static double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, double dt,
+                         double alpha) {
+  if (s->primed) {
+    double raw = (y - s->prev) / dt;
+    s->d_filt += alpha * (raw - s->d_filt);
+  }
+  s->prev = y;
+  s->primed = 1;
+  double p = g->kp * e;
+  double d = -g->kd * s->d_filt;
+  double i_new = s->integ + e * dt;
+  double i_term = g->ki * i_new;
+  if (fabs(i_term) > g->i_limit) {
+    i_term = copysign(g->i_limit, i_term);
+    i_new = g->ki != 0.0 ? i_term / g->ki : 0.0;
+  }
+  double u = p + i_term + d;
+  // anti-windup: do not integrate further into a saturated output
+  if (fabs(u) > g->out_limit && u * e > 0.0) {
+    i_term = g->ki * s->integ;
+    u = p + i_term + d;
+  } else {
+    s->integ = i_new;
+  }
+  return qw_clamp(u, -g->out_limit, g->out_limit);
+}
+
+static double wrap_pi(double a) {
+  while (a > QW_PI) a -= 2.0 * QW_PI;
+  while (a < -QW_PI) a += 2.0 * QW_PI;
+  return a;
+}
+
+void qw_controller_update(const qw_model* m, qw_data* d) {
+  const qw_controller* c = &m->ctrl;
+  const qw_scenario* s = &m->scn;
+  const double dt = s->dt, alpha = m->der.d_alpha, g = m->env.gravity;
+  const double* e = d->euler;
+
+  // reference
+  for (int i = 0; i < 3; i++) {
+    if (s->ref_amp[i] != 0.0) {
+      double ph = s->ref_omega[i] * d->time + s->ref_phase[i];
+      d->ref_pos[i] = s->ref_offset[i] + s->ref_amp[i] * sin(ph);
+      d->ref_vel[i] = s->ref_amp[i] * s->ref_omega[i] * cos(ph);
+    } else {
+      d->ref_pos[i] = s->ref_offset[i];
+      d->ref_vel[i] = 0.0;
+    }
+  }
+
+  // position P -> velocity command
+  for (int i = 0; i < 3; i++) {
+    double v = c->pos_kp[i] * (d->ref_pos[i] - d->body.pos[i]) + c->ff_velocity * d->ref_vel[i];
+    d->vel_cmd[i] = qw_clamp(v, -c->vel_max[i], c->vel_max[i]);
+  }
+
+  // velocity PID -> tilt (x, y) and vertical acceleration (z)
+  double u[3];
+  for (int i = 0; i < 3; i++)
+    u[i] = pid_update(&c->vel[i], &d->vel_pid[i], d->vel_cmd[i] - d->body.vel[i], d->body.vel[i],
+                      dt, alpha);
+  double cy = cos(e[2]), sy = sin(e[2]);
+  double fwd = cy * u[0] + sy * u[1];     // toward the nose
+  double right = -sy * u[0] + cy * u[1];  // toward the right
+  double pitch_cmd, roll_cmd;
+  switch (c->tilt_unit) {
+    case QW_TILT_ACCEL:
+      pitch_cmd = atan2(-fwd, g);
+      roll_cmd = atan2(right * cos(pitch_cmd), g);
+      break;
+    case QW_TILT_RAD:
+      pitch_cmd = -fwd;
+      roll_cmd = right;
+      break;
+    case QW_TILT_DEG:
+    default:
+      pitch_cmd = -fwd * QW_DEG;
+      roll_cmd = right * QW_DEG;
+      break;
+  }
+  double tilt = sqrt(pitch_cmd * pitch_cmd + roll_cmd * roll_cmd);
+  if (tilt > c->tilt_max) {
+    pitch_cmd *= c->tilt_max / tilt;
+    roll_cmd *= c->tilt_max / tilt;
+  }
+  d->att_cmd[0] = roll_cmd;
+  d->att_cmd[1] = pitch_cmd;
+  d->att_cmd[2] = s->yaw_cmd;
+
+  // thrust for the commanded vertical acceleration (NED, down positive)
+  double tc = cos(e[0]) * cos(e[1]);
+  if (tc < 0.2) tc = 0.2;
+  double thrust = m->vehicle.mass * (g - u[2]) / tc;
+  d->u[0] = qw_clamp(thrust, 0.0, m->der.thrust_max);
+
+  // attitude P -> rate command
+  double err_att[3] = {roll_cmd - e[0], pitch_cmd - e[1], wrap_pi(s->yaw_cmd - e[2])};
+  for (int i = 0; i < 3; i++) {
+    double r = c->att_kp[i] * err_att[i];
+    d->rate_cmd[i] = qw_clamp(r, -c->rate_max[i], c->rate_max[i]);
+  }
+
+  // rate PID -> moments as a fraction of the largest the rotors can give
+  for (int i = 0; i < 3; i++) {
+    double f = pid_update(&c->rate[i], &d->rate_pid[i], d->rate_cmd[i] - d->body.rate[i],
+                          d->body.rate[i], dt, alpha);
+    d->u[i + 1] = f * m->der.torque_max[i];
+  }
+
+  qw_mixer_solve(m, d->u, d->omega_cmd);
+}

@@ -1,0 +1,38 @@
+// quadwind internal helpers (not installed)
+#ifndef QUADWIND_INTERNAL_H
+#define QUADWIND_INTERNAL_H
+
+#include <math.h>
+
+#include "quadwind/quadwind.h"
+
+#define QW_PI 3.14159265358979323846
+#define QW_DEG (QW_PI / 180.0)
+
+static inline double qw_clamp(double x, double lo, double hi) {
+  return x < lo ? lo : (x > hi ? hi : x);
+}
+
+static inline double qw_sq(double x) { return x * x; }
+
+// y = R x
+static inline void qw_mat_vec(const double R[3][3], const double x[3], double y[3]) {
+  y[0] = R[0][0] * x[0] + R[0][1] * x[1] + R[0][2] * x[2];
+  y[1] = R[1][0] * x[0] + R[1][1] * x[1] + R[1][2] * x[2];
+  y[2] = R[2][0] * x[0] + R[2][1] * x[1] + R[2][2] * x[2];
+}
+
+// y = R^T x
+static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y[3]) {
+  y[0] = R[0][0] * x[0] + R[1][0] * x[1] + R[2][0] * x[2];
+  y[1] = R[0][1] * x[0] + R[1][1] * x[1] + R[2][1] * x[2];
+  y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
+}
+
+// shear + gust (the mean wind) at time t and height h, earth NED
+void qw_wind_mean(const qw_model* m, double t, double h, double out[3]);
+
+// integrate the rigid body over one step of m->scn.dt with rotor speeds omega
+void qw_integrate(const qw_model* m, const qw_data* d, const double omega[4], qw_body* b);
+
+#endif

@@ -1,0 +1,308 @@
+// Every parameter of qw_model by dotted key: the one table the scenario files,
+// --set and campaign sweeps all go through. Ranges here are checked by qw_model_compile.
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "internal.h"
+
+#define OFF(f) offsetof(qw_model, f)
+#define INF HUGE_VAL
+
+static const char* const bool_names[] = {"false", "true", NULL};
+static const char* const layout_names[] = {"plus", "x", NULL};
+static const char* const integrator_names[] = {"rk4", "euler", "rk4-richardson", NULL};
+static const char* const turb_model_names[] = {"dryden-paper", NULL};
+static const char* const turb_speed_names[] = {"relative", "fixed", NULL};
+static const char* const tilt_unit_names[] = {"deg", "rad", "accel", NULL};
+static const char* const drag_moment_names[] = {"paper", "signed", "none", NULL};
+static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
+
+// positive, non-negative, any
+#define POS (0.0, INF, 1)
+#define NNEG (0.0, INF, 0)
+#define ANY (-INF, INF, 0)
+#define RANGE(lo, hi, open) (lo, hi, open)
+#define UNPACK3(a, b, c) a, b, c
+#define EXPAND(r) UNPACK3 r
+
+#define D(k, f, n, unit, range, help) {k, QW_P_DOUBLE, OFF(f), n, NULL, unit, EXPAND(range), help}
+#define A(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help}
+#define B(k, f, help) {k, QW_P_BOOL, OFF(f), 1, bool_names, "", 0, 1, 0, help}
+#define E(k, f, names, help) {k, QW_P_ENUM, OFF(f), 1, names, "", EXPAND(ANY), help}
+#define PID(k, f)                                                                     \
+  D(k ".kp", f.kp, 1, "", NNEG, "proportional gain"),                                 \
+  D(k ".ki", f.ki, 1, "", NNEG, "integral gain"),                                     \
+  D(k ".kd", f.kd, 1, "", NNEG, "derivative gain"),                                   \
+  D(k ".i_limit", f.i_limit, 1, "", NNEG, "largest integral term, output units"),     \
+  D(k ".out_limit", f.out_limit, 1, "", POS, "largest output, output units")
+
+static const qw_param table[] = {
+    D("vehicle.mass", vehicle.mass, 1, "kg", POS, "m"),
+    D("vehicle.arm", vehicle.arm, 1, "m", POS, "d, arm length, centre to rotor"),
+    D("vehicle.inertia", vehicle.inertia, 3, "kg m^2", POS, "J_x, J_y, J_z"),
+    D("vehicle.k_flap", vehicle.k_flap, 1, "N/(m/s)", NNEG, "k, blade-flapping coefficient"),
+    D("vehicle.l_flap", vehicle.l_flap, 1, "m", ANY, "l, rotor plane to centre of mass along Z_b"),
+    D("vehicle.c_thrust", vehicle.c_thrust, 1, "N/(rad/s)^2", POS, "c_T"),
+    D("vehicle.c_torque", vehicle.c_torque, 1, "N m/(rad/s)^2", POS, "c_Q"),
+    D("vehicle.c_drag", vehicle.c_drag, 3, "", NNEG, "c_x, c_y, c_z"),
+    D("vehicle.area", vehicle.area, 3, "m^2", NNEG, "S_x, S_y, S_z"),
+    D("vehicle.omega_min", vehicle.omega_min, 1, "rad/s", NNEG, "lowest rotor speed"),
+    D("vehicle.omega_max", vehicle.omega_max, 1, "rad/s", POS, "highest rotor speed"),
+    D("vehicle.motor_tau", vehicle.motor_tau, 1, "s", NNEG, "rotor speed lag (0: none)"),
+    E("vehicle.layout", vehicle.layout, layout_names, "rotor layout: plus or x"),
+
+    D("env.rho", env.rho, 1, "kg/m^3", POS, "air density"),
+    D("env.gravity", env.gravity, 1, "m/s^2", POS, "g"),
+
+    B("wind.shear.enabled", wind.shear.enabled, "log-law shear on"),
+    D("wind.shear.t_start", wind.shear.t_start, 1, "s", NNEG, "shear onset"),
+    D("wind.shear.v_ref", wind.shear.v_ref, 1, "m/s", ANY, "V'_wq, speed at h_ref"),
+    D("wind.shear.h_ref", wind.shear.h_ref, 1, "m", POS, "h', reference height"),
+    D("wind.shear.z0", wind.shear.z0, 1, "m", POS, "Z_0: 0.046 take-off/landing, 0.61 other"),
+    A("wind.shear.azimuth", wind.shear.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
+
+    B("wind.gust.enabled", wind.gust.enabled, "1-cosine gust on"),
+    D("wind.gust.t_start", wind.gust.t_start, 1, "s", NNEG, "gust start"),
+    D("wind.gust.t_peak", wind.gust.t_peak, 1, "s", POS, "t_m, time from start to peak"),
+    D("wind.gust.v_peak", wind.gust.v_peak, 1, "m/s", ANY, "V_wtm, peak"),
+    A("wind.gust.azimuth", wind.gust.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
+    A("wind.gust.elevation", wind.gust.elevation, 1, "deg", RANGE(-90.0, 90.0, 0), "above the horizon (air moving up)"),
+
+    B("wind.turbulence.enabled", wind.turb.enabled, "Dryden turbulence on"),
+    E("wind.turbulence.model", wind.turb.model, turb_model_names, "turbulence model"),
+    D("wind.turbulence.t_start", wind.turb.t_start, 1, "s", NNEG, "turbulence onset"),
+    D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", NNEG, "sigma_x, sigma_y, sigma_z"),
+    D("wind.turbulence.length", wind.turb.length, 3, "m", POS, "L_x, L_y, L_z"),
+    E("wind.turbulence.speed", wind.turb.speed, turb_speed_names, "V: relative (to the mean wind) or fixed"),
+    D("wind.turbulence.v_floor", wind.turb.v_floor, 1, "m/s", POS, "lower bound on V"),
+    D("wind.turbulence.v_fixed", wind.turb.v_fixed, 1, "m/s", POS, "V when speed = fixed"),
+
+    B("aero.flapping", aero.flapping, "blade flapping on"),
+    B("aero.drag", aero.drag, "aerodynamic drag on"),
+    E("aero.drag_moment", aero.drag_moment, drag_moment_names, "drag moment: paper, signed or none"),
+
+    D("controller.pos_kp", ctrl.pos_kp, 3, "1/s", NNEG, "X, Y, Z position P gains"),
+    PID("controller.vel_x", ctrl.vel[0]),
+    PID("controller.vel_y", ctrl.vel[1]),
+    PID("controller.vel_z", ctrl.vel[2]),
+    D("controller.att_kp", ctrl.att_kp, 3, "1/s", NNEG, "roll, pitch, yaw angle P gains"),
+    PID("controller.rate_roll", ctrl.rate[0]),
+    PID("controller.rate_pitch", ctrl.rate[1]),
+    PID("controller.rate_yaw", ctrl.rate[2]),
+    E("controller.tilt_unit", ctrl.tilt_unit, tilt_unit_names, "unit of the X/Y velocity PID output"),
+    D("controller.d_tau", ctrl.d_tau, 1, "s", NNEG, "derivative low-pass time constant"),
+    A("controller.tilt_max", ctrl.tilt_max, 1, "deg", RANGE(0.0, 89.0, 1), "tilt command limit"),
+    D("controller.vel_max", ctrl.vel_max, 3, "m/s", POS, "velocity command limits"),
+    A("controller.rate_max", ctrl.rate_max, 3, "deg/s", POS, "rate command limits"),
+    D("controller.ff_velocity", ctrl.ff_velocity, 1, "", RANGE(0.0, 1.0, 0), "reference velocity feed-forward (0: paper)"),
+
+    E("scenario.kind", scn.kind, kind_names, "hover, track or open-loop"),
+    D("scenario.duration", scn.duration, 1, "s", POS, "flight time"),
+    D("scenario.dt", scn.dt, 1, "s", RANGE(0.0, 0.1, 1), "integration and control step"),
+    E("scenario.integrator", scn.integrator, integrator_names, "rk4, euler or rk4-richardson"),
+    D("scenario.ref_offset", scn.ref_offset, 3, "m", ANY, "reference offset, earth NED"),
+    D("scenario.ref_amp", scn.ref_amp, 3, "m", ANY, "reference sine amplitude, earth NED"),
+    D("scenario.ref_omega", scn.ref_omega, 3, "rad/s", ANY, "reference sine frequency"),
+    A("scenario.ref_phase", scn.ref_phase, 3, "deg", ANY, "reference sine phase"),
+    A("scenario.yaw_cmd", scn.yaw_cmd, 1, "deg", ANY, "yaw command"),
+    D("scenario.init_pos", scn.init_pos, 3, "m", ANY, "initial position, earth NED"),
+    D("scenario.init_vel", scn.init_vel, 3, "m/s", ANY, "initial velocity, earth NED"),
+    A("scenario.init_euler", scn.init_euler, 3, "deg", RANGE(-180.0, 180.0, 0), "initial roll, pitch, yaw"),
+    A("scenario.init_rates", scn.init_rates, 3, "deg/s", ANY, "initial p, q, r"),
+    D("scenario.open_loop_omega", scn.open_loop_omega, 4, "rad/s", NNEG, "rotor speeds in open-loop mode"),
+    D("scenario.stats_t0", scn.stats_t0, 1, "s", NNEG, "statistics window start"),
+    D("scenario.stats_t1", scn.stats_t1, 1, "s", NNEG, "statistics window end (0: end of run)"),
+    D("scenario.log_rate", scn.log_rate, 1, "Hz", NNEG, "time series rate (0: none)"),
+    A("scenario.max_tilt", scn.max_tilt, 1, "deg", RANGE(0.0, 180.0, 1), "divergence: tilt bound"),
+    D("scenario.max_pos_error", scn.max_pos_error, 1, "m", POS, "divergence: position error bound"),
+    A("scenario.max_rate", scn.max_rate, 1, "deg/s", POS, "divergence: body rate bound"),
+    D("scenario.ground_h", scn.ground_h, 1, "m", ANY, "divergence: the ground, height"),
+};
+
+const qw_param* qw_params(int* count) {
+  if (count) *count = (int)(sizeof table / sizeof table[0]);
+  return table;
+}
+
+const qw_param* qw_param_find(const char* key) {
+  for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+    if (strcmp(table[i].key, key) == 0) return &table[i];
+  return NULL;
+}
+
+static double* dptr(qw_model* m, const qw_param* p, int idx) {
+  return (double*)((char*)m + p->offset) + idx;
+}
+static int* iptr(qw_model* m, const qw_param* p) { return (int*)((char*)m + p->offset); }
+
+int qw_param_set_number(qw_model* m, const qw_param* p, int idx, double value, char* err,
+                        size_t err_sz) {
+  if (idx < 0 || idx >= p->count) {
+    snprintf(err, err_sz, "%s takes %d value%s", p->key, p->count, p->count > 1 ? "s" : "");
+    return -1;
+  }
+  if (!isfinite(value)) {
+    snprintf(err, err_sz, "%s must be a finite number", p->key);
+    return -1;
+  }
+  switch (p->type) {
+    case QW_P_DOUBLE: *dptr(m, p, idx) = value; return 0;
+    case QW_P_ANGLE: *dptr(m, p, idx) = value * QW_DEG; return 0;
+    case QW_P_BOOL:
+      if (value != 0.0 && value != 1.0) {
+        snprintf(err, err_sz, "%s must be true or false", p->key);
+        return -1;
+      }
+      *iptr(m, p) = (int)value;
+      return 0;
+    case QW_P_INT:
+    case QW_P_ENUM: {
+      int n = 0;
+      if (p->names)
+        while (p->names[n]) n++;
+      if (value != floor(value) || (p->names && (value < 0 || value >= n))) {
+        snprintf(err, err_sz, "%s: %g is not a valid choice", p->key, value);
+        return -1;
+      }
+      *iptr(m, p) = (int)value;
+      return 0;
+    }
+  }
+  return -1;
+}
+
+double qw_param_get_number(const qw_model* m, const qw_param* p, int idx) {
+  const char* base = (const char*)m + p->offset;
+  switch (p->type) {
+    case QW_P_DOUBLE: return ((const double*)base)[idx];
+    case QW_P_ANGLE: return ((const double*)base)[idx] / QW_DEG;
+    default: return *(const int*)base;
+  }
+}
+
+static void enum_list(const qw_param* p, char* buf, size_t sz) {
+  buf[0] = '\0';
+  for (int i = 0; p->names[i]; i++) {
+    size_t len = strlen(buf);
+    snprintf(buf + len, sz - len, "%s%s", i ? ", " : "", p->names[i]);
+  }
+}
+
+int qw_param_set_text(qw_model* m, const qw_param* p, int idx, const char* text, char* err,
+                      size_t err_sz) {
+  while (isspace((unsigned char)*text)) text++;
+  size_t n = strlen(text);
+  while (n > 0 && isspace((unsigned char)text[n - 1])) n--;
+  char buf[128];
+  if (n == 0 || n >= sizeof buf) {
+    snprintf(err, err_sz, "%s: %s value", p->key, n == 0 ? "empty" : "overlong");
+    return -1;
+  }
+  memcpy(buf, text, n);
+  buf[n] = '\0';
+  if (n >= 2 && buf[0] == '"' && buf[n - 1] == '"') {
+    memmove(buf, buf + 1, n - 2);
+    buf[n - 2] = '\0';
+  }
+  if (p->type == QW_P_BOOL) {
+    if (!strcasecmp(buf, "true") || !strcmp(buf, "1") || !strcasecmp(buf, "on"))
+      return qw_param_set_number(m, p, idx, 1.0, err, err_sz);
+    if (!strcasecmp(buf, "false") || !strcmp(buf, "0") || !strcasecmp(buf, "off"))
+      return qw_param_set_number(m, p, idx, 0.0, err, err_sz);
+    snprintf(err, err_sz, "%s: '%s' is not true or false", p->key, buf);
+    return -1;
+  }
+  if (p->type == QW_P_ENUM) {
+    for (int i = 0; p->names[i]; i++)
+      if (!strcasecmp(buf, p->names[i])) return qw_param_set_number(m, p, idx, i, err, err_sz);
+    char list[256];
+    enum_list(p, list, sizeof list);
+    snprintf(err, err_sz, "%s: unknown value '%s' (one of: %s)", p->key, buf, list);
+    return -1;
+  }
+  char* end = NULL;
+  errno = 0;
+  double v = strtod(buf, &end);
+  if (end == buf || *end != '\0') {
+    snprintf(err, err_sz, "%s: '%s' is not a number", p->key, buf);
+    return -1;
+  }
+  if (errno == ERANGE || !isfinite(v)) {
+    snprintf(err, err_sz, "%s: '%s' is not a finite number", p->key, buf);
+    return -1;
+  }
+  return qw_param_set_number(m, p, idx, v, err, err_sz);
+}
+
+int qw_param_apply(qw_model* m, const char* assignment, char* err, size_t err_sz) {
+  const char* eq = strchr(assignment, '=');
+  if (!eq) {
+    snprintf(err, err_sz, "'%s': expected key=value", assignment);
+    return -1;
+  }
+  char key[96];
+  size_t kl = (size_t)(eq - assignment);
+  while (kl > 0 && isspace((unsigned char)assignment[kl - 1])) kl--;
+  const char* k0 = assignment;
+  while (kl > 0 && isspace((unsigned char)*k0)) k0++, kl--;
+  if (kl == 0 || kl >= sizeof key) {
+    snprintf(err, err_sz, "'%s': bad key", assignment);
+    return -1;
+  }
+  memcpy(key, k0, kl);
+  key[kl] = '\0';
+  const qw_param* p = qw_param_find(key);
+  if (!p) {
+    snprintf(err, err_sz, "unknown key '%s'", key);
+    return -1;
+  }
+  char val[512];
+  const char* v = eq + 1;
+  while (isspace((unsigned char)*v)) v++;
+  size_t vl = strlen(v);
+  if (vl >= sizeof val) {
+    snprintf(err, err_sz, "%s: overlong value", key);
+    return -1;
+  }
+  memcpy(val, v, vl + 1);
+  char* s = val;
+  if (*s == '[' || *s == '(') {
+    char close = *s == '[' ? ']' : ')';
+    char* e = strrchr(s, close);
+    if (!e) {
+      snprintf(err, err_sz, "%s: missing '%c'", key, close);
+      return -1;
+    }
+    *e = '\0';
+    s++;
+  }
+  int idx = 0;
+  char* save = NULL;
+  qw_model tmp = *m;
+  for (char* tok = strtok_r(s, ",", &save); tok; tok = strtok_r(NULL, ",", &save), idx++) {
+    if (idx >= p->count) {
+      snprintf(err, err_sz, "%s takes %d value%s", key, p->count, p->count > 1 ? "s" : "");
+      return -1;
+    }
+    if (qw_param_set_text(&tmp, p, idx, tok, err, err_sz)) return -1;
+  }
+  if (idx == 0) {
+    snprintf(err, err_sz, "%s: empty value", key);
+    return -1;
+  }
+  if (idx != p->count && idx != 1) {
+    snprintf(err, err_sz, "%s takes %d values, got %d", key, p->count, idx);
+    return -1;
+  }
+  if (idx == 1 && p->count > 1) {
+    // one value given for an array: applies to every element
+    for (int i = 1; i < p->count; i++) *dptr(&tmp, p, i) = *dptr(&tmp, p, 0);
+  }
+  *m = tmp;
+  return 0;
+}

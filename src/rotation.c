@@ -1,0 +1,50 @@
+// Attitude: the paper's R_b^e (ZYX Euler: yaw psi, pitch theta, roll gamma)
+// and the body-to-earth unit quaternion (w, x, y, z) the state is kept in.
+#include <math.h>
+
+#include "internal.h"
+
+void qw_dcm_earth_to_body(double roll, double pitch, double yaw, double R[3][3]) {
+  double cg = cos(roll), sg = sin(roll);
+  double ct = cos(pitch), st = sin(pitch);
+  double cp = cos(yaw), sp = sin(yaw);
+  R[0][0] = ct * cp;
+  R[0][1] = ct * sp;
+  R[0][2] = -st;
+  R[1][0] = st * cp * sg - sp * cg;
+  R[1][1] = st * sp * sg + cp * cg;
+  R[1][2] = ct * sg;
+  R[2][0] = st * cp * cg + sp * sg;
+  R[2][1] = st * sp * cg - cp * sg;
+  R[2][2] = ct * cg;
+}
+
+void qw_quat_from_euler(double roll, double pitch, double yaw, double q[4]) {
+  double cr = cos(0.5 * roll), sr = sin(0.5 * roll);
+  double cp = cos(0.5 * pitch), sp = sin(0.5 * pitch);
+  double cy = cos(0.5 * yaw), sy = sin(0.5 * yaw);
+  q[0] = cr * cp * cy + sr * sp * sy;
+  q[1] = sr * cp * cy - cr * sp * sy;
+  q[2] = cr * sp * cy + sr * cp * sy;
+  q[3] = cr * cp * sy - sr * sp * cy;
+}
+
+void qw_quat_to_euler(const double q[4], double e[3]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  e[0] = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  e[1] = asin(qw_clamp(2.0 * (w * y - z * x), -1.0, 1.0));
+  e[2] = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
+void qw_quat_to_dcm(const double q[4], double R[3][3]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  R[0][0] = 1.0 - 2.0 * (y * y + z * z);
+  R[0][1] = 2.0 * (x * y - w * z);
+  R[0][2] = 2.0 * (x * z + w * y);
+  R[1][0] = 2.0 * (x * y + w * z);
+  R[1][1] = 1.0 - 2.0 * (x * x + z * z);
+  R[1][2] = 2.0 * (y * z - w * x);
+  R[2][0] = 2.0 * (x * z - w * y);
+  R[2][1] = 2.0 * (y * z + w * x);
+  R[2][2] = 1.0 - 2.0 * (x * x + y * y);
+}

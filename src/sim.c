@@ -1,0 +1,109 @@
+// One step: controller, rotors, integration, turbulence, outputs, divergence
+// checks (docs/model.md, "Time step").
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+_Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
+
+static void update_outputs(const qw_model* m, qw_data* d) {
+  qw_quat_to_euler(d->body.quat, d->euler);
+  qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
+  for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
+}
+
+// start the turbulence at its onset, drawn from the stationary distribution
+static void turb_start_if_due(const qw_model* m, qw_data* d) {
+  const qw_turbulence* tb = &m->wind.turb;
+  if (!tb->enabled || d->turb_started || d->time < tb->t_start - 1e-12) return;
+  for (int i = 0; i < 3; i++) d->turb_state[i] = sqrt(m->der.turb_var[i]) * qw_rng_normal(&d->rng);
+  d->turb_started = 1;
+}
+
+void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
+  memset(d, 0, sizeof *d);
+  const qw_scenario* s = &m->scn;
+  for (int i = 0; i < 3; i++) {
+    d->body.pos[i] = s->init_pos[i];
+    d->body.vel[i] = s->init_vel[i];
+    d->body.rate[i] = s->init_rates[i];
+  }
+  qw_quat_from_euler(s->init_euler[0], s->init_euler[1], s->init_euler[2], d->body.quat);
+  double w0 = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->der.omega_hover;
+  for (int i = 0; i < 4; i++) {
+    d->omega[i] = s->kind == QW_SCN_OPEN_LOOP ? s->open_loop_omega[i] : w0;
+    d->omega_cmd[i] = d->omega[i];
+  }
+  d->seed = seed;
+  qw_rng_seed(&d->rng, seed);
+  turb_start_if_due(m, d);
+  update_outputs(m, d);
+  for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
+  d->att_cmd[2] = s->yaw_cmd;
+}
+
+static int check(const qw_model* m, const qw_data* d) {
+  const qw_scenario* s = &m->scn;
+  const double* x = (const double*)&d->body;
+  for (int i = 0; i < 13; i++)
+    if (!isfinite(x[i])) return QW_DIV_NONFINITE;
+  // tilt of the body z axis from the vertical: cos = R[2][2] = 1 - 2(x^2 + y^2)
+  const double* q = d->body.quat;
+  double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+  if (c < cos(s->max_tilt)) return QW_DIV_TILT;
+  double e2 = 0.0;
+  for (int i = 0; i < 3; i++) e2 += qw_sq(d->body.pos[i] - d->ref_pos[i]);
+  if (s->kind != QW_SCN_OPEN_LOOP && e2 > s->max_pos_error * s->max_pos_error) return QW_DIV_POSITION;
+  for (int i = 0; i < 3; i++)
+    if (fabs(d->body.rate[i]) > s->max_rate) return QW_DIV_RATE;
+  if (-d->body.pos[2] <= s->ground_h) return QW_DIV_GROUND;
+  return QW_OK;
+}
+
+int qw_step(const qw_model* m, qw_data* d) {
+  const qw_scenario* s = &m->scn;
+  if (d->diverged) return d->diverged;
+  if (s->kind == QW_SCN_OPEN_LOOP) {
+    for (int i = 0; i < 4; i++) d->omega_cmd[i] = s->open_loop_omega[i];
+  } else {
+    qw_controller_update(m, d);
+  }
+  if (m->vehicle.motor_tau > 0.0) {
+    double a = exp(-s->dt / m->vehicle.motor_tau);
+    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i] + (d->omega[i] - d->omega_cmd[i]) * a;
+  } else {
+    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i];
+  }
+
+  // the turbulence V: speed relative to the mean wind at the start of the step
+  if (d->turb_started) {
+    double vr2 = 0.0;
+    for (int i = 0; i < 3; i++) vr2 += qw_sq(d->body.vel[i] - d->wind.shear[i] - d->wind.gust[i]);
+    d->turb_v = qw_turb_speed_of(&m->wind.turb, sqrt(vr2));
+  }
+
+  qw_integrate(m, d, d->omega, &d->body);
+  d->step++;
+  d->time = (double)d->step * s->dt;
+
+  if (d->turb_started)
+    qw_turb_advance(m, d->turb_v, s->dt, d->turb_state, &d->rng);
+  else
+    turb_start_if_due(m, d);
+  update_outputs(m, d);
+  d->diverged = check(m, d);
+  return d->diverged;
+}
+
+const char* qw_divergence_name(int code) {
+  switch (code) {
+    case QW_OK: return "none";
+    case QW_DIV_NONFINITE: return "state not finite (NaN or Inf)";
+    case QW_DIV_TILT: return "tilt past scenario.max_tilt";
+    case QW_DIV_POSITION: return "position error past scenario.max_pos_error";
+    case QW_DIV_RATE: return "body rate past scenario.max_rate";
+    case QW_DIV_GROUND: return "reached the ground (scenario.ground_h)";
+    default: return "unknown";
+  }
+}

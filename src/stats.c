@@ -1,0 +1,49 @@
+// Running statistics over the window (Welford), no per-step storage.
+#include <math.h>
+
+#include "internal.h"
+
+static void stat_init(qw_stat* s) {
+  s->n = s->mean = s->m2 = 0.0;
+  s->min = HUGE_VAL;
+  s->max = -HUGE_VAL;
+}
+
+static void stat_add(qw_stat* s, double x) {
+  s->n += 1.0;
+  double dlt = x - s->mean;
+  s->mean += dlt / s->n;
+  s->m2 += dlt * (x - s->mean);
+  if (x < s->min) s->min = x;
+  if (x > s->max) s->max = x;
+}
+
+double qw_stat_std(const qw_stat* s) { return s->n > 1.0 ? sqrt(s->m2 / (s->n - 1.0)) : 0.0; }
+
+void qw_stats_init(qw_stats* s) {
+  for (int i = 0; i < 3; i++) {
+    stat_init(&s->pos_err[i]);
+    stat_init(&s->euler[i]);
+  }
+  stat_init(&s->err_norm);
+  s->t0 = s->t1 = 0.0;
+}
+
+void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s) {
+  double t = d->time, t0 = m->scn.stats_t0, t1 = m->scn.stats_t1;
+  if (t < t0 - 1e-9 || (t1 > 0.0 && t > t1 + 1e-9)) return;
+  if (s->err_norm.n == 0.0) s->t0 = t;
+  s->t1 = t;
+  double e2 = 0.0;
+  // the command at time t (the controller's ref_pos is one step old)
+  const qw_scenario* sc = &m->scn;
+  for (int i = 0; i < 3; i++) {
+    double ref = sc->ref_offset[i];
+    if (sc->ref_amp[i] != 0.0) ref += sc->ref_amp[i] * sin(sc->ref_omega[i] * t + sc->ref_phase[i]);
+    double e = d->body.pos[i] - ref;
+    stat_add(&s->pos_err[i], e);
+    stat_add(&s->euler[i], d->euler[i]);
+    e2 += e * e;
+  }
+  stat_add(&s->err_norm, sqrt(e2));
+}
