@@ -13,7 +13,8 @@ option(QUADWIND_TESTS "Build the tests" ON)
 
 # determinism: no fused multiply-add contraction, no fast-math
 add_compile_options(-ffp-contract=off -fno-fast-math)
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# snprintf truncation is handled where it matters; the warning is noise here
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-format-truncation)
 if(QUADWIND_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -38,3 +39,32 @@ add_library(quadwind_shared SHARED $<TARGET_OBJECTS:quadwind_obj>)
 set_target_properties(quadwind_shared PROPERTIES OUTPUT_NAME quadwind VERSION ${PROJECT_VERSION} SOVERSION 0)
 target_include_directories(quadwind_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadwind_shared PUBLIC m)
+
+# ---------------------------------------------------------------- the tool
+find_path(LIBCONFIG_INCLUDE_DIR libconfig.h)
+find_library(LIBCONFIG_LIBRARY NAMES config)
+if(NOT LIBCONFIG_INCLUDE_DIR OR NOT LIBCONFIG_LIBRARY)
+  message(FATAL_ERROR "libconfig not found: apt-get install libconfig-dev")
+endif()
+
+add_library(quadwind_cli STATIC tools/cli/config.c tools/cli/runner.c tools/cli/paper.c)
+target_include_directories(quadwind_cli PUBLIC tools/cli ${LIBCONFIG_INCLUDE_DIR})
+target_link_libraries(quadwind_cli PUBLIC quadwind_static ${LIBCONFIG_LIBRARY})
+
+add_executable(quadwind tools/cli/main.c)
+target_link_libraries(quadwind PRIVATE quadwind_cli)
+
+add_executable(quadwind-bench bench/bench.c)
+target_link_libraries(quadwind-bench PRIVATE quadwind_static)
+
+# campaigns (quadwind sweep), MPI option
+include(cmake/campaign.cmake OPTIONAL)
+
+enable_testing()
+if(QUADWIND_TESTS)
+  foreach(dir tests/core tests/cli tests/plot tests/wind tests/campaign)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endif()

@@ -155,6 +155,69 @@ quadwind_shared/fast:
 	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_shared.dir/build.make CMakeFiles/quadwind_shared.dir/build
 .PHONY : quadwind_shared/fast
 
+#=============================================================================
+# Target rules for targets named quadwind_cli
+
+# Build rule for target.
+quadwind_cli: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 quadwind_cli
+.PHONY : quadwind_cli
+
+# fast build rule for target.
+quadwind_cli/fast:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/build
+.PHONY : quadwind_cli/fast
+
+#=============================================================================
+# Target rules for targets named quadwind
+
+# Build rule for target.
+quadwind: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 quadwind
+.PHONY : quadwind
+
+# fast build rule for target.
+quadwind/fast:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind.dir/build.make CMakeFiles/quadwind.dir/build
+.PHONY : quadwind/fast
+
+#=============================================================================
+# Target rules for targets named quadwind-bench
+
+# Build rule for target.
+quadwind-bench: cmake_check_build_system
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/Makefile2 quadwind-bench
+.PHONY : quadwind-bench
+
+# fast build rule for target.
+quadwind-bench/fast:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind-bench.dir/build.make CMakeFiles/quadwind-bench.dir/build
+.PHONY : quadwind-bench/fast
+
+bench/bench.o: bench/bench.c.o
+.PHONY : bench/bench.o
+
+# target to build an object file
+bench/bench.c.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind-bench.dir/build.make CMakeFiles/quadwind-bench.dir/bench/bench.c.o
+.PHONY : bench/bench.c.o
+
+bench/bench.i: bench/bench.c.i
+.PHONY : bench/bench.i
+
+# target to preprocess a source file
+bench/bench.c.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind-bench.dir/build.make CMakeFiles/quadwind-bench.dir/bench/bench.c.i
+.PHONY : bench/bench.c.i
+
+bench/bench.s: bench/bench.c.s
+.PHONY : bench/bench.s
+
+# target to generate assembly for a file
+bench/bench.c.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind-bench.dir/build.make CMakeFiles/quadwind-bench.dir/bench/bench.c.s
+.PHONY : bench/bench.c.s
+
 src/aero.o: src/aero.c.o
 .PHONY : src/aero.o
 
@@ -515,6 +578,102 @@ src/wind.c.s:
 	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_obj.dir/build.make CMakeFiles/quadwind_obj.dir/src/wind.c.s
 .PHONY : src/wind.c.s
 
+tools/cli/config.o: tools/cli/config.c.o
+.PHONY : tools/cli/config.o
+
+# target to build an object file
+tools/cli/config.c.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/config.c.o
+.PHONY : tools/cli/config.c.o
+
+tools/cli/config.i: tools/cli/config.c.i
+.PHONY : tools/cli/config.i
+
+# target to preprocess a source file
+tools/cli/config.c.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/config.c.i
+.PHONY : tools/cli/config.c.i
+
+tools/cli/config.s: tools/cli/config.c.s
+.PHONY : tools/cli/config.s
+
+# target to generate assembly for a file
+tools/cli/config.c.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/config.c.s
+.PHONY : tools/cli/config.c.s
+
+tools/cli/main.o: tools/cli/main.c.o
+.PHONY : tools/cli/main.o
+
+# target to build an object file
+tools/cli/main.c.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind.dir/build.make CMakeFiles/quadwind.dir/tools/cli/main.c.o
+.PHONY : tools/cli/main.c.o
+
+tools/cli/main.i: tools/cli/main.c.i
+.PHONY : tools/cli/main.i
+
+# target to preprocess a source file
+tools/cli/main.c.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind.dir/build.make CMakeFiles/quadwind.dir/tools/cli/main.c.i
+.PHONY : tools/cli/main.c.i
+
+tools/cli/main.s: tools/cli/main.c.s
+.PHONY : tools/cli/main.s
+
+# target to generate assembly for a file
+tools/cli/main.c.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind.dir/build.make CMakeFiles/quadwind.dir/tools/cli/main.c.s
+.PHONY : tools/cli/main.c.s
+
+tools/cli/paper.o: tools/cli/paper.c.o
+.PHONY : tools/cli/paper.o
+
+# target to build an object file
+tools/cli/paper.c.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/paper.c.o
+.PHONY : tools/cli/paper.c.o
+
+tools/cli/paper.i: tools/cli/paper.c.i
+.PHONY : tools/cli/paper.i
+
+# target to preprocess a source file
+tools/cli/paper.c.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/paper.c.i
+.PHONY : tools/cli/paper.c.i
+
+tools/cli/paper.s: tools/cli/paper.c.s
+.PHONY : tools/cli/paper.s
+
+# target to generate assembly for a file
+tools/cli/paper.c.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/paper.c.s
+.PHONY : tools/cli/paper.c.s
+
+tools/cli/runner.o: tools/cli/runner.c.o
+.PHONY : tools/cli/runner.o
+
+# target to build an object file
+tools/cli/runner.c.o:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/runner.c.o
+.PHONY : tools/cli/runner.c.o
+
+tools/cli/runner.i: tools/cli/runner.c.i
+.PHONY : tools/cli/runner.i
+
+# target to preprocess a source file
+tools/cli/runner.c.i:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/runner.c.i
+.PHONY : tools/cli/runner.c.i
+
+tools/cli/runner.s: tools/cli/runner.c.s
+.PHONY : tools/cli/runner.s
+
+# target to generate assembly for a file
+tools/cli/runner.c.s:
+	$(MAKE) $(MAKESILENT) -f CMakeFiles/quadwind_cli.dir/build.make CMakeFiles/quadwind_cli.dir/tools/cli/runner.c.s
+.PHONY : tools/cli/runner.c.s
+
 # Help Target
 help:
 	@echo "The following are some of the valid targets for this Makefile:"
@@ -523,9 +682,15 @@ help:
 	@echo "... depend"
 	@echo "... edit_cache"
 	@echo "... rebuild_cache"
+	@echo "... quadwind"
+	@echo "... quadwind-bench"
+	@echo "... quadwind_cli"
 	@echo "... quadwind_obj"
 	@echo "... quadwind_shared"
 	@echo "... quadwind_static"
+	@echo "... bench/bench.o"
+	@echo "... bench/bench.i"
+	@echo "... bench/bench.s"
 	@echo "... src/aero.o"
 	@echo "... src/aero.i"
 	@echo "... src/aero.s"
@@ -571,6 +736,18 @@ help:
 	@echo "... src/wind.o"
 	@echo "... src/wind.i"
 	@echo "... src/wind.s"
+	@echo "... tools/cli/config.o"
+	@echo "... tools/cli/config.i"
+	@echo "... tools/cli/config.s"
+	@echo "... tools/cli/main.o"
+	@echo "... tools/cli/main.i"
+	@echo "... tools/cli/main.s"
+	@echo "... tools/cli/paper.o"
+	@echo "... tools/cli/paper.i"
+	@echo "... tools/cli/paper.s"
+	@echo "... tools/cli/runner.o"
+	@echo "... tools/cli/runner.i"
+	@echo "... tools/cli/runner.s"
 .PHONY : help
 
 

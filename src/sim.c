@@ -40,6 +40,7 @@ void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   turb_start_if_due(m, d);
   update_outputs(m, d);
   for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
+  d->u[0] = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->vehicle.mass * m->env.gravity;
   d->att_cmd[2] = s->yaw_cmd;
 }
 

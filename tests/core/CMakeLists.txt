@@ -1,0 +1,32 @@
+# Core physics unit tests (cmocka). Each test_<module>.c is one executable and
+# one ctest test. Link: quadwind_static and libm; test_turbulence also FFTW3.
+
+find_path(CMOCKA_INCLUDE_DIR NAMES cmocka.h)
+find_library(CMOCKA_LIBRARY NAMES cmocka)
+if(NOT CMOCKA_INCLUDE_DIR OR NOT CMOCKA_LIBRARY)
+  message(FATAL_ERROR "cmocka not found (Debian: apt-get install libcmocka-dev)")
+endif()
+
+find_path(FFTW3_INCLUDE_DIR NAMES fftw3.h)
+find_library(FFTW3_LIBRARY NAMES fftw3)
+
+set(QW_CORE_TESTS
+  shear gust turbulence rng rotation dynamics integrator mixer controller params study)
+
+foreach(name IN LISTS QW_CORE_TESTS)
+  add_executable(test_${name} test_${name}.c)
+  target_include_directories(test_${name} PRIVATE ${CMOCKA_INCLUDE_DIR}
+                             ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_${name} PRIVATE quadwind_static ${CMOCKA_LIBRARY} m)
+  add_test(NAME core_${name} COMMAND test_${name})
+  set_tests_properties(core_${name} PROPERTIES TIMEOUT 120 LABELS core)
+endforeach()
+
+# the Welch PSD check needs FFTW3 (test only; the library stays libm-only)
+if(FFTW3_INCLUDE_DIR AND FFTW3_LIBRARY)
+  target_include_directories(test_turbulence PRIVATE ${FFTW3_INCLUDE_DIR})
+  target_link_libraries(test_turbulence PRIVATE ${FFTW3_LIBRARY})
+  target_compile_definitions(test_turbulence PRIVATE QW_TEST_HAVE_FFTW=1)
+else()
+  message(WARNING "FFTW3 not found: test_turbulence skips the PSD check")
+endif()

@@ -1,0 +1,260 @@
+// Scenario files via libconfig: every leaf setting's dotted path must be a key of
+// the library's parameter table (qw_param_find); "aero.case" is the one alias.
+#include "config.h"
+
+#include <libconfig.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void origin_note(qwc_origin* o, const char* key, int line) {
+  if (!o) return;
+  for (int i = 0; i < o->n; i++)
+    if (strcmp(o->at[i].key, key) == 0) {
+      o->at[i].line = line;
+      return;
+    }
+  if (o->n >= QWC_MAX_KEYS) return;
+  snprintf(o->at[o->n].key, sizeof o->at[o->n].key, "%s", key);
+  o->at[o->n].line = line;
+  o->n++;
+}
+
+static int origin_line(const qwc_origin* o, const char* key) {
+  if (!o) return -1;
+  for (int i = 0; i < o->n; i++)
+    if (strcmp(o->at[i].key, key) == 0) return o->at[i].line;
+  return -1;
+}
+
+static int set_number(qw_model* m, const qw_param* p, int idx, const config_setting_t* s,
+                      char* msg, size_t sz) {
+  int t = config_setting_type(s);
+  if (p->type == QW_P_ENUM) {
+    if (t != CONFIG_TYPE_STRING) {
+      snprintf(msg, sz, "expected a name in quotes");
+      return -1;
+    }
+    return qw_param_set_text(m, p, idx, config_setting_get_string(s), msg, sz);
+  }
+  if (p->type == QW_P_BOOL) {
+    if (t != CONFIG_TYPE_BOOL) {
+      snprintf(msg, sz, "expected true or false");
+      return -1;
+    }
+    return qw_param_set_number(m, p, idx, config_setting_get_bool(s) ? 1.0 : 0.0, msg, sz);
+  }
+  double v;
+  if (t == CONFIG_TYPE_FLOAT)
+    v = config_setting_get_float(s);
+  else if (t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64)
+    v = (double)config_setting_get_int64(s);
+  else {
+    snprintf(msg, sz, "expected a number%s", p->count > 1 ? " or a list of numbers" : "");
+    return -1;
+  }
+  return qw_param_set_number(m, p, idx, v, msg, sz);
+}
+
+static int walk(const config_setting_t* g, const char* prefix, const char* file, qw_model* m,
+                qwc_origin* o, char* err, size_t err_sz) {
+  int n = config_setting_length(g);
+  for (int i = 0; i < n; i++) {
+    const config_setting_t* s = config_setting_get_elem(g, (unsigned)i);
+    const char* name = config_setting_name(s);
+    int line = (int)config_setting_source_line(s);
+    char key[160];
+    snprintf(key, sizeof key, "%s%s%s", prefix, prefix[0] ? "." : "", name ? name : "?");
+    int t = config_setting_type(s);
+    if (t == CONFIG_TYPE_GROUP) {
+      if (walk(s, key, file, m, o, err, err_sz)) return -1;
+      continue;
+    }
+    char msg[384];
+    if (strcmp(key, "aero.case") == 0) {
+      if (t != CONFIG_TYPE_STRING || qw_aero_set_case(&m->aero, config_setting_get_string(s))) {
+        snprintf(err, err_sz, "%s:%d: aero.case: expected \"none\", \"flapping\", \"drag\" or \"both\"",
+                 file, line);
+        return -1;
+      }
+      origin_note(o, "aero.flapping", line);
+      origin_note(o, "aero.drag", line);
+      continue;
+    }
+    const qw_param* p = qw_param_find(key);
+    if (!p) {
+      snprintf(err, err_sz, "%s:%d: %s: unknown key (quadwind params lists them all)", file, line,
+               key);
+      return -1;
+    }
+    if (t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST) {
+      int len = config_setting_length(s);
+      if (p->count == 1 || len != p->count) {
+        snprintf(err, err_sz, "%s:%d: %s: expected %d value%s, got a list of %d", file, line, key,
+                 p->count, p->count > 1 ? "s" : "", len);
+        return -1;
+      }
+      for (int j = 0; j < len; j++)
+        if (set_number(m, p, j, config_setting_get_elem(s, (unsigned)j), msg, sizeof msg)) {
+          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, msg);
+          return -1;
+        }
+    } else {
+      if (p->count > 1 && !(t == CONFIG_TYPE_FLOAT || t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64)) {
+        snprintf(err, err_sz, "%s:%d: %s: expected a list of %d numbers", file, line, key, p->count);
+        return -1;
+      }
+      for (int j = 0; j < p->count; j++)
+        if (set_number(m, p, j, s, msg, sizeof msg)) {
+          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, msg);
+          return -1;
+        }
+    }
+    origin_note(o, key, line);
+  }
+  return 0;
+}
+
+static int load(config_t* cfg, int ok, const char* name, qw_model* m, qwc_origin* o, char* err,
+                size_t err_sz) {
+  if (o) {
+    snprintf(o->file, sizeof o->file, "%s", name);
+  }
+  if (!ok) {
+    if (config_error_type(cfg) == CONFIG_ERR_FILE_IO)
+      snprintf(err, err_sz, "%s: cannot read the file", name);
+    else
+      snprintf(err, err_sz, "%s:%d: syntax error: %s", name, config_error_line(cfg),
+               config_error_text(cfg));
+    return -1;
+  }
+  qw_model tmp = *m;
+  int rc = walk(config_root_setting(cfg), "", name, &tmp, o, err, err_sz);
+  if (rc == 0) *m = tmp;
+  return rc;
+}
+
+int qwc_load_file(const char* path, qw_model* m, qwc_origin* o, char* err, size_t err_sz) {
+  config_t cfg;
+  config_init(&cfg);
+  int ok = config_read_file(&cfg, path) == CONFIG_TRUE;
+  int rc = load(&cfg, ok, path, m, o, err, err_sz);
+  config_destroy(&cfg);
+  return rc;
+}
+
+int qwc_load_string(const char* text, const char* name, qw_model* m, qwc_origin* o, char* err,
+                    size_t err_sz) {
+  config_t cfg;
+  config_init(&cfg);
+  int ok = config_read_string(&cfg, text) == CONFIG_TRUE;
+  int rc = load(&cfg, ok, name, m, o, err, err_sz);
+  config_destroy(&cfg);
+  return rc;
+}
+
+int qwc_apply_set(const char* a, qw_model* m, qwc_origin* o, char* err, size_t err_sz) {
+  char msg[384];
+  if (strncmp(a, "aero.case=", 10) == 0) {
+    if (qw_aero_set_case(&m->aero, a + 10)) {
+      snprintf(err, err_sz, "--set %s: expected none, flapping, drag or both", a);
+      return -1;
+    }
+    origin_note(o, "aero.flapping", 0);
+    origin_note(o, "aero.drag", 0);
+    return 0;
+  }
+  if (qw_param_apply(m, a, msg, sizeof msg)) {
+    snprintf(err, err_sz, "--set %s: %s", a, msg);
+    return -1;
+  }
+  char key[96];
+  const char* eq = strchr(a, '=');
+  size_t kl = eq ? (size_t)(eq - a) : 0;
+  if (kl >= sizeof key) kl = sizeof key - 1;
+  memcpy(key, a, kl);
+  key[kl] = '\0';
+  origin_note(o, key, 0);
+  return 0;
+}
+
+int qwc_compile(qw_model* m, const qwc_origin* o, char* err, size_t err_sz) {
+  char key[96], msg[384];
+  if (qw_model_compile(m, key, sizeof key, msg, sizeof msg) == 0) return 0;
+  int line = origin_line(o, key);
+  if (line > 0)
+    snprintf(err, err_sz, "%s:%d: %s: %s", o->file, line, key, msg);
+  else if (line == 0)
+    snprintf(err, err_sz, "--set %s: %s", key, msg);
+  else
+    snprintf(err, err_sz, "%s: %s (value from the defaults or the scenario)", key, msg);
+  return -1;
+}
+
+// ---------------------------------------------------------------- writing
+
+static void write_value(FILE* f, const qw_model* m, const qw_param* p, int j) {
+  double v = qw_param_get_number(m, p, j);
+  if (p->type == QW_P_ENUM)
+    fprintf(f, "\"%s\"", p->names[(int)v]);
+  else if (p->type == QW_P_BOOL)
+    fprintf(f, "%s", v != 0.0 ? "true" : "false");
+  else {
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.17g", v);
+    // libconfig reads integers without a point as int: both are accepted
+    fprintf(f, "%s", buf);
+    if (!strpbrk(buf, ".eEn")) fputs(".0", f);
+  }
+}
+
+int qwc_write_scenario(FILE* f, const qw_model* m) {
+  int n;
+  const qw_param* tab = qw_params(&n);
+  char open[8][48];
+  int depth = 0;
+  fprintf(f, "# quadwind %s: the full parameter set of this run\n", QW_VERSION_STRING);
+  for (int i = 0; i < n; i++) {
+    const qw_param* p = &tab[i];
+    char parts[8][48];
+    int np = 0;
+    const char* s = p->key;
+    while (*s && np < 8) {
+      const char* dot = strchr(s, '.');
+      size_t l = dot ? (size_t)(dot - s) : strlen(s);
+      if (l >= sizeof parts[0]) l = sizeof parts[0] - 1;
+      memcpy(parts[np], s, l);
+      parts[np][l] = '\0';
+      np++;
+      s = dot ? dot + 1 : s + l;
+    }
+    int common = 0;
+    while (common < depth && common < np - 1 && strcmp(open[common], parts[common]) == 0) common++;
+    while (depth > common) {
+      depth--;
+      fprintf(f, "%*s};\n", 2 * depth, "");
+    }
+    while (depth < np - 1) {
+      fprintf(f, "%*s%s = {\n", 2 * depth, "", parts[depth]);
+      snprintf(open[depth], sizeof open[depth], "%s", parts[depth]);
+      depth++;
+    }
+    fprintf(f, "%*s%s = ", 2 * depth, "", parts[np - 1]);
+    if (p->count > 1) {
+      fputc('[', f);
+      for (int j = 0; j < p->count; j++) {
+        if (j) fputs(", ", f);
+        write_value(f, m, p, j);
+      }
+      fputc(']', f);
+    } else {
+      write_value(f, m, p, 0);
+    }
+    fprintf(f, ";%s%s%s\n", p->unit[0] ? "  # " : "", p->unit, "");
+  }
+  while (depth > 0) {
+    depth--;
+    fprintf(f, "%*s};\n", 2 * depth, "");
+  }
+  return ferror(f) ? -1 : 0;
+}
