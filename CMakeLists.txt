@@ -26,6 +26,13 @@ set(QW_CORE_SOURCES
   src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c
   src/model.c src/params.c src/sim.c src/stats.c)
 
+include(CheckIPOSupported)
+check_ipo_supported(RESULT QW_IPO OUTPUT QW_IPO_MSG LANGUAGES C)
+option(QUADWIND_LTO "Link-time optimisation of the core (Release)" ON)
+if(QW_IPO AND QUADWIND_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 add_library(quadwind_obj OBJECT ${QW_CORE_SOURCES})
 target_include_directories(quadwind_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(quadwind_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)

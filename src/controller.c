@@ -7,9 +7,9 @@
 // PID with derivative on the measurement y through a first-order low-pass,
 // conditional integration and clamping of the integral and the output
 static double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, double dt,
-                         double alpha) {
+                         double inv_dt, double alpha) {
   if (s->primed) {
-    double raw = (y - s->prev) / dt;
+    double raw = (y - s->prev) * inv_dt;
     s->d_filt += alpha * (raw - s->d_filt);
   }
   s->prev = y;
@@ -67,8 +67,12 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   double u[3];
   for (int i = 0; i < 3; i++)
     u[i] = pid_update(&c->vel[i], &d->vel_pid[i], d->vel_cmd[i] - d->body.vel[i], d->body.vel[i],
-                      dt, alpha);
-  double cy = cos(e[2]), sy = sin(e[2]);
+                      dt, m->der.inv_dt, alpha);
+  // heading from the quaternion: (cos, sin) of yaw without trigonometry
+  const double* q = d->body.quat;
+  double hc = 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]), hs = 2.0 * (q[0] * q[3] + q[1] * q[2]);
+  double hn = sqrt(hc * hc + hs * hs);
+  double cy = hn > 0.0 ? hc / hn : 1.0, sy = hn > 0.0 ? hs / hn : 0.0;
   double fwd = cy * u[0] + sy * u[1];     // toward the nose
   double right = -sy * u[0] + cy * u[1];  // toward the right
   double pitch_cmd, roll_cmd;
@@ -97,7 +101,7 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   d->att_cmd[2] = s->yaw_cmd;
 
   // thrust for the commanded vertical acceleration (NED, down positive)
-  double tc = cos(e[0]) * cos(e[1]);
+  double tc = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);  // cos(roll) cos(pitch)
   if (tc < 0.2) tc = 0.2;
   double thrust = m->vehicle.mass * (g - u[2]) / tc;
   d->u[0] = qw_clamp(thrust, 0.0, m->der.thrust_max);
@@ -112,7 +116,7 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   // rate PID -> moments as a fraction of the largest the rotors can give
   for (int i = 0; i < 3; i++) {
     double f = pid_update(&c->rate[i], &d->rate_pid[i], d->rate_cmd[i] - d->body.rate[i],
-                          d->body.rate[i], dt, alpha);
+                          d->body.rate[i], dt, m->der.inv_dt, alpha);
     d->u[i + 1] = f * m->der.torque_max[i];
   }
 

@@ -32,6 +32,13 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
 // shear + gust (the mean wind) at time t and height h, earth NED
 void qw_wind_mean(const qw_model* m, double t, double h, double out[3]);
 
+// rotor thrust U1 and moments U2..U4 for rotor speeds omega
+void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]);
+
+// qw_body_deriv with the rotor wrench U given
+void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
+                     const double wind[3], qw_body* db);
+
 // integrate the rigid body over one step of m->scn.dt with rotor speeds omega
 void qw_integrate(const qw_model* m, const qw_data* d, const double omega[4], qw_body* b);
 

@@ -264,6 +264,9 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     der->torque_max[2] += 0.5 * v->c_torque * dw2;
   }
   der->thrust_max = 4.0 * v->c_thrust * v->omega_max * v->omega_max;
+  der->inv_mass = 1.0 / v->mass;
+  for (int i = 0; i < 3; i++) der->inv_inertia[i] = 1.0 / v->inertia[i];
+  der->inv_dt = 1.0 / s->dt;
   der->omega_hover = sqrt(v->mass * m->env.gravity / (4.0 * v->c_thrust));
   if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
     FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (hover needs "

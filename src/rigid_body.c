@@ -1,26 +1,34 @@
 // Newton-Euler rigid body (docs/model.md, "Dynamics").
 #include "internal.h"
 
-void qw_body_deriv(const qw_model* m, const qw_body* b, const double omega[4],
-                   const double wind[3], qw_body* db) {
-  const qw_vehicle* v = &m->vehicle;
+void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]) {
   const qw_derived* der = &m->der;
-  double R[3][3];
-  qw_quat_to_dcm(b->quat, R);
-
   double w2[4];
   for (int i = 0; i < 4; i++) w2[i] = omega[i] * omega[i];
-  double U[4];
   for (int k = 0; k < 4; k++)
     U[k] = der->mix[k][0] * w2[0] + der->mix[k][1] * w2[1] + der->mix[k][2] * w2[2] +
            der->mix[k][3] * w2[3];
+}
+
+void qw_body_deriv(const qw_model* m, const qw_body* b, const double omega[4],
+                   const double wind[3], qw_body* db) {
+  double U[4];
+  qw_rotor_wrench(m, omega, U);
+  qw_body_deriv_u(m, b, U, wind, db);
+}
+
+void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
+                     const double wind[3], qw_body* db) {
+  const qw_vehicle* v = &m->vehicle;
+  double R[3][3];
+  qw_quat_to_dcm(b->quat, R);
 
   double vk[3] = {b->vel[0] - wind[0], b->vel[1] - wind[1], b->vel[2] - wind[2]};
   double fa[3], ma[3];
   qw_aero_forces(m, (const double(*)[3])R, vk, fa, ma);
 
   // m dV_e/dt = R_e^b F_T + G + F_he + F_we, F_T = (0, 0, -U1)
-  double inv_m = 1.0 / v->mass;
+  double inv_m = m->der.inv_mass;
   for (int i = 0; i < 3; i++) {
     db->pos[i] = b->vel[i];
     db->vel[i] = (-U[0] * R[i][2] + fa[i]) * inv_m;
@@ -30,9 +38,10 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double omega[4],
   // J dw/dt = U + M_aero - w x (J w)
   double p = b->rate[0], q = b->rate[1], r = b->rate[2];
   const double* J = v->inertia;
-  db->rate[0] = (U[1] + ma[0] - (J[2] - J[1]) * q * r) / J[0];
-  db->rate[1] = (U[2] + ma[1] - (J[0] - J[2]) * p * r) / J[1];
-  db->rate[2] = (U[3] + ma[2] - (J[1] - J[0]) * p * q) / J[2];
+  const double* iJ = m->der.inv_inertia;
+  db->rate[0] = (U[1] + ma[0] - (J[2] - J[1]) * q * r) * iJ[0];
+  db->rate[1] = (U[2] + ma[1] - (J[0] - J[2]) * p * r) * iJ[1];
+  db->rate[2] = (U[3] + ma[2] - (J[1] - J[0]) * p * q) * iJ[2];
 
   // dq/dt = q (x) (0, w) / 2
   const double* Q = b->quat;

@@ -187,6 +187,9 @@ typedef struct qw_derived {
   double turb_var[3];       // stationary variance of each turbulence axis, (m/s)^2
   double d_alpha;           // derivative low-pass gain per step, 1 - exp(-dt/d_tau)
   double thrust_max;        // 4 c_T omega_max^2, N
+  double inv_mass;          // 1/m, 1/kg
+  double inv_inertia[3];    // 1/J_x, 1/J_y, 1/J_z
+  double inv_dt;            // 1/dt, 1/s
   double shear_dir[3];      // unit vector, earth NED
   double gust_dir[3];       // unit vector, earth NED
   int compiled;
