@@ -267,6 +267,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   der->inv_mass = 1.0 / v->mass;
   for (int i = 0; i < 3; i++) der->inv_inertia[i] = 1.0 / v->inertia[i];
   der->inv_dt = 1.0 / s->dt;
+  der->cos_max_tilt = cos(s->max_tilt);
   der->omega_hover = sqrt(v->mass * m->env.gravity / (4.0 * v->c_thrust));
   if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
     FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (hover needs "

@@ -52,7 +52,7 @@ static int check(const qw_model* m, const qw_data* d) {
   // tilt of the body z axis from the vertical: cos = R[2][2] = 1 - 2(x^2 + y^2)
   const double* q = d->body.quat;
   double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
-  if (c < cos(s->max_tilt)) return QW_DIV_TILT;
+  if (c < m->der.cos_max_tilt) return QW_DIV_TILT;
   double e2 = 0.0;
   for (int i = 0; i < 3; i++) e2 += qw_sq(d->body.pos[i] - d->ref_pos[i]);
   if (s->kind != QW_SCN_OPEN_LOOP && e2 > s->max_pos_error * s->max_pos_error) return QW_DIV_POSITION;

@@ -190,6 +190,7 @@ typedef struct qw_derived {
   double inv_mass;          // 1/m, 1/kg
   double inv_inertia[3];    // 1/J_x, 1/J_y, 1/J_z
   double inv_dt;            // 1/dt, 1/s
+  double cos_max_tilt;      // cos(scenario.max_tilt)
   double shear_dir[3];      // unit vector, earth NED
   double gust_dir[3];       // unit vector, earth NED
   int compiled;
