@@ -198,8 +198,8 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
         continue;
       }
       if (p->lo_open ? !(v > p->lo) : !(v >= p->lo))
-        FAIL(p->key, "%s = %g must be %s %g%s", p->key, v, p->lo_open ? ">" : ">=", p->lo,
-             p->unit[0] ? p->unit : "");
+        FAIL(p->key, "%s = %g must be %s %g%s%s", p->key, v, p->lo_open ? ">" : ">=", p->lo,
+             p->unit[0] ? " " : "", p->unit);
       if (!(v <= p->hi)) FAIL(p->key, "%s = %g must be <= %g %s", p->key, v, p->hi, p->unit);
     }
   }

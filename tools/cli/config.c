@@ -5,6 +5,7 @@
 #include <libconfig.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void origin_note(qwc_origin* o, const char* key, int line) {
@@ -182,12 +183,22 @@ int qwc_compile(qw_model* m, const qwc_origin* o, char* err, size_t err_sz) {
   char key[96], msg[384];
   if (qw_model_compile(m, key, sizeof key, msg, sizeof msg) == 0) return 0;
   int line = origin_line(o, key);
+  // messages from the library begin with the key; name it once
+  size_t kl = strlen(key);
+  const char* rest = msg;
+  if (strncmp(msg, key, kl) == 0) {
+    rest = msg + kl;
+    while (*rest == ':' || *rest == ' ') rest++;
+    if (rest[0] == '(' || rest[0] == '=' || rest[0] == '[') rest = msg;
+  }
+  const char* sep = rest == msg ? "" : ": ";
+  const char* k = rest == msg ? "" : key;
   if (line > 0)
-    snprintf(err, err_sz, "%s:%d: %s: %s", o->file, line, key, msg);
+    snprintf(err, err_sz, "%s:%d: %s%s%s", o->file, line, k, sep, rest);
   else if (line == 0)
-    snprintf(err, err_sz, "--set %s: %s", key, msg);
+    snprintf(err, err_sz, "--set %s%s%s", k[0] ? k : "", k[0] ? sep : "", rest);
   else
-    snprintf(err, err_sz, "%s: %s (value from the defaults or the scenario)", key, msg);
+    snprintf(err, err_sz, "%s%s%s (from the built-in defaults)", k, sep, rest);
   return -1;
 }
 
@@ -200,9 +211,17 @@ static void write_value(FILE* f, const qw_model* m, const qw_param* p, int j) {
   else if (p->type == QW_P_BOOL)
     fprintf(f, "%s", v != 0.0 ? "true" : "false");
   else {
+    // the shortest text that reads back to the same stored value
     char buf[64];
-    snprintf(buf, sizeof buf, "%.17g", v);
-    // libconfig reads integers without a point as int: both are accepted
+    qw_model probe = *m;
+    const double* stored = (const double*)((const char*)m + p->offset) + j;
+    for (int prec = 15; prec <= 17; prec++) {
+      snprintf(buf, sizeof buf, "%.*g", prec, v);
+      char e[64];
+      if (qw_param_set_number(&probe, p, j, strtod(buf, NULL), e, sizeof e) == 0 &&
+          ((const double*)((const char*)&probe + p->offset))[j] == *stored)
+        break;
+    }
     fprintf(f, "%s", buf);
     if (!strpbrk(buf, ".eEn")) fputs(".0", f);
   }
@@ -250,7 +269,7 @@ int qwc_write_scenario(FILE* f, const qw_model* m) {
     } else {
       write_value(f, m, p, 0);
     }
-    fprintf(f, ";%s%s%s\n", p->unit[0] ? "  # " : "", p->unit, "");
+    fprintf(f, ";  # %s%s%s%s\n", p->help, p->unit[0] ? " (" : "", p->unit, p->unit[0] ? ")" : "");
   }
   while (depth > 0) {
     depth--;

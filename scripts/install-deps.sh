@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs what quadwind needs to build, test and plot on Debian 12.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  build-essential cmake pkg-config \
+  libconfig-dev libcmocka-dev libfftw3-dev \
+  gnuplot-nox openmpi-bin libopenmpi-dev >/dev/null
+echo "install-deps: done"

@@ -1,0 +1,8 @@
+# The command-line tool, tested as a user runs it.
+set(QW_CLI_TESTS
+  help run_files same_seed bad_input divergence paper presets check params overrides)
+foreach(t ${QW_CLI_TESTS})
+  add_test(NAME cli_${t}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${t}
+            $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
+endforeach()
