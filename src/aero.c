@@ -28,7 +28,7 @@ void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double vk[
       if (m->aero.drag_moment == QW_DRAG_MOMENT_PAPER)
         moment_b[i] += q * v->arm;
       else if (m->aero.drag_moment == QW_DRAG_MOMENT_SIGNED)
-        moment_b[i] -= q * v->arm * sgn(vk[i]);
+        moment_b[i] += q * v->arm * sgn(vk[i]);
     }
   }
 }

@@ -133,8 +133,8 @@ int qwc_run(const qw_model* m, uint64_t seed, const char* out_dir, qwc_result* r
   uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
   uint64_t every = 0;
   if (ts) {
-    every = (uint64_t)llround(1.0 / (m->scn.log_rate * m->scn.dt));
-    if (every < 1) every = 1;
+    double ev = 1.0 / (m->scn.log_rate * m->scn.dt);
+    every = ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
     write_row(ts, &d);
   }
   double t0 = now_s();
