@@ -59,6 +59,14 @@ set_target_properties(quadwind_shared PROPERTIES OUTPUT_NAME quadwind VERSION ${
 target_include_directories(quadwind_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadwind_shared PUBLIC m)
 
+# ---------------------------------------------------------------- install
+include(GNUInstallDirs)
+install(TARGETS quadwind_static quadwind_shared
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/quadwind DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+configure_file(quadwind.pc.in quadwind.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadwind.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 # ---------------------------------------------------------------- the tool
 find_path(LIBCONFIG_INCLUDE_DIR libconfig.h)
 find_library(LIBCONFIG_LIBRARY NAMES config)
@@ -75,6 +83,12 @@ target_link_libraries(quadwind PRIVATE quadwind_cli)
 
 add_executable(quadwind-bench bench/bench.c)
 target_link_libraries(quadwind-bench PRIVATE quadwind_static)
+install(TARGETS quadwind quadwind-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# the embedding example, linked against the shared library as a user would
+find_package(Threads REQUIRED)
+add_executable(embed_hover examples/embed_hover.c)
+target_link_libraries(embed_hover PRIVATE quadwind_shared Threads::Threads)
 
 # campaigns (quadwind sweep), MPI option
 include(cmake/campaign.cmake OPTIONAL)
