@@ -6,3 +6,9 @@ foreach(t ${QW_CLI_TESTS})
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
 endforeach()
+
+# the embedding example: two threads share one const model per case
+add_test(NAME example_embed_hover COMMAND embed_hover)
+set_tests_properties(example_embed_hover PROPERTIES
+  PASS_REGULAR_EXPRESSION "both     seed 2: ok"
+  FAIL_REGULAR_EXPRESSION "diverged")
