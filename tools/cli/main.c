@@ -7,6 +7,7 @@
 #include "config.h"
 #include "paper.h"
 #include "runner.h"
+#include "sweep.h"
 
 #define MAX_SETS 256
 
@@ -19,6 +20,7 @@ static const char* const usage_main =
     "  run [FILE]     fly one scenario (FILE, or the paper's hover by default)\n"
     "  paper          the paper's study: hover and tracking in four aero cases\n"
     "  check FILE     validate a scenario file and its overrides, fly nothing\n"
+    "  sweep FILE     a campaign: Monte Carlo seeds and parameter sweeps, all cores\n"
     "  params         list every parameter key with its unit and default\n"
     "  version        print the version\n"
     "\n"
@@ -269,6 +271,7 @@ int main(int argc, char** argv) {
   if (!strcmp(c, "run")) return cmd_run(argc, argv);
   if (!strcmp(c, "paper")) return cmd_paper(argc, argv);
   if (!strcmp(c, "check")) return cmd_check(argc, argv);
+  if (!strcmp(c, "sweep")) return qwc_cmd_sweep(argc, argv);
   if (!strcmp(c, "params")) return cmd_params(argc, argv);
   if (!strcmp(c, "version") || !strcmp(c, "--version")) {
     printf("quadwind %s\n", QW_VERSION_STRING);

@@ -1,0 +1,274 @@
+// Campaigns: the text of runs.csv, aggregate.csv, aggregate.json and
+// campaign.json. Every number goes through one formatter, so identical results
+// always give identical bytes.
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define QWC_CAMPAIGN_INTERNAL
+#include "config.h"
+#include "sweep.h"
+
+// runs.csv: %.17g (reads back bit for bit on --resume); empty for NaN
+static int fmt17(char* buf, size_t sz, double v) {
+  if (!isfinite(v)) {
+    if (sz) buf[0] = '\0';
+    return 0;
+  }
+  return snprintf(buf, sz, "%.17g", v + 0.0);
+}
+
+// aggregates: %.9g; empty (CSV) or null (JSON) for NaN
+static void csv9(FILE* f, double v) {
+  if (isfinite(v)) fprintf(f, "%.9g", v + 0.0);
+}
+static void json9(FILE* f, double v) {
+  if (isfinite(v))
+    fprintf(f, "%.9g", v + 0.0);
+  else
+    fputs("null", f);
+}
+
+int qwc_campaign_runs_header(const qwc_campaign* c, FILE* f) {
+  fputs("run,point,seed_index,seed", f);
+  for (int k = 0; k < c->naxes; k++) fprintf(f, ",%s", c->ax[k].key);
+  fputs(",diverged,divergence,divergence_time_s", f);
+  for (int k = 0; k < c->nsel; k++) fprintf(f, ",%s", qwc_stat_column(c->sel[k]));
+  fputc('\n', f);
+  return ferror(f) ? -1 : 0;
+}
+
+size_t qwc_campaign_row_prefix(const qwc_campaign* c, int64_t run, char* buf, size_t sz) {
+  int64_t point = run / c->seeds, si = run % c->seeds;
+  size_t n = (size_t)snprintf(buf, sz, "%lld,%lld,%lld,%llu,", (long long)run, (long long)point,
+                              (long long)si, (unsigned long long)qwc_campaign_seed_of(c, run));
+  for (int k = 0; k < c->naxes && n < sz; k++)
+    n += (size_t)snprintf(buf + n, sz - n, "%s,", c->ax[k].vals[qwc_axis_index(c, point, k)].csv);
+  return n < sz ? n : sz - 1;
+}
+
+size_t qwc_campaign_format_row(const qwc_campaign* c, const qwc_rec* r, char* buf, size_t sz) {
+  size_t n = qwc_campaign_row_prefix(c, r->run, buf, sz);
+  char num[40];
+  fmt17(num, sizeof num, r->diverged ? r->t_div : NAN);
+  n += (size_t)snprintf(buf + n, sz - n, "%d,%s,%s", r->diverged ? 1 : 0,
+                        qwc_div_code(r->diverged), num);
+  for (int k = 0; k < c->nsel && n < sz; k++) {
+    fmt17(num, sizeof num, r->v[c->sel[k]]);
+    n += (size_t)snprintf(buf + n, sz - n, ",%s", num);
+  }
+  if (n + 1 < sz) {
+    buf[n++] = '\n';
+    buf[n] = '\0';
+  }
+  return n;
+}
+
+// one number field; "" is NaN. Returns the end of the field or NULL.
+static const char* field(const char* s, double* v) {
+  const char* e = s;
+  while (*e && *e != ',' && *e != '\n') e++;
+  if (e == s) {
+    *v = NAN;
+    return e;
+  }
+  char buf[48];
+  size_t n = (size_t)(e - s);
+  if (n >= sizeof buf) return NULL;
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  char* end = NULL;
+  errno = 0;
+  *v = strtod(buf, &end);
+  if (*end != '\0' || errno == ERANGE || !isfinite(*v)) return NULL;
+  return e;
+}
+
+int qwc_campaign_parse_row_tail(const qwc_campaign* c, const char* s, qwc_rec* r) {
+  // diverged,divergence,divergence_time_s,stats...
+  if ((s[0] != '0' && s[0] != '1') || s[1] != ',') return -1;
+  int div = s[0] == '1';
+  s += 2;
+  const char* e = strchr(s, ',');
+  if (!e) return -1;
+  char code[32];
+  size_t cl = (size_t)(e - s);
+  if (cl >= sizeof code) return -1;
+  memcpy(code, s, cl);
+  code[cl] = '\0';
+  int dc = qwc_div_parse(code);
+  if (dc < 0 || (dc != 0) != div) return -1;
+  r->diverged = dc;
+  r->pad_ = 0;
+  s = e + 1;
+  double t;
+  s = field(s, &t);
+  if (!s || (div && !isfinite(t)) || (!div && isfinite(t))) return -1;
+  r->t_div = t;
+  for (int k = 0; k < QWC_NSTAT; k++) r->v[k] = NAN;
+  for (int k = 0; k < c->nsel; k++) {
+    if (*s != ',') return -1;
+    s = field(s + 1, &r->v[c->sel[k]]);
+    if (!s) return -1;
+  }
+  if (*s != '\n') return -1;
+  return 0;
+}
+
+// ---------------------------------------------------------------- aggregates
+
+typedef struct point_agg {
+  int64_t runs, diverged;
+  double share, share_lo, share_hi, tdiv_mean, tdiv_min;
+  qwc_agg st[QWC_NSTAT];
+} point_agg;
+
+static void aggregate_point(const qwc_campaign* c, const qwc_rec* recs, int64_t point,
+                            double* buf, double* tq_cache, int64_t* tq_df, point_agg* a) {
+  int64_t n = c->seeds, first = point * c->seeds;
+  a->runs = n;
+  a->diverged = 0;
+  double tsum = 0.0;
+  a->tdiv_min = NAN;
+  for (int64_t i = 0; i < n; i++) {
+    const qwc_rec* r = &recs[first + i];
+    if (r->diverged) {
+      a->diverged++;
+      tsum += r->t_div;
+      if (!(r->t_div >= a->tdiv_min)) a->tdiv_min = r->t_div;
+    }
+  }
+  a->share = (double)a->diverged / (double)n;
+  qwc_wilson95(a->diverged, n, &a->share_lo, &a->share_hi);
+  a->tdiv_mean = a->diverged ? tsum / (double)a->diverged : NAN;
+  // statistics over the runs that did not diverge
+  for (int k = 0; k < c->nsel; k++) {
+    int s = c->sel[k];
+    int64_t m = 0;
+    for (int64_t i = 0; i < n; i++) {
+      const qwc_rec* r = &recs[first + i];
+      if (!r->diverged) buf[m++] = r->v[s];
+    }
+    qwc_aggregate_cached(buf, m, 1, &a->st[s], tq_cache, tq_df);
+  }
+}
+
+int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
+                                 FILE* json) {
+  double* buf = malloc((size_t)c->seeds * sizeof *buf);
+  if (!buf) return -1;
+  double tq = NAN;
+  int64_t tq_df = -1;
+  // CSV header
+  fputs("point", csv);
+  for (int k = 0; k < c->naxes; k++) fprintf(csv, ",%s", c->ax[k].key);
+  fputs(",runs,diverged,diverged_share,diverged_share_ci95_lo,diverged_share_ci95_hi,"
+        "divergence_time_mean_s,divergence_time_min_s,n",
+        csv);
+  for (int k = 0; k < c->nsel; k++) {
+    const char* col = qwc_stat_column(c->sel[k]);
+    fprintf(csv, ",%s_mean,%s_std,%s_ci95_lo,%s_ci95_hi", col, col, col, col);
+  }
+  fputc('\n', csv);
+  // JSON head
+  fprintf(json, "{\n  \"quadwind_version\": \"%s\",\n  \"campaign\": \"%s\",\n", QW_VERSION_STRING,
+          c->name);
+  fprintf(json, "  \"fingerprint\": \"%016llx\",\n", (unsigned long long)c->fingerprint);
+  fprintf(json, "  \"seeds\": %lld,\n  \"points\": %lld,\n  \"runs\": %lld,\n", (long long)c->seeds,
+          (long long)c->points, (long long)c->runs);
+  fputs("  \"confidence\": \"95% Student t interval of the mean over the runs that did not "
+        "diverge; Wilson interval for the diverged share\",\n",
+        json);
+  fputs("  \"results\": [\n", json);
+  for (int64_t p = 0; p < c->points; p++) {
+    point_agg a;
+    aggregate_point(c, recs, p, buf, &tq, &tq_df, &a);
+    int64_t nok = a.runs - a.diverged;
+    // CSV row
+    fprintf(csv, "%lld", (long long)p);
+    for (int k = 0; k < c->naxes; k++)
+      fprintf(csv, ",%s", c->ax[k].vals[qwc_axis_index(c, p, k)].csv);
+    fprintf(csv, ",%lld,%lld,", (long long)a.runs, (long long)a.diverged);
+    csv9(csv, a.share);
+    fputc(',', csv);
+    csv9(csv, a.share_lo);
+    fputc(',', csv);
+    csv9(csv, a.share_hi);
+    fputc(',', csv);
+    csv9(csv, a.tdiv_mean);
+    fputc(',', csv);
+    csv9(csv, a.tdiv_min);
+    fprintf(csv, ",%lld", (long long)nok);
+    for (int k = 0; k < c->nsel; k++) {
+      const qwc_agg* g = &a.st[c->sel[k]];
+      fputc(',', csv);
+      csv9(csv, g->mean);
+      fputc(',', csv);
+      csv9(csv, g->std);
+      fputc(',', csv);
+      csv9(csv, g->ci_lo);
+      fputc(',', csv);
+      csv9(csv, g->ci_hi);
+    }
+    fputc('\n', csv);
+    // JSON entry
+    fprintf(json, "    {\"point\": %lld, \"parameters\": {", (long long)p);
+    for (int k = 0; k < c->naxes; k++)
+      fprintf(json, "%s\"%s\": %s", k ? ", " : "", c->ax[k].key,
+              c->ax[k].vals[qwc_axis_index(c, p, k)].json);
+    fprintf(json, "},\n     \"runs\": %lld, \"diverged\": %lld, \"diverged_share\": ",
+            (long long)a.runs, (long long)a.diverged);
+    json9(json, a.share);
+    fputs(", \"diverged_share_ci95\": [", json);
+    json9(json, a.share_lo);
+    fputs(", ", json);
+    json9(json, a.share_hi);
+    fputs("],\n     \"divergence_time_s\": {\"mean\": ", json);
+    json9(json, a.tdiv_mean);
+    fputs(", \"min\": ", json);
+    json9(json, a.tdiv_min);
+    fprintf(json, "}, \"n\": %lld,\n     \"statistics\": {", (long long)nok);
+    for (int k = 0; k < c->nsel; k++) {
+      const qwc_agg* g = &a.st[c->sel[k]];
+      fprintf(json, "%s\n       \"%s\": {\"n\": %lld, \"mean\": ", k ? "," : "",
+              qwc_stat_column(c->sel[k]), (long long)g->n);
+      json9(json, g->mean);
+      fputs(", \"std\": ", json);
+      json9(json, g->std);
+      fputs(", \"ci95\": [", json);
+      json9(json, g->ci_lo);
+      fputs(", ", json);
+      json9(json, g->ci_hi);
+      fputs("]}", json);
+    }
+    fprintf(json, "}}%s\n", p + 1 < c->points ? "," : "");
+  }
+  fputs("  ]\n}\n", json);
+  free(buf);
+  return ferror(csv) || ferror(json) ? -1 : 0;
+}
+
+int qwc_campaign_write_manifest(const qwc_campaign* c, FILE* f) {
+  fprintf(f, "{\n  \"quadwind_version\": \"%s\",\n  \"campaign\": \"%s\",\n", QW_VERSION_STRING,
+          c->name);
+  fprintf(f, "  \"fingerprint\": \"%016llx\",\n", (unsigned long long)c->fingerprint);
+  fprintf(f, "  \"seed\": %llu,\n  \"seeds\": %lld,\n  \"common_seeds\": %s,\n",
+          (unsigned long long)c->seed, (long long)c->seeds, c->common_seeds ? "true" : "false");
+  fprintf(f, "  \"combine\": \"%s\",\n  \"points\": %lld,\n  \"runs\": %lld,\n",
+          c->zip ? "zip" : "grid", (long long)c->points, (long long)c->runs);
+  fputs("  \"sweep\": [", f);
+  for (int k = 0; k < c->naxes; k++) {
+    fprintf(f, "%s\n    {\"key\": \"%s\", \"values\": [", k ? "," : "", c->ax[k].key);
+    for (int i = 0; i < c->ax[k].n; i++) fprintf(f, "%s%s", i ? ", " : "", c->ax[k].vals[i].json);
+    fputs("]}", f);
+  }
+  fputs(c->naxes ? "\n  ],\n" : "],\n", f);
+  fputs("  \"statistics\": [", f);
+  for (int k = 0; k < c->nsel; k++) fprintf(f, "%s\"%s\"", k ? ", " : "", qwc_stat_column(c->sel[k]));
+  fputs("],\n  \"base\": \"base.cfg\"\n}\n", f);
+  return ferror(f) ? -1 : 0;
+}
+
+int qwc_campaign_write_base(const qwc_campaign* c, FILE* f) { return qwc_write_scenario(f, &c->base); }

@@ -1,0 +1,225 @@
+// Campaigns: Monte Carlo runs and parameter sweeps over many flights
+// (`quadwind sweep`), on worker threads and, in an MPI build, over ranks.
+// File format and semantics: docs/campaigns.md.
+#ifndef QUADWIND_CLI_SWEEP_H
+#define QUADWIND_CLI_SWEEP_H
+
+#include <signal.h>
+#include <stdatomic.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "quadwind/quadwind.h"
+
+// `quadwind sweep FILE [--jobs N] [--out DIR] [--resume] [--force] [--dry-run]`;
+// argv[1] is "sweep". Returns the process exit code.
+int qwc_cmd_sweep(int argc, char** argv);
+
+// ---------------------------------------------------------------- limits
+
+// a campaign of more runs than this needs --force
+#define QWC_SWEEP_MAX_RUNS 100000LL
+// and never more than this (the collector keeps one record per run in memory)
+#define QWC_SWEEP_HARD_MAX_RUNS 50000000LL
+#define QWC_SWEEP_MAX_AXES 16
+
+// ---------------------------------------------------------------- per-run statistics
+
+// the statistics of one run, in the order of the columns of runs.csv
+enum {
+  QWC_ST_POS_STD_X, QWC_ST_POS_STD_Y, QWC_ST_POS_STD_Z,
+  QWC_ST_POS_MEAN_X, QWC_ST_POS_MEAN_Y, QWC_ST_POS_MEAN_Z,
+  QWC_ST_MAX_POS_ERR,
+  QWC_ST_ATT_MEAN_R, QWC_ST_ATT_MEAN_P, QWC_ST_ATT_MEAN_Y,
+  QWC_ST_ATT_STD_R, QWC_ST_ATT_STD_P, QWC_ST_ATT_STD_Y,
+  QWC_NSTAT
+};
+
+// column name of statistic i (e.g. "position_std_x_m")
+const char* qwc_stat_column(int i);
+
+// one finished run
+typedef struct qwc_rec {
+  int64_t run;         // run index
+  uint64_t steps;      // steps flown
+  int32_t diverged;    // QW_OK or a QW_DIV_* code
+  int32_t pad_;
+  double t_div;        // time of the divergence, s (NaN if none)
+  double v[QWC_NSTAT]; // statistics (NaN where not defined); degrees for angles
+} qwc_rec;
+
+// short name of a divergence code for runs.csv ("tilt", "position", ...); "" for none
+const char* qwc_div_code(int code);
+// and back; -1 if unknown
+int qwc_div_parse(const char* s);
+
+// fly m from seed with statistics only (no per-step storage); returns 0, or 1 if
+// *stop (may be NULL) became non-zero during the flight (r is then incomplete)
+int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec* r);
+
+// ---------------------------------------------------------------- aggregation
+
+// mean, sample std and a 95% Student-t confidence interval of the mean
+typedef struct qwc_agg {
+  int64_t n;            // finite values used
+  double mean, std;     // NaN if n < 1 (mean) or n < 2 (std)
+  double ci_lo, ci_hi;  // mean -/+ t(0.975, n-1) std / sqrt(n); NaN if n < 2
+} qwc_agg;
+
+// aggregate the finite values among x[0], x[stride], ..., x[(n-1)*stride], in order
+void qwc_aggregate(const double* x, int64_t n, size_t stride, qwc_agg* out);
+
+// the 0.975 quantile of Student's t with df degrees of freedom (df >= 1)
+double qwc_t975(int64_t df);
+
+// Wilson score 95% interval of a proportion k/n (n >= 1)
+void qwc_wilson95(int64_t k, int64_t n, double* lo, double* hi);
+
+// splitmix64: the seed of run index i (0-based) of a campaign with seed s
+uint64_t qwc_derive_seed(uint64_t s, uint64_t i);
+
+// ---------------------------------------------------------------- campaigns
+
+typedef struct qwc_campaign qwc_campaign;
+
+// load and validate a campaign file; every parameter point is built and
+// compiled once. force: allow more than QWC_SWEEP_MAX_RUNS runs.
+// 0, or -1 with "file:line: key: message" in err.
+int qwc_campaign_load(const char* path, int force, qwc_campaign** out, char* err, size_t err_sz);
+
+// the same from text; name stands for the file in messages, base paths are
+// relative to base_dir
+int qwc_campaign_load_string(const char* text, const char* name, const char* base_dir, int force,
+                             qwc_campaign** out, char* err, size_t err_sz);
+
+void qwc_campaign_free(qwc_campaign* c);
+
+int64_t qwc_campaign_runs(const qwc_campaign* c);
+int64_t qwc_campaign_points(const qwc_campaign* c);
+int64_t qwc_campaign_seeds(const qwc_campaign* c);
+const char* qwc_campaign_name(const qwc_campaign* c);
+// steps of one full flight (duration / dt) at point p
+uint64_t qwc_campaign_steps(const qwc_campaign* c, int64_t point);
+// the seed of run index run
+uint64_t qwc_campaign_seed_of(const qwc_campaign* c, int64_t run);
+// 64-bit fingerprint of everything that determines the results
+uint64_t qwc_campaign_fingerprint(const qwc_campaign* c);
+
+// build the compiled model of parameter point p (thread-safe); 0 or -1
+int qwc_campaign_model(const qwc_campaign* c, int64_t point, qw_model* m, char* err,
+                       size_t err_sz);
+
+// ---- output formatting (deterministic: identical text for identical results)
+
+// runs.csv header line (with '\n')
+int qwc_campaign_runs_header(const qwc_campaign* c, FILE* f);
+// the deterministic start of run r's row: "run,point,seed_index,seed,values...,"
+// into buf; returns its length
+size_t qwc_campaign_row_prefix(const qwc_campaign* c, int64_t run, char* buf, size_t sz);
+// a whole row (with '\n') into buf; returns its length
+size_t qwc_campaign_format_row(const qwc_campaign* c, const qwc_rec* r, char* buf, size_t sz);
+// parse the part of a row after the prefix into r; 0 or -1
+int qwc_campaign_parse_row_tail(const qwc_campaign* c, const char* tail, qwc_rec* r);
+
+// aggregate.csv and aggregate.json from all runs (recs[i].run == i for all i)
+int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
+                                 FILE* json);
+// campaign.json: what the campaign is, with its fingerprint
+int qwc_campaign_write_manifest(const qwc_campaign* c, FILE* f);
+// the base scenario, every parameter (libconfig syntax)
+int qwc_campaign_write_base(const qwc_campaign* c, FILE* f);
+
+// ---------------------------------------------------------------- execution
+
+typedef struct qwc_exec {
+  const qwc_campaign* c;
+  int jobs;                      // worker threads in this process (>= 1)
+  const uint8_t* done;           // bitmap of runs already done (bit i: run i), or NULL;
+                                 // read on rank 0 only and sent to the others
+  atomic_int* stop;              // set non-zero to stop (finished runs are kept); may be
+                                 // set from a signal handler (atomic_int is lock-free)
+  // called on the main thread of rank 0 for each finished run, one at a time
+  int (*on_rec)(void* ctx, const qwc_rec* r);
+  // called on the main thread of rank 0 about every 100 ms
+  void (*on_tick)(void* ctx);
+  void* ctx;
+  // filled on return (rank 0): runs finished in this call, steps flown
+  int64_t finished;
+  uint64_t steps;
+} qwc_exec;
+
+// fly every run not in e->done, on e->jobs threads in this process and, if MPI
+// is running, on every rank. Collective over MPI ranks. 0, 1 if stopped, or -1
+// with a message (e.g. on_rec failed).
+int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz);
+
+// MPI: rank and size of this process (0 and 1 without MPI)
+typedef struct qwc_mpi {
+  int active;   // MPI_Init was called by qwc_mpi_begin
+  int rank, size;
+  int local_size;  // ranks on this machine
+} qwc_mpi;
+
+// start MPI if the process was started by mpirun (and this is an MPI build)
+void qwc_mpi_begin(int* argc, char*** argv, qwc_mpi* mp);
+void qwc_mpi_end(const qwc_mpi* mp);
+// rank 0 broadcasts an int / a buffer to every rank (no-op without MPI)
+void qwc_mpi_bcast_int(const qwc_mpi* mp, int* v);
+void qwc_mpi_bcast_bytes(const qwc_mpi* mp, void* buf, size_t n);
+
+// number of online processors
+int qwc_ncores(void);
+
+// ---------------------------------------------------------------- internals
+// (shared by tools/cli/sweep.c and tools/cli/campaign_*.c)
+#ifdef QWC_CAMPAIGN_INTERNAL
+
+// one value of a sweep
+typedef struct qwc_value {
+  char* text;     // as applied (the value part of --set KEY=VALUE)
+  char* json;     // as written in aggregate.json
+  char* csv;      // as written in the CSV files (quoted if needed)
+  int is_string;
+  int line;       // where it was written
+} qwc_value;
+
+// one sweep: a parameter key and its values
+typedef struct qwc_axis {
+  char key[96];          // as written: KEY, KEY[INDEX] or aero.case
+  const qw_param* p;     // NULL for aero.case
+  int elem;              // -1: the whole parameter, else the element swept
+  int line;
+  int n, cap;
+  qwc_value* vals;
+} qwc_axis;
+
+struct qwc_campaign {
+  char file[1024];
+  char name[128];
+  uint64_t seed;
+  int64_t seeds;
+  int common_seeds;
+  int zip;               // combine = "zip"
+  int naxes;
+  qwc_axis ax[QWC_SWEEP_MAX_AXES];
+  int64_t stride[QWC_SWEEP_MAX_AXES];
+  int64_t points, runs;
+  int sweep_line;
+  int nsel;              // statistics collected, in column order
+  int sel[QWC_NSTAT];
+  qw_model base;         // defaults + preset + base + set (compiled)
+  uint64_t fingerprint;
+};
+
+// apply value vi of sweep a to m; 0 or -1 with a message
+int qwc_axis_apply(const qwc_axis* a, int vi, qw_model* m, char* msg, size_t msz);
+// the value index of sweep k at parameter point `point`
+int qwc_axis_index(const qwc_campaign* c, int64_t point, int k);
+// qwc_aggregate with the t quantile of the last df kept in *tq, *tq_df (start: -1)
+void qwc_aggregate_cached(const double* x, int64_t n, size_t stride, qwc_agg* out, double* tq,
+                          int64_t* tq_df);
+
+#endif
+
+#endif
