@@ -1,6 +1,8 @@
 // Log-law wind shear V_wq = V' ln(h/Z0) / ln(h'/Z0) (paper, "wind shear").
 #include "test_util.h"
 
+// (designated initialisers: the remaining fields zero, i.e. the paper's log law)
+
 // the paper's formula, written out independently of the library
 static double log_law(double v_ref, double h_ref, double z0, double h) {
   return v_ref * log(h / z0) / log(h_ref / z0);
@@ -12,7 +14,7 @@ static void test_shear_against_log_law(void** state) {
   const double z0s[2] = {0.046, 0.61};  // take-off/landing, other phases
   const double hs[] = {0.7, 1.0, 2.0, 5.0, 6.096, 10.0, 50.0, 300.0};
   for (int k = 0; k < 2; k++) {
-    qw_shear s = {1, 0.0, 5.0, 6.096, z0s[k], 0.0};
+    qw_shear s = {.enabled = 1, .t_start = 0.0, .v_ref = 5.0, .h_ref = 6.096, .z0 = z0s[k], .azimuth = 0.0};
     for (size_t i = 0; i < sizeof hs / sizeof hs[0]; i++) {
       double want = log_law(5.0, 6.096, z0s[k], hs[i]);
       assert_rel(qw_shear_speed(&s, hs[i]), want, 1e-14);
@@ -25,7 +27,7 @@ static void test_shear_against_log_law(void** state) {
 // V_wq is linear in V' (also for a negative V')
 static void test_shear_linear_in_v_ref(void** state) {
   (void)state;
-  qw_shear a = {1, 0.0, 1.0, 6.096, 0.61, 0.0};
+  qw_shear a = {.enabled = 1, .t_start = 0.0, .v_ref = 1.0, .h_ref = 6.096, .z0 = 0.61, .azimuth = 0.0};
   qw_shear b = a;
   b.v_ref = -3.5;
   for (double h = 0.8; h < 100.0; h *= 1.7)
@@ -35,7 +37,7 @@ static void test_shear_linear_in_v_ref(void** state) {
 // the MIL-F-8785C worked example: h' = 20 ft, z0 = 0.15 ft (units cancel)
 static void test_shear_mil_ratios(void** state) {
   (void)state;
-  qw_shear s = {1, 0.0, 1.0, 20.0, 0.15, 0.0};
+  qw_shear s = {.enabled = 1, .t_start = 0.0, .v_ref = 1.0, .h_ref = 20.0, .z0 = 0.15, .azimuth = 0.0};
   const double h[4] = {3.0, 10.0, 100.0, 1000.0};
   const double ratio[4] = {0.61, 0.86, 1.33, 1.80};
   for (int i = 0; i < 4; i++) {
@@ -48,7 +50,7 @@ static void test_shear_mil_ratios(void** state) {
 // at and below Z0 the log law is undefined/negative: the library gives 0, never NaN
 static void test_shear_at_and_below_z0(void** state) {
   (void)state;
-  qw_shear s = {1, 0.0, 5.0, 6.096, 0.61, 0.0};
+  qw_shear s = {.enabled = 1, .t_start = 0.0, .v_ref = 5.0, .h_ref = 6.096, .z0 = 0.61, .azimuth = 0.0};
   const double hs[] = {0.61, 0.6, 0.3, 1e-9, 0.0, -1.0, -100.0};
   for (size_t i = 0; i < sizeof hs / sizeof hs[0]; i++) {
     double v = qw_shear_speed(&s, hs[i]);
@@ -63,7 +65,7 @@ static void test_shear_at_and_below_z0(void** state) {
 // monotone increasing in h above Z0 for V' > 0
 static void test_shear_monotone(void** state) {
   (void)state;
-  qw_shear s = {1, 0.0, 5.0, 6.096, 0.046, 0.0};
+  qw_shear s = {.enabled = 1, .t_start = 0.0, .v_ref = 5.0, .h_ref = 6.096, .z0 = 0.046, .azimuth = 0.0};
   double prev = qw_shear_speed(&s, 0.047);
   for (double h = 0.05; h < 1000.0; h *= 1.1) {
     double v = qw_shear_speed(&s, h);

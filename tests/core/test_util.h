@@ -93,7 +93,7 @@ static inline int qwt_run(const qw_model* m, uint64_t seed, qw_data* d, qw_stats
 }
 
 // a x b
-static inline void qwt_mat_mul(const double a[3][3], const double b[3][3], double c[3][3]) {
+static inline void qwt_mat_mul(double a[3][3], double b[3][3], double c[3][3]) {
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       c[i][j] = 0.0;
