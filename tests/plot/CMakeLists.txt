@@ -1,0 +1,45 @@
+# quadwind_plot: the figures and report module of the command-line tool
+# (tools/cli/plot.c, report.c), and its tests. Added from the top level with
+# add_subdirectory(tests/plot); paths are relative to this folder.
+set(QWC_CLI_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/cli)
+
+add_library(quadwind_plot STATIC ${QWC_CLI_DIR}/plot.c ${QWC_CLI_DIR}/report.c)
+target_include_directories(quadwind_plot PUBLIC ${QWC_CLI_DIR})
+target_link_libraries(quadwind_plot PUBLIC m)
+
+# sample run folders, simulated with the library (stands in for the runner)
+add_library(qwc_sample STATIC sample.c)
+target_link_libraries(qwc_sample PUBLIC quadwind_static)
+
+# qwc_mkrun: sample folders and the plot/report calls by hand
+add_executable(qwc_mkrun mkrun.c)
+target_link_libraries(qwc_mkrun PRIVATE qwc_sample quadwind_plot)
+
+# tests (cmocka; zlib to decode the PNGs; gnuplot on the PATH)
+find_path(QWC_CMOCKA_INCLUDE_DIR NAMES cmocka.h)
+find_library(QWC_CMOCKA_LIBRARY NAMES cmocka)
+find_package(ZLIB)
+if(NOT QWC_CMOCKA_INCLUDE_DIR OR NOT QWC_CMOCKA_LIBRARY OR NOT ZLIB_FOUND)
+  message(WARNING "tests/plot: cmocka or zlib missing (apt-get install libcmocka-dev zlib1g-dev); "
+                  "plot tests not built")
+  return()
+endif()
+find_program(QWC_GNUPLOT gnuplot)
+if(NOT QWC_GNUPLOT)
+  message(WARNING "tests/plot: gnuplot not found (apt-get install gnuplot-nox); the plot tests will fail")
+endif()
+
+add_library(qwc_png_check STATIC png_check.c)
+target_link_libraries(qwc_png_check PUBLIC ZLIB::ZLIB)
+
+foreach(name plot plot_speed)
+  add_executable(test_${name} test_${name}.c)
+  target_include_directories(test_${name} PRIVATE ${QWC_CMOCKA_INCLUDE_DIR})
+  target_link_libraries(test_${name} PRIVATE quadwind_plot qwc_sample qwc_png_check
+                        ${QWC_CMOCKA_LIBRARY} m)
+endforeach()
+add_test(NAME plot_figures_report COMMAND test_plot)
+set_tests_properties(plot_figures_report PROPERTIES TIMEOUT 180 LABELS plot)
+# the whole 60 s study must plot in under 5 s (wall clock; label speed)
+add_test(NAME plot_speed COMMAND test_plot_speed)
+set_tests_properties(plot_speed PROPERTIES TIMEOUT 180 LABELS "plot;speed" RUN_SERIAL ON)

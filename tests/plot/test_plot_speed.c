@@ -1,0 +1,62 @@
+// Speed: plotting the whole paper study (8 runs of 60 s at 100 Hz, plus the
+// overlays) must take under 5 s of wall time (issue 5). QWC_PLOT_BUDGET_S
+// changes the budget on a slow or busy machine.
+#define _XOPEN_SOURCE 700  // nftw
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <ftw.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "plot.h"
+#include "png_check.h"
+#include "sample.h"
+
+static char g_root[512];
+
+static int rm_entry(const char* p, const struct stat* st, int flag, struct FTW* ftw) {
+  (void)st, (void)flag, (void)ftw;
+  return remove(p);
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void test_study_speed(void** state) {
+  (void)state;
+  char study[600], err[1024] = "";
+  snprintf(study, sizeof study, "%s/study", g_root);
+  assert_int_equal(qwc_sample_study(study, 60.0, 1, err, sizeof err), 0);
+  double t0 = now();
+  int rc = qwc_plot_study(study, err, sizeof err);
+  double dt = now() - t0;
+  if (rc != 0) fail_msg("qwc_plot_study: %s", err);
+  const char* b = getenv("QWC_PLOT_BUDGET_S");
+  double budget = b ? atof(b) : 5.0;
+  fprintf(stderr, "plotting the study took %.2f s (budget %.1f s)\n", dt, budget);
+  if (dt >= budget) fail_msg("plotting the study took %.2f s, over %.1f s", dt, budget);
+  // and it drew them: one full-length figure checked
+  char png[700], why[512];
+  qwc_png_info info;
+  snprintf(png, sizeof png, "%s/hover/both/figures/attitude.png", study);
+  if (qwc_png_check(png, &info, why, sizeof why) != 0) fail_msg("%s", why);
+  assert_true(info.colourful > 400);
+}
+
+int main(void) {
+  const char* tmp = getenv("TMPDIR");
+  snprintf(g_root, sizeof g_root, "%s/qwc_speed_XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+  if (!mkdtemp(g_root)) return 1;
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_study_speed)};
+  int rc = cmocka_run_group_tests(tests, NULL, NULL);
+  if (!getenv("QWC_KEEP_TEST_DIR")) nftw(g_root, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+  return rc;
+}

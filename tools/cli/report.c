@@ -1,0 +1,616 @@
+// The study report: report.html (static, relative links, no network) and
+// report.md, from paper_table.csv, each run's summary.json and scenario.cfg,
+// and the figures that exist (docs/figures.md).
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot.h"
+
+#define QWC_PATH 4096
+#define QWC_TABLE_ROWS 64
+#define QWC_TABLE_COLS 32
+
+static const char* const k_paper_title =
+    "Analysis of Motion Characteristics of Quadcopters in Complex Wind Field Environments";
+
+// both outputs, written side by side
+typedef struct qwc_rep {
+  FILE* h;           // report.html
+  FILE* m;           // report.md
+  const char* base;  // the folder the report is in; links are relative to it
+} qwc_rep;
+
+static void set_err(char* err, size_t err_sz, const char* fmt, ...) {
+  if (!err || err_sz == 0) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, err_sz, fmt, ap);
+  va_end(ap);
+}
+
+// ---------------------------------------------------------------- escaping
+
+static void h_esc(FILE* f, const char* s) {
+  for (; *s; s++) {
+    switch (*s) {
+      case '<': fputs("&lt;", f); break;
+      case '>': fputs("&gt;", f); break;
+      case '&': fputs("&amp;", f); break;
+      case '"': fputs("&quot;", f); break;
+      default: fputc(*s, f);
+    }
+  }
+}
+
+// a markdown table cell or inline text: no pipes or line breaks
+static void m_esc(FILE* f, const char* s) {
+  for (; *s; s++) {
+    if (*s == '|') fputs("\\|", f);
+    else if (*s == '\n' || *s == '\r') fputc(' ', f);
+    else fputc(*s, f);
+  }
+}
+
+// ---------------------------------------------------------------- files
+
+// rel = prefix/name (prefix "" for the report's own folder)
+static void rel_path(char* out, size_t sz, const char* prefix, const char* name) {
+  int n = prefix[0] ? snprintf(out, sz, "%s/%s", prefix, name) : snprintf(out, sz, "%s", name);
+  if (n < 0 || (size_t)n >= sz) out[0] = '\0';  // too long: links nothing
+}
+
+// 1 if base/rel is a non-empty file
+static int rel_exists(const qwc_rep* r, const char* rel) {
+  char p[QWC_PATH];
+  if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return 0;
+  return qwc_file_nonempty(p);
+}
+
+// read base/rel, NULL if absent (caller frees)
+static char* rel_read(const qwc_rep* r, const char* rel) {
+  char p[QWC_PATH];
+  char* text = NULL;
+  if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return NULL;
+  if (!qwc_file_nonempty(p) || qwc_read_text(p, &text, NULL, NULL, 0) != 0) return NULL;
+  return text;
+}
+
+// links to the files of a list that exist: "a · b · c"
+static void file_links(const qwc_rep* r, const char* prefix, const char* const* names, int n) {
+  int first = 1;
+  for (int i = 0; i < n; i++) {
+    char rel[QWC_PATH];
+    rel_path(rel, sizeof rel, prefix, names[i]);
+    if (!rel_exists(r, rel)) continue;
+    fprintf(r->h, "%s<a href=\"", first ? "<p class=\"files\">files: " : " · ");
+    h_esc(r->h, rel);
+    fprintf(r->h, "\"><code>");
+    h_esc(r->h, names[i]);
+    fprintf(r->h, "</code></a>");
+    fprintf(r->m, "%s[`%s`](%s)", first ? "files: " : " · ", names[i], rel);
+    first = 0;
+  }
+  if (!first) {
+    fprintf(r->h, "</p>\n");
+    fprintf(r->m, "\n\n");
+  }
+}
+
+// ---------------------------------------------------------------- the table
+
+typedef struct qwc_table {
+  char* text;  // the CSV, split in place
+  int rows, cols;
+  const char* cell[QWC_TABLE_ROWS][QWC_TABLE_COLS];
+  const char* head[QWC_TABLE_COLS];
+} qwc_table;
+
+// a simple CSV (no quoted fields): header, then rows; 0 on success
+static int table_read(const char* path, qwc_table* t, char* err, size_t err_sz) {
+  memset(t, 0, sizeof *t);
+  if (qwc_read_text(path, &t->text, NULL, err, err_sz) != 0) return -1;
+  char* p = t->text;
+  int line = 0;
+  while (*p) {
+    char* end = strchr(p, '\n');
+    if (end) *end = '\0';
+    size_t len = strlen(p);
+    if (len > 0 && p[len - 1] == '\r') p[--len] = '\0';
+    if (len > 0) {
+      if (line > QWC_TABLE_ROWS) {
+        set_err(err, err_sz, "%s: more than %d rows", path, QWC_TABLE_ROWS);
+        return -1;
+      }
+      const char** dst = line == 0 ? t->head : t->cell[line - 1];
+      int c = 0;
+      for (char* q = p;; c++) {
+        if (c >= QWC_TABLE_COLS) {
+          set_err(err, err_sz, "%s: more than %d columns", path, QWC_TABLE_COLS);
+          return -1;
+        }
+        char* comma = strchr(q, ',');
+        if (comma) *comma = '\0';
+        dst[c] = q;
+        if (!comma) break;
+        q = comma + 1;
+      }
+      if (line == 0) t->cols = c + 1;
+      for (int k = c + 1; k < t->cols; k++) dst[k] = "";  // short row
+      line++;
+    }
+    if (!end) break;
+    p = end + 1;
+  }
+  t->rows = line > 0 ? line - 1 : 0;
+  if (t->cols == 0) {
+    set_err(err, err_sz, "%s is empty", path);
+    return -1;
+  }
+  return 0;
+}
+
+static int table_col(const qwc_table* t, const char* name) {
+  for (int c = 0; c < t->cols; c++)
+    if (strcmp(t->head[c], name) == 0) return c;
+  return -1;
+}
+
+// the study table: ours beside the paper's
+static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* err, size_t err_sz) {
+  enum { SCN, CASE, SX, SY, SZ, SP, SR, MAXE, PX, PY, PZ, PP, NCOL };
+  static const char* const names[NCOL] = {
+      "scenario", "case", "pos_std_x_m", "pos_std_y_m", "pos_std_z_m", "pitch_std_deg",
+      "roll_std_deg", "max_err_m", "paper_pos_std_x_m", "paper_pos_std_y_m", "paper_pos_std_z_m",
+      "paper_pitch_std_deg"};
+  int ix[NCOL];
+  for (int i = 0; i < NCOL; i++)
+    if ((ix[i] = table_col(t, names[i])) < 0) {
+      set_err(err, err_sz, "%s has no column %s", path, names[i]);
+      return -1;
+    }
+  fprintf(r->h,
+          "<table class=\"study\">\n<thead>\n<tr><th rowspan=\"2\">scenario</th>"
+          "<th rowspan=\"2\">case</th><th colspan=\"2\">std x [m]</th>"
+          "<th colspan=\"2\">std y [m]</th><th colspan=\"2\">std z [m]</th>"
+          "<th colspan=\"2\">std pitch [°]</th><th rowspan=\"2\">std roll [°]</th>"
+          "<th rowspan=\"2\">max |error| [m]</th></tr>\n<tr>");
+  for (int i = 0; i < 4; i++) fprintf(r->h, "<th>quadwind</th><th class=\"paper\">paper</th>");
+  fprintf(r->h, "</tr>\n</thead>\n<tbody>\n");
+  fprintf(r->m, "| scenario | case | std x [m] | paper | std y [m] | paper | std z [m] | paper "
+                "| std pitch [°] | paper | std roll [°] | max \\|error\\| [m] |\n");
+  fprintf(r->m, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  static const int order[10] = {SCN, CASE, SX, PX, SY, PY, SZ, PZ, SP, PP};
+  for (int row = 0; row < t->rows; row++) {
+    const char* const* c = t->cell[row];
+    fprintf(r->h, "<tr>");
+    fprintf(r->m, "|");
+    for (int k = 0; k < 12; k++) {
+      int col = k < 10 ? order[k] : (k == 10 ? SR : MAXE);
+      const char* v = c[ix[col]];
+      int paper = col >= PX;
+      fprintf(r->h, "<td%s>", k < 2 ? "" : paper ? " class=\"num paper\"" : " class=\"num\"");
+      if (paper && !v[0]) fprintf(r->h, "–");
+      else h_esc(r->h, v);
+      fprintf(r->h, "</td>");
+      fprintf(r->m, " ");
+      if (paper && !v[0]) fprintf(r->m, "–");
+      else m_esc(r->m, v);
+      fprintf(r->m, " |");
+    }
+    fprintf(r->h, "</tr>\n");
+    fprintf(r->m, "\n");
+  }
+  fprintf(r->h, "</tbody>\n</table>\n");
+  fprintf(r->m, "\n");
+  return 0;
+}
+
+// ---------------------------------------------------------------- one run
+
+// the summary.json numbers, as written there
+static void write_summary(qwc_rep* r, const char* js) {
+  static const struct {
+    const char* label;
+    const char* key;
+    const char* sub[3];
+  } rows[] = {
+      {"position std [m]", "position_std_m", {"x", "y", "z"}},
+      {"position mean error [m]", "position_mean_error_m", {"x", "y", "z"}},
+      {"attitude mean [°]", "attitude_mean_deg", {"roll", "pitch", "yaw"}},
+      {"attitude std [°]", "attitude_std_deg", {"roll", "pitch", "yaw"}},
+  };
+  char v[128], path[128];
+  fprintf(r->h, "<table class=\"summary\">\n<tr><th>summary.json</th><th>x / roll</th>"
+                "<th>y / pitch</th><th>z / yaw</th></tr>\n");
+  fprintf(r->m, "| summary.json | x / roll | y / pitch | z / yaw |\n|---|---:|---:|---:|\n");
+  for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+    fprintf(r->h, "<tr><td>%s</td>", rows[i].label);
+    fprintf(r->m, "| %s |", rows[i].label);
+    for (int k = 0; k < 3; k++) {
+      snprintf(path, sizeof path, "%s.%s", rows[i].key, rows[i].sub[k]);
+      if (qwc_json_token(js, path, v, sizeof v) != 0) snprintf(v, sizeof v, "–");
+      fprintf(r->h, "<td class=\"num\">");
+      h_esc(r->h, v);
+      fprintf(r->h, "</td>");
+      fprintf(r->m, " ");
+      m_esc(r->m, v);
+      fprintf(r->m, " |");
+    }
+    fprintf(r->h, "</tr>\n");
+    fprintf(r->m, "\n");
+  }
+  fprintf(r->h, "</table>\n");
+  fprintf(r->m, "\n");
+  static const struct {
+    const char* label;
+    const char* key;
+  } facts[] = {
+      {"seed", "seed"},
+      {"statistics window [s]", "window_s"},
+      {"samples", "samples"},
+      {"max |position error| [m]", "max_position_error_m"},
+      {"wind onset [s]", "wind_onset_s"},
+      {"diverged", "diverged"},
+      {"divergence at [s]", "divergence.time_s"},
+      {"divergence", "divergence.reason"},
+      {"duration [s]", "duration_s"},
+      {"steps", "steps"},
+      {"wall time [s]", "wall_time_s"},
+      {"quadwind version", "quadwind_version"},
+  };
+  fprintf(r->h, "<p class=\"facts\">");
+  int first = 1;
+  for (size_t i = 0; i < sizeof facts / sizeof facts[0]; i++) {
+    if (qwc_json_token(js, facts[i].key, v, sizeof v) != 0) continue;
+    fprintf(r->h, "%s%s: <b>", first ? "" : " · ", facts[i].label);
+    h_esc(r->h, v);
+    fprintf(r->h, "</b>");
+    fprintf(r->m, "%s%s: **", first ? "" : " · ", facts[i].label);
+    m_esc(r->m, v);
+    fprintf(r->m, "**");
+    first = 0;
+  }
+  fprintf(r->h, "</p>\n");
+  fprintf(r->m, "\n\n");
+}
+
+// the figures of a list that exist under prefix/figures; returns how many
+static int write_figures(qwc_rep* r, const char* prefix, const qwc_figure* figs, int n) {
+  char figdir[QWC_PATH];
+  rel_path(figdir, sizeof figdir, prefix, "figures");
+  int shown = 0;
+  for (int i = 0; i < n; i++) {
+    char png[QWC_PATH], gp[QWC_PATH], file[80];
+    snprintf(file, sizeof file, "%s.png", figs[i].name);
+    rel_path(png, sizeof png, figdir, file);
+    if (!rel_exists(r, png)) continue;
+    snprintf(file, sizeof file, "%s.gp", figs[i].name);
+    rel_path(gp, sizeof gp, figdir, file);
+    int has_gp = rel_exists(r, gp);
+    fprintf(r->h, "<figure><a href=\"");
+    h_esc(r->h, png);
+    fprintf(r->h, "\"><img src=\"");
+    h_esc(r->h, png);
+    fprintf(r->h, "\" width=\"%d\" height=\"%d\" loading=\"lazy\" alt=\"", figs[i].width,
+            figs[i].height);
+    h_esc(r->h, figs[i].caption);
+    fprintf(r->h, "\"></a><figcaption>");
+    h_esc(r->h, figs[i].caption);
+    if (has_gp) {
+      fprintf(r->h, " (script: <a href=\"");
+      h_esc(r->h, gp);
+      fprintf(r->h, "\"><code>%s.gp</code></a>)", figs[i].name);
+    }
+    fprintf(r->h, "</figcaption></figure>\n");
+    fprintf(r->m, "![");
+    m_esc(r->m, figs[i].caption);
+    fprintf(r->m, "](%s)\n\n*", png);
+    m_esc(r->m, figs[i].caption);
+    if (has_gp) fprintf(r->m, " (script: [`%s.gp`](%s))", figs[i].name, gp);
+    fprintf(r->m, "*\n\n");
+    shown++;
+  }
+  return shown;
+}
+
+static void no_figures_note(qwc_rep* r, const char* dir) {
+  fprintf(r->h, "<p class=\"note\">No figures here: they were skipped or not made yet. "
+                "Install gnuplot (<code>apt-get install gnuplot-nox</code>) and run "
+                "<code>quadwind plot ");
+  h_esc(r->h, dir);
+  fprintf(r->h, "</code>, then write the report again.</p>\n");
+  fprintf(r->m, "*No figures here: they were skipped or not made yet. Install gnuplot "
+                "(`apt-get install gnuplot-nox`) and run `quadwind plot %s`, then write the "
+                "report again.*\n\n", dir);
+}
+
+// scenario.cfg, shown in full
+static void write_cfg(qwc_rep* r, const char* prefix, const char* label) {
+  char rel[QWC_PATH];
+  rel_path(rel, sizeof rel, prefix, "scenario.cfg");
+  char* cfg = rel_read(r, rel);
+  if (!cfg) {
+    fprintf(r->h, "<p class=\"note\">No <code>scenario.cfg</code> in ");
+    h_esc(r->h, label);
+    fprintf(r->h, ".</p>\n");
+    fprintf(r->m, "*No `scenario.cfg` in %s.*\n\n", label);
+    return;
+  }
+  fprintf(r->h, "<details><summary>");
+  h_esc(r->h, label);
+  fprintf(r->h, ": <a href=\"");
+  h_esc(r->h, rel);
+  fprintf(r->h, "\"><code>scenario.cfg</code></a></summary>\n<pre>");
+  h_esc(r->h, cfg);
+  fprintf(r->h, "</pre></details>\n");
+  const char* fence = strstr(cfg, "```") ? "~~~~" : "```";
+  size_t len = strlen(cfg);
+  fprintf(r->m, "%s: [`scenario.cfg`](%s)\n\n%s\n%s%s%s\n\n", label, rel, fence, cfg,
+          len && cfg[len - 1] == '\n' ? "" : "\n", fence);
+  free(cfg);
+}
+
+// one run folder's section: summary, files, figures; returns figures shown
+static int write_run(qwc_rep* r, const char* prefix, const char* heading, const char* id,
+                     int level) {
+  char rel[QWC_PATH];
+  fprintf(r->h, "<section id=\"%s\">\n<h%d>", id, level);
+  h_esc(r->h, heading);
+  fprintf(r->h, "</h%d>\n", level);
+  fprintf(r->m, "%.*s ", level, "######");
+  m_esc(r->m, heading);
+  fprintf(r->m, "\n\n");
+  rel_path(rel, sizeof rel, prefix, "summary.json");
+  char* js = rel_read(r, rel);
+  if (js) {
+    write_summary(r, js);
+    free(js);
+  } else {
+    fprintf(r->h, "<p class=\"note\">No <code>summary.json</code>: the run did not finish.</p>\n");
+    fprintf(r->m, "*No `summary.json`: the run did not finish.*\n\n");
+  }
+  static const char* const files[] = {"summary.json", "timeseries.csv", "scenario.cfg"};
+  file_links(r, prefix, files, 3);
+  int n;
+  const qwc_figure* figs = qwc_plot_run_figures(&n);
+  int shown = write_figures(r, prefix, figs, n);
+  if (shown == 0) no_figures_note(r, prefix[0] ? prefix : ".");
+  fprintf(r->h, "</section>\n");
+  return shown;
+}
+
+// ---------------------------------------------------------------- page
+
+static const char* const k_css =
+    "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;"
+    "max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}"
+    "h1{margin-bottom:.2em}h2{border-bottom:1px solid #ddd;padding-bottom:.2em;margin-top:2em}"
+    "table{border-collapse:collapse;margin:.8em 0}th,td{border:1px solid #ccc;padding:.25em .6em}"
+    "th{background:#f4f4f4}td.num{text-align:right;font-variant-numeric:tabular-nums}"
+    ".paper{background:#fff7e6}figure{margin:1em 0}figure img{max-width:100%;height:auto;"
+    "border:1px solid #eee}figcaption{color:#555;font-size:.92em}"
+    "pre{background:#f7f7f7;padding:.8em;overflow-x:auto;font-size:.85em}"
+    ".note{color:#8a4b00}.meta{color:#555}.files code{font-size:.9em}"
+    "details{margin:.4em 0}summary{cursor:pointer}nav a{margin-right:1em}";
+
+static void page_start(qwc_rep* r, const char* title) {
+  fprintf(r->h, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+                "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+                "<title>");
+  h_esc(r->h, title);
+  fprintf(r->h, "</title>\n<style>%s</style>\n</head>\n<body>\n<h1>", k_css);
+  h_esc(r->h, title);
+  fprintf(r->h, "</h1>\n");
+  fprintf(r->m, "# ");
+  m_esc(r->m, title);
+  fprintf(r->m, "\n\n");
+}
+
+static void page_end(qwc_rep* r) { fprintf(r->h, "</body>\n</html>\n"); }
+
+// one value of every run's summary.json: "1" if all agree, else "varies"
+static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz) {
+  int any = 0, same = 1;
+  out[0] = '\0';
+  for (int s = 0; s < 2; s++)
+    for (int c = 0; c < 4; c++) {
+      char rel[256], v[128];
+      snprintf(rel, sizeof rel, "%s/%s/summary.json", qwc_study_scenarios[s], qwc_study_cases[c]);
+      char* js = rel_read(r, rel);
+      if (!js) continue;
+      if (qwc_json_token(js, key, v, sizeof v) == 0) {
+        if (!any) snprintf(out, sz, "%s", v);
+        else if (strcmp(out, v) != 0) same = 0;
+        any = 1;
+      }
+      free(js);
+    }
+  if (!any) snprintf(out, sz, "unknown");
+  else if (!same) snprintf(out, sz, "varies by run (see each run)");
+}
+
+static void write_meta(qwc_rep* r, const char* version, const char* seed, const char* window,
+                       const char* run_version) {
+  fprintf(r->h, "<p class=\"meta\">quadwind <b>");
+  h_esc(r->h, version);
+  fprintf(r->h, "</b> · seed <b>");
+  h_esc(r->h, seed);
+  fprintf(r->h, "</b> · statistics window <b>");
+  h_esc(r->h, window);
+  fprintf(r->h, "</b> s");
+  fprintf(r->m, "quadwind **");
+  m_esc(r->m, version);
+  fprintf(r->m, "** · seed **");
+  m_esc(r->m, seed);
+  fprintf(r->m, "** · statistics window **");
+  m_esc(r->m, window);
+  fprintf(r->m, "** s");
+  if (run_version[0] && strcmp(run_version, version) != 0) {
+    fprintf(r->h, " · runs made with quadwind <b>");
+    h_esc(r->h, run_version);
+    fprintf(r->h, "</b>");
+    fprintf(r->m, " · runs made with quadwind **");
+    m_esc(r->m, run_version);
+    fprintf(r->m, "**");
+  }
+  fprintf(r->h, "<br>The paper: <i>%s</i>.</p>\n", k_paper_title);
+  fprintf(r->m, "  \nThe paper: *%s*.\n\n", k_paper_title);
+}
+
+static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz) {
+  char path[QWC_PATH];
+  snprintf(path, sizeof path, "%s/paper_table.csv", r->base);
+  qwc_table* t = malloc(sizeof *t);  // ~17 KiB of cell pointers
+  if (!t) {
+    set_err(err, err_sz, "out of memory");
+    return -1;
+  }
+  if (table_read(path, t, err, err_sz) != 0) {
+    free(t->text);
+    free(t);
+    return -1;
+  }
+  char seed[128], window[128], run_version[128];
+  common_token(r, "seed", seed, sizeof seed);
+  common_token(r, "window_s", window, sizeof window);
+  common_token(r, "quadwind_version", run_version, sizeof run_version);
+  if (strcmp(run_version, "unknown") == 0) run_version[0] = '\0';
+  page_start(r, "quadwind: the paper's study");
+  write_meta(r, version, seed, window, run_version);
+  fprintf(r->h, "<nav><a href=\"#table\">table</a><a href=\"#overlays\">four cases</a>"
+                "<a href=\"#runs\">runs</a><a href=\"#parameters\">parameters</a></nav>\n");
+
+  fprintf(r->h, "<h2 id=\"table\">Our figures beside the paper's</h2>\n");
+  fprintf(r->m, "## Our figures beside the paper's\n\n");
+  int rc = write_table(r, t, path, err, err_sz);
+  free(t->text);
+  free(t);
+  if (rc != 0) return -1;
+  const char* note =
+      "Standard deviations over the statistics window, at every control step. The paper "
+      "publishes numbers for hover with both effects only (0.0241, 0.0508, 0.0011 m and "
+      "0.4842°); – marks none.";
+  fprintf(r->h, "<p>%s</p>\n", note);
+  fprintf(r->m, "%s\n\n", note);
+  static const char* const tables[] = {"paper_table.csv", "paper_table.md"};
+  file_links(r, "", tables, 2);
+
+  fprintf(r->h, "<h2 id=\"overlays\">The four aero cases</h2>\n");
+  fprintf(r->m, "## The four aero cases\n\n");
+  int n;
+  const qwc_figure* sf = qwc_plot_study_figures(&n);
+  if (write_figures(r, "", sf, n) == 0) no_figures_note(r, ".");
+
+  fprintf(r->h, "<h2 id=\"runs\">Runs</h2>\n");
+  fprintf(r->m, "## Runs\n\n");
+  for (int s = 0; s < 2; s++)
+    for (int c = 0; c < 4; c++) {
+      char prefix[64], heading[96], id[64];
+      snprintf(prefix, sizeof prefix, "%s/%s", qwc_study_scenarios[s], qwc_study_cases[c]);
+      snprintf(heading, sizeof heading, "%s, aero case %s", qwc_study_scenarios[s],
+               qwc_study_cases[c]);
+      snprintf(id, sizeof id, "run-%s-%s", qwc_study_scenarios[s], qwc_study_cases[c]);
+      write_run(r, prefix, heading, id, 3);
+    }
+
+  fprintf(r->h, "<h2 id=\"parameters\">Scenario parameters</h2>\n"
+                "<p>Each run's full resolved parameter set (libconfig syntax).</p>\n");
+  fprintf(r->m, "## Scenario parameters\n\nEach run's full resolved parameter set "
+                "(libconfig syntax).\n\n");
+  for (int s = 0; s < 2; s++)
+    for (int c = 0; c < 4; c++) {
+      char prefix[64];
+      snprintf(prefix, sizeof prefix, "%s/%s", qwc_study_scenarios[s], qwc_study_cases[c]);
+      write_cfg(r, prefix, prefix);
+    }
+  page_end(r);
+  return 0;
+}
+
+static int write_single(qwc_rep* r, const char* version) {
+  char* js = rel_read(r, "summary.json");
+  char scn[64] = "run", acase[64] = "", seed[64] = "unknown", window[64] = "unknown",
+       run_version[64] = "";
+  if (js) {
+    qwc_json_token(js, "scenario", scn, sizeof scn);
+    qwc_json_token(js, "case", acase, sizeof acase);
+    qwc_json_token(js, "seed", seed, sizeof seed);
+    qwc_json_token(js, "window_s", window, sizeof window);
+    qwc_json_token(js, "quadwind_version", run_version, sizeof run_version);
+    free(js);
+  }
+  char title[160];
+  snprintf(title, sizeof title, "quadwind: %s%s%s", scn, acase[0] ? ", aero case " : "", acase);
+  page_start(r, title);
+  write_meta(r, version, seed, window, run_version);
+  write_run(r, "", "Run", "run", 2);
+  fprintf(r->h, "<h2 id=\"parameters\">Scenario parameters</h2>\n");
+  fprintf(r->m, "## Scenario parameters\n\n");
+  write_cfg(r, "", "this run");
+  page_end(r);
+  return 0;
+}
+
+// close f, then rename tmp to final; 0 on success
+static int finish(FILE* f, const char* tmp, const char* final, char* err, size_t err_sz) {
+  int bad = ferror(f) != 0;
+  if (fclose(f) != 0) bad = 1;
+  if (bad) {
+    set_err(err, err_sz, "write error on %s", tmp);
+    remove(tmp);
+    return -1;
+  }
+  if (rename(tmp, final) != 0) {
+    set_err(err, err_sz, "cannot rename %s to %s: %s", tmp, final, strerror(errno));
+    remove(tmp);
+    return -1;
+  }
+  return 0;
+}
+
+int qwc_report_write(const char* study_dir, const char* version, char* err, size_t err_sz) {
+  char p[QWC_PATH], h_tmp[QWC_PATH], m_tmp[QWC_PATH], h_fin[QWC_PATH], m_fin[QWC_PATH];
+  if (snprintf(h_fin, sizeof h_fin, "%s/report.html", study_dir) >= (int)sizeof h_fin ||
+      snprintf(m_fin, sizeof m_fin, "%s/report.md", study_dir) >= (int)sizeof m_fin ||
+      snprintf(h_tmp, sizeof h_tmp, "%s.tmp", h_fin) >= (int)sizeof h_tmp ||
+      snprintf(m_tmp, sizeof m_tmp, "%s.tmp", m_fin) >= (int)sizeof m_tmp ||
+      snprintf(p, sizeof p, "%s/paper_table.csv", study_dir) >= (int)sizeof p) {
+    set_err(err, err_sz, "path too long: %s", study_dir);
+    return -1;
+  }
+  int study = qwc_file_nonempty(p);
+  snprintf(p, sizeof p, "%s/summary.json", study_dir);
+  if (!study && !qwc_file_nonempty(p)) {
+    set_err(err, err_sz, "%s is neither a study folder (paper_table.csv) nor a run folder "
+                         "(summary.json)", study_dir);
+    return -1;
+  }
+  qwc_rep r = {NULL, NULL, study_dir};
+  r.h = fopen(h_tmp, "w");
+  if (!r.h) {
+    set_err(err, err_sz, "cannot write %s: %s", h_tmp, strerror(errno));
+    return -1;
+  }
+  r.m = fopen(m_tmp, "w");
+  if (!r.m) {
+    set_err(err, err_sz, "cannot write %s: %s", m_tmp, strerror(errno));
+    fclose(r.h);
+    remove(h_tmp);
+    return -1;
+  }
+  int rc = study ? write_study(&r, version ? version : "?", err, err_sz)
+                 : write_single(&r, version ? version : "?");
+  if (rc != 0) {
+    fclose(r.h);
+    fclose(r.m);
+    remove(h_tmp);
+    remove(m_tmp);
+    return -1;
+  }
+  int rh = finish(r.h, h_tmp, h_fin, err, err_sz);
+  int rm = finish(r.m, m_tmp, m_fin, rh == 0 ? err : NULL, rh == 0 ? err_sz : 0);
+  return rh == 0 && rm == 0 ? 0 : -1;
+}
