@@ -35,12 +35,34 @@ static char* xstrdup(const char* s) {
   return d;
 }
 
-// shortest %.Ng that reads back as the same double
+// shortest %.Ng that reads back as the same double, without an exponent when
+// one of up to 17 digits does without (10, not 1e+01)
 static void fmt_double(char* buf, size_t sz, double v) {
-  for (int prec = 1; prec <= 17; prec++) {
+  int prec = 1;
+  for (; prec <= 17; prec++) {
     snprintf(buf, sz, "%.*g", prec, v);
-    if (strtod(buf, NULL) == v) return;
+    if (strtod(buf, NULL) == v) break;
   }
+  if (!strchr(buf, 'e')) return;
+  char alt[64];
+  for (int p = prec + 1; p <= 17; p++) {
+    snprintf(alt, sizeof alt, "%.*g", p, v);
+    if (!strchr(alt, 'e') && strtod(alt, NULL) == v) {
+      snprintf(buf, sz, "%s", alt);
+      return;
+    }
+  }
+}
+
+// "key: message", or the message alone when it starts with the key already
+static void key_msg(char* out, size_t sz, const char* key, const char* msg) {
+  size_t kl = strlen(key);
+  if (strncmp(msg, key, kl) == 0 && (msg[kl] == ' ' || msg[kl] == '[' || msg[kl] == '='))
+    snprintf(out, sz, "%s", msg);
+  else if (strncmp(msg, key, kl) == 0 && msg[kl] == ':')
+    snprintf(out, sz, "%s", msg);
+  else
+    snprintf(out, sz, "%s: %s", key, msg);
 }
 
 // a number as a libconfig-free text that the parameter table reads
@@ -120,7 +142,9 @@ int qwc_campaign_model(const qwc_campaign* c, int64_t point, qw_model* m, char* 
   for (int k = 0; k < c->naxes; k++) {
     int vi = qwc_axis_index(c, point, k);
     if (qwc_axis_apply(&c->ax[k], vi, m, msg, sizeof msg)) {
-      snprintf(err, err_sz, "%s:%d: %s: %s", c->file, c->ax[k].vals[vi].line, c->ax[k].key, msg);
+      char km[768];
+      key_msg(km, sizeof km, c->ax[k].key, msg);
+      snprintf(err, err_sz, "%s:%d: %s", c->file, c->ax[k].vals[vi].line, km);
       return -1;
     }
   }
@@ -133,7 +157,9 @@ int qwc_campaign_model(const qwc_campaign* c, int64_t point, qw_model* m, char* 
                    : (strcmp(key, "aero.flapping") == 0 || strcmp(key, "aero.drag") == 0);
     if (hit) {
       int vi = qwc_axis_index(c, point, k);
-      snprintf(err, err_sz, "%s:%d: %s: %s (value %s)", c->file, a->vals[vi].line, a->key, msg,
+      char km[768];
+      key_msg(km, sizeof km, a->p ? a->p->key : key, msg);
+      snprintf(err, err_sz, "%s:%d: %s (sweep value %s)", c->file, a->vals[vi].line, km,
                a->vals[vi].text);
       return -1;
     }
@@ -143,7 +169,9 @@ int qwc_campaign_model(const qwc_campaign* c, int64_t point, qw_model* m, char* 
   for (int k = 0; k < c->naxes && w + 8 < sizeof where; k++)
     w += (size_t)snprintf(where + w, sizeof where - w, "%s%s=%s", k ? ", " : "", c->ax[k].key,
                           c->ax[k].vals[qwc_axis_index(c, point, k)].text);
-  snprintf(err, err_sz, "%s:%d: %s: %s (at sweep point %lld: %s)", c->file, c->sweep_line, key, msg,
+  char km[768];
+  key_msg(km, sizeof km, key, msg);
+  snprintf(err, err_sz, "%s:%d: %s (at sweep point %lld: %s)", c->file, c->sweep_line, km,
            (long long)point, where);
   return -1;
 }
@@ -691,7 +719,9 @@ static int load(config_t* cfg, int ok, const char* file, const char* base_dir, i
     if (qw_model_compile(&chk, key, sizeof key, msg, sizeof msg)) {
       for (int i = nsets - 1; i >= 0; i--)
         if (!strcmp(sets[i].key, key)) {
-          snprintf(err, err_sz, "%s:%d: set: %s: %s", file, sets[i].line, key, msg);
+          char km[768];
+          key_msg(km, sizeof km, key, msg);
+          snprintf(err, err_sz, "%s:%d: set: %s", file, sets[i].line, km);
           goto done;
         }
       char e2[1024];
@@ -790,7 +820,9 @@ static int load(config_t* cfg, int ok, const char* file, const char* base_dir, i
       qw_model m = c->base;
       char msg[512];
       if (qwc_axis_apply(&c->ax[k], i, &m, msg, sizeof msg)) {
-        snprintf(err, err_sz, "%s:%d: %s: %s", file, c->ax[k].vals[i].line, c->ax[k].key, msg);
+        char km[768];
+        key_msg(km, sizeof km, c->ax[k].key, msg);
+        snprintf(err, err_sz, "%s:%d: %s", file, c->ax[k].vals[i].line, km);
         goto done;
       }
     }
@@ -850,8 +882,8 @@ int qwc_campaign_load(const char* path, int force, qwc_campaign** out, char* err
   if (sl)
     *sl = '\0';
   else
-    snprintf(dir, sizeof dir, ".");
-  config_set_include_dir(&cfg, dir);
+    dir[0] = '\0';  // the current folder
+  if (dir[0]) config_set_include_dir(&cfg, dir);
   int ok = config_read_file(&cfg, path) == CONFIG_TRUE;
   int rc = finish(&cfg, ok, path, dir, force, out, err, err_sz);
   config_destroy(&cfg);

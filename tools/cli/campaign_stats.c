@@ -141,8 +141,8 @@ void qwc_wilson95(int64_t k, int64_t n, double* lo, double* hi) {
   double den = 1.0 + z2 / nn;
   double centre = (p + z2 / (2.0 * nn)) / den;
   double half = z * sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / den;
-  *lo = clean(fmax(0.0, centre - half));
-  *hi = clean(fmin(1.0, centre + half));
+  *lo = k <= 0 ? 0.0 : clean(fmax(0.0, centre - half));
+  *hi = k >= n ? 1.0 : clean(fmin(1.0, centre + half));
 }
 
 void qwc_aggregate_cached(const double* x, int64_t n, size_t stride, qwc_agg* out, double* tq,

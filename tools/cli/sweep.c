@@ -271,7 +271,7 @@ static void progress(coll* k, int final) {
   char eta[32], ela[32];
   fmt_hms(eta, sizeof eta, left);
   fmt_hms(ela, sizeof ela, el);
-  fprintf(stderr, "\r  %lld/%lld runs (%.0f%%)  %.1f runs/s  %.3g vehicle-steps/s  %s  ETA %s   ",
+  fprintf(stderr, "\r  %lld/%lld runs (%.0f%%)  %.1f runs/s  %.3g vehicle-steps/s  elapsed %s  ETA %s   ",
           (long long)k->ndone, (long long)total, total ? 100.0 * (double)k->ndone / (double)total : 100.0,
           rate, el > 0 ? (double)k->steps / el : 0.0, ela, final ? "0:00" : eta);
   if (final) fputc('\n', stderr);
@@ -431,8 +431,8 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
       uint64_t steps = 0;
       for (int64_t p = 0; p < qwc_campaign_points(c); p++) steps += qwc_campaign_steps(c, p);
       steps *= (uint64_t)qwc_campaign_seeds(c);
-      printf("%s: %lld parameter points x %lld seeds = %lld runs, %.4g vehicle-steps at most\n",
-             qwc_campaign_name(c), (long long)qwc_campaign_points(c),
+      printf("%s: %lld parameter point%s x %lld seeds = %lld runs, %.4g vehicle-steps at most\n",
+             qwc_campaign_name(c), (long long)qwc_campaign_points(c), qwc_campaign_points(c) == 1 ? "" : "s",
              (long long)qwc_campaign_seeds(c), (long long)runs, (double)steps);
     }
     qwc_campaign_free(c);
@@ -507,7 +507,7 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
 
   int code = 0;
   if (root) {
-    if (k.shown) progress(&k, 1);
+    if (k.tty) progress(&k, 1);
     int bad = fclose(k.runs) != 0;
     if (k.io_failed || bad) {
       fprintf(stderr, "quadwind sweep: %s\n", k.io_failed ? k.io_err : "cannot write runs.csv");

@@ -1,0 +1,30 @@
+# Campaign tests: `quadwind sweep` run as a user runs it (campaign_test.sh), and
+# the aggregation unit-tested on synthetic data (cmocka).
+
+find_path(CMOCKA_INCLUDE_DIR NAMES cmocka.h)
+find_library(CMOCKA_LIBRARY NAMES cmocka)
+if(NOT CMOCKA_INCLUDE_DIR OR NOT CMOCKA_LIBRARY)
+  message(FATAL_ERROR "cmocka not found (Debian: apt-get install libcmocka-dev)")
+endif()
+
+add_executable(test_campaign_stats test_campaign_stats.c)
+target_include_directories(test_campaign_stats PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_campaign_stats PRIVATE quadwind_cli ${CMOCKA_LIBRARY} m)
+add_test(NAME campaign_stats COMMAND test_campaign_stats)
+set_tests_properties(campaign_stats PROPERTIES TIMEOUT 60 LABELS campaign)
+
+if(QUADWIND_MPI)
+  set(QW_CAMPAIGN_MPI ON)
+  set(QW_CAMPAIGN_MPIEXEC ${MPIEXEC_EXECUTABLE})
+else()
+  set(QW_CAMPAIGN_MPI OFF)
+  set(QW_CAMPAIGN_MPIEXEC mpirun)
+endif()
+
+foreach(t threads mpi resume diverge bad_input progress examples)
+  add_test(NAME campaign_${t}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${t}
+            $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t}
+            ${QW_CAMPAIGN_MPI} ${QW_CAMPAIGN_MPIEXEC})
+  set_tests_properties(campaign_${t} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS campaign)
+endforeach()

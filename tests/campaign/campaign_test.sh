@@ -1,0 +1,298 @@
+#!/usr/bin/env bash
+# campaign_test.sh TEST QUADWIND SOURCE_DIR WORK_DIR [MPI=ON|OFF] [MPIEXEC]:
+# one test of `quadwind sweep`, run as a user runs it. Exit 0 pass, 1 fail, 77 skip.
+set -u
+T=$1 QW=$2 SRC=$3 W=$4 MPI=${5:-OFF} MPIEXEC=${6:-mpirun}
+C=$SRC/tests/campaign
+rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# expect CODE CMD...: run, keep stdout/stderr in out.txt/err.txt, check the exit code
+expect() {
+  local want=$1; shift
+  "$@" >out.txt 2>err.txt; local got=$?
+  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(head -c 600 err.txt)"
+}
+# same A B: the result files of two campaign folders are byte-identical
+same() {
+  for f in runs.csv aggregate.csv aggregate.json campaign.json base.cfg; do
+    if [ ! -f "$1/$f" ] || [ ! -f "$2/$f" ]; then fail "$f missing in $1 or $2"; continue; fi
+    cmp -s "$1/$f" "$2/$f" || fail "$1/$f and $2/$f differ: $(cmp "$1/$f" "$2/$f" 2>&1 | head -1)"
+  done
+}
+rows() { if [ -f "$1" ]; then echo $(( $(wc -l < "$1") - 1 )); else echo 0; fi; }
+# column NAME FILE: the index (1-based) of a CSV column
+column() { head -1 "$2" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
+# sorted_ok FILE: rows in run order 0, 1, 2, ...
+sorted_ok() { tail -n +2 "$1" | cut -d, -f1 | awk '$1 != NR - 1 { bad = 1 } END { exit bad }'; }
+
+case $T in
+threads)
+  # --jobs 1 and --jobs 2 give the same bytes; runs.csv in run order
+  expect 0 "$QW" sweep "$C/threads.cfg" --jobs 1 --out j1
+  expect 0 "$QW" sweep "$C/threads.cfg" --jobs 2 --out j2
+  expect 0 "$QW" sweep "$C/threads.cfg" --jobs 3 --out j3
+  same j1 j2
+  same j1 j3
+  [ "$(rows j1/runs.csv)" -eq 24 ] || fail "runs.csv has $(rows j1/runs.csv) rows, expected 24"
+  [ "$(rows j1/aggregate.csv)" -eq 4 ] || fail "aggregate.csv has $(rows j1/aggregate.csv) rows, expected 4"
+  sorted_ok j2/runs.csv || fail "runs.csv is not in run order"
+  head -1 j1/runs.csv | grep -q '^run,point,seed_index,seed,wind.shear.v_ref,aero.case,diverged,divergence,divergence_time_s,position_std_x_m,' \
+    || fail "runs.csv header: $(head -1 j1/runs.csv | cut -c1-200)"
+  # the seeds differ run to run, and so do the results
+  [ "$(tail -n +2 j1/runs.csv | cut -d, -f4 | sort -u | wc -l)" -eq 24 ] || fail "seeds repeat"
+  k=$(column position_std_x_m j1/runs.csv)
+  [ "$(tail -n +2 j1/runs.csv | cut -d, -f"$k" | sort -u | wc -l)" -ge 20 ] || fail "results repeat"
+  # a run is reproduced by `quadwind run` with its seed and parameter values
+  row=$(grep '^13,' j1/runs.csv)
+  seed=$(echo "$row" | cut -d, -f4) vref=$(echo "$row" | cut -d, -f5) case=$(echo "$row" | cut -d, -f6)
+  expect 0 "$QW" run --seed "$seed" --case "$case" --set wind.shear.v_ref="$vref" \
+    --set scenario.duration=4 --set scenario.stats_t0=1 --set wind.shear.t_start=0.5 \
+    --set wind.gust.t_start=0.5 --set wind.gust.t_peak=1 --set wind.turbulence.t_start=0.5 --out r13
+  want=$(printf '%.9g' "$(echo "$row" | cut -d, -f"$k")")
+  got=$(grep -o '"position_std_m": {"x": [-0-9.eE+]*' r13/summary.json | awk '{print $NF}')
+  [ "$want" = "$got" ] || fail "run 13 position std x: sweep $want, quadwind run $got"
+  # aggregate.csv agrees with runs.csv: mean of point 2's position_std_x_m
+  m=$(awk -F, -v k="$k" 'NR > 1 && $2 == 2 { s += $k; n++ } END { printf "%.6g", s / n }' j1/runs.csv)
+  a=$(awk -F, -v k="$(column position_std_x_m_mean j1/aggregate.csv)" 'NR == 4 { printf "%.6g", $k }' j1/aggregate.csv)
+  [ "$m" = "$a" ] || fail "point 2 mean from runs.csv $m, aggregate.csv $a"
+  grep -q '"wind.shear.v_ref": 8, "aero.case": "both"' j1/aggregate.json || fail "aggregate.json parameters"
+  # quiet when not on a terminal
+  [ ! -s err.txt ] || fail "stderr not empty without a terminal: $(head -c 200 err.txt)"
+  # a second sweep into the same folder needs --resume or --force
+  expect 2 "$QW" sweep "$C/threads.cfg" --out j1
+  grep -q "holds a campaign already" err.txt || fail "no message for an occupied folder"
+  expect 0 "$QW" sweep "$C/threads.cfg" --out j1 --force --jobs 2
+  same j1 j2
+  # --resume on a finished campaign flies nothing and changes nothing
+  expect 0 "$QW" sweep "$C/threads.cfg" --out j2 --resume
+  grep -q "^0 flown" out.txt || fail "resume of a finished campaign flew runs: $(cat out.txt)"
+  same j1 j2
+  ;;
+mpi)
+  if [ "$MPI" != "ON" ]; then
+    echo "SKIP: this build has no MPI (configure with -DQUADWIND_MPI=ON to test mpirun -np 2)"
+    exit 77
+  fi
+  command -v "$MPIEXEC" >/dev/null 2>&1 || { echo "SKIP: no $MPIEXEC"; exit 77; }
+  flags="--oversubscribe"
+  [ "$(id -u)" -eq 0 ] && flags="$flags --allow-run-as-root"
+  expect 0 "$QW" sweep "$C/threads.cfg" --jobs 1 --out j1
+  expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep "$C/threads.cfg" --out mpi2
+  grep -q "2 ranks" out.txt || fail "mpirun -np 2 did not run 2 ranks: $(cat out.txt)"
+  same j1 mpi2
+  expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep "$C/threads.cfg" --jobs 2 --out mpi2x2
+  same j1 mpi2x2
+  expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep "$C/diverge.cfg" --out mpid
+  expect 0 "$QW" sweep "$C/diverge.cfg" --jobs 1 --out d1
+  same d1 mpid
+  # resume under MPI of a campaign cut short
+  expect 0 "$QW" sweep "$C/threads.cfg" --jobs 1 --out part
+  head -c 4000 j1/runs.csv > part/runs.csv
+  rm -f part/aggregate.csv part/aggregate.json
+  expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep "$C/threads.cfg" --out part --resume
+  same j1 part
+  # bad input: every rank says no, exit 2
+  printf 'seeds = 2;\nsweep = ( { key = "no.such.key"; values = [1.0]; } );\n' > bad.cfg
+  expect 2 "$MPIEXEC" $flags -np 2 "$QW" sweep bad.cfg --out bad
+  grep -q "bad.cfg:2: no.such.key" err.txt || fail "MPI bad input message: $(head -c 300 err.txt)"
+  [ "$(grep -c 'bad.cfg:2' err.txt)" -eq 1 ] || fail "the message is printed more than once"
+  [ ! -e bad ] || fail "MPI bad input created its folder"
+  ;;
+resume)
+  # the reference, uninterrupted
+  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out ref
+  for sig in TERM KILL; do
+    d=cut_$sig
+    "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d >/dev/null 2>err_$sig.txt &
+    pid=$!
+    # half-way (at least 20 of 200 runs written)
+    for _ in $(seq 1 4000); do
+      [ "$(rows $d/runs.csv)" -ge 20 ] && break
+      kill -0 $pid 2>/dev/null || break
+      sleep 0.005
+    done
+    kill -$sig $pid 2>/dev/null
+    wait $pid
+    rc=$?
+    n=$(rows $d/runs.csv)
+    if [ "$n" -ge 200 ]; then
+      fail "SIG$sig: the campaign finished before it could be stopped (machine too fast for this test?)"
+      continue
+    fi
+    echo "SIG$sig after $n of 200 runs (exit $rc)"
+    if [ $sig = TERM ]; then
+      [ $rc -eq 143 ] || fail "SIGTERM: exit $rc, expected 143"
+      grep -q "stopped by SIGTERM" err_$sig.txt || fail "SIGTERM: no message: $(cat err_$sig.txt)"
+      grep -q -- "--resume" err_$sig.txt || fail "SIGTERM: the message does not say how to resume"
+      [ "$(tail -c 1 $d/runs.csv | od -An -c | tr -d ' ')" = '\n' ] || fail "SIGTERM left half a row"
+    else
+      [ $rc -eq 137 ] || fail "SIGKILL: exit $rc, expected 137"
+    fi
+    [ ! -e $d/aggregate.csv ] || fail "SIG$sig: an interrupted campaign has aggregate.csv"
+    expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
+    grep -q "from an earlier session" out.txt || fail "SIG$sig: resume did not use the earlier runs"
+    flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
+    [ "$flown" -le $((200 - n)) ] || fail "SIG$sig: resume flew $flown runs, $((200 - n)) were left"
+    same ref $d
+  done
+  # a row cut in the middle (as a kill during a write leaves it) is flown again
+  mkdir half && cp ref/campaign.json ref/base.cfg half/
+  head -c 9000 ref/runs.csv > half/runs.csv
+  [ "$(tail -c 1 half/runs.csv | od -An -c | tr -d ' ')" != '\n' ] || fail "test setup: not a half row"
+  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 1 --out half --resume
+  same ref half
+  # a damaged row, or another campaign's folder: refused, exit 2
+  mkdir dmg && cp ref/campaign.json ref/base.cfg dmg/
+  head -20 ref/runs.csv | sed '7s/^\([0-9]*\),0,/\1,1,/' > dmg/runs.csv
+  expect 2 "$QW" sweep "$C/resume.cfg" --out dmg --resume
+  grep -q "dmg/runs.csv:7:" err.txt || fail "damaged row: $(cat err.txt)"
+  sed 's/seeds = 100;/seeds = 50;/' "$C/resume.cfg" > other.cfg
+  expect 2 "$QW" sweep other.cfg --out ref --resume
+  grep -q "different campaign" err.txt || fail "another campaign's folder: $(cat err.txt)"
+  ;;
+diverge)
+  expect 0 "$QW" sweep "$C/diverge.cfg" --jobs 2 --out d
+  grep -q "24 runs (3 points x 8 seeds), 8 diverged" out.txt || fail "summary: $(cat out.txt)"
+  [ "$(rows d/runs.csv)" -eq 24 ] || fail "runs.csv has $(rows d/runs.csv) rows, expected 24"
+  kd=$(column diverged d/runs.csv) kc=$(column divergence d/runs.csv) kt=$(column divergence_time_s d/runs.csv)
+  # point 1 (kd = 6): every run diverged, with a reason and a time; points 0 and 2: none
+  awk -F, -v d="$kd" -v c="$kc" -v t="$kt" 'NR > 1 {
+      if ($2 == 1 && ($d != 1 || $c == "" || $t == "")) bad = 1
+      if ($2 != 1 && ($d != 0 || $c != "" || $t != "")) bad = 1 }
+    END { exit bad }' d/runs.csv || fail "diverged rows: $(cut -d, -f1-9 d/runs.csv | head -20)"
+  ks=$(column diverged_share d/aggregate.csv)
+  [ "$(awk -F, -v k="$ks" 'NR > 1 { printf "%s ", $k }' d/aggregate.csv)" = "0 1 0 " ] \
+    || fail "diverged shares: $(cut -d, -f1-8 d/aggregate.csv)"
+  # the points after the diverged one have their statistics
+  km=$(column position_std_x_m_mean d/aggregate.csv)
+  awk -F, -v k="$km" 'NR == 4 && $k > 0 { ok = 1 } END { exit !ok }' d/aggregate.csv \
+    || fail "point 2 has no statistics: $(sed -n 4p d/aggregate.csv | cut -c1-200)"
+  grep -q '"diverged_share": 1,' d/aggregate.json || fail "aggregate.json diverged share"
+  ;;
+bad_input)
+  # each: message FILE:LINE: KEY, exit 2, nothing created
+  bad() {  # bad NAME EXPECTED_MESSAGE [options]: the campaign is on stdin
+    local name=$1 msg=$2; shift 2
+    cat > $name.cfg
+    expect 2 "$QW" sweep $name.cfg --out out_$name "$@"
+    grep -qF -- "$msg" err.txt || fail "$name: expected '$msg', got: $(cat err.txt)"
+    [ ! -e out_$name ] || fail "$name: the output folder was created"
+  }
+  bad unknown_key "unknown_key.cfg:3: wind.shear.vref: unknown parameter key in sweep" <<'EOF'
+seeds = 2;
+sweep = (
+  { key = "wind.shear.vref"; values = [1.0, 2.0]; }
+);
+EOF
+  bad empty_list "empty_list.cfg:4: wind.shear.v_ref: empty list of values" <<'EOF'
+seeds = 2;
+sweep = (
+  { key = "wind.shear.v_ref";
+    values = []; }
+);
+EOF
+  bad zero_step "zero_step.cfg:3: wind.gust.v_peak: range step is zero" <<'EOF'
+seeds = 2;
+sweep = ( { key = "wind.gust.v_peak"; from = 1.0; to = 5.0;
+            step = 0.0; } );
+EOF
+  bad too_many "too_many.cfg:2: seeds: 2000 seeds x 91 points = 182000 runs, more than the maximum of 100000 without --force" <<'EOF'
+name = "big";
+seeds = 2000;
+sweep = ( { key = "wind.shear.v_ref"; from = 1.0; to = 10.0; step = 0.1; } );
+EOF
+  expect 0 "$QW" sweep too_many.cfg --force --dry-run
+  grep -q "182000 runs" out.txt || fail "--force --dry-run: $(cat out.txt)"
+  bad wrong_sign "wrong_sign.cfg:2: wind.shear.v_ref: range from 5 to 1 with step 1 is empty" <<'EOF'
+seeds = 2;
+sweep = ( { key = "wind.shear.v_ref"; from = 5.0; to = 1.0; step = 1.0; } );
+EOF
+  bad bad_value "bad_value.cfg:4: vehicle.mass = -1 must be > 0" <<'EOF'
+seeds = 2;
+sweep = ( { key = "vehicle.mass";
+            values = [1.4,
+                      -1.0]; } );
+EOF
+  bad bad_enum "bad_enum.cfg:2: aero.case: 'fluttering'" <<'EOF'
+seeds = 2;
+sweep = ( { key = "aero.case"; values = ["none", "fluttering"]; } );
+EOF
+  bad top_level "top_level.cfg:2: seedz: unknown campaign setting" <<'EOF'
+seeds = 2;
+seedz = 3;
+EOF
+  bad scenario_top "scenario_top.cfg:2: vehicle: scenario settings go inside base" <<'EOF'
+seeds = 2;
+vehicle = { mass = 2.0; };
+EOF
+  bad base_key "base_key.cfg:3: base.scenario.durashun: unknown key" <<'EOF'
+seeds = 2;
+base = {
+  scenario = { durashun = 5.0; };
+};
+EOF
+  bad base_file "base_file.cfg:2: base: nowhere.cfg: cannot read the file" <<'EOF'
+seeds = 2;
+base = "nowhere.cfg";
+EOF
+  bad zip_len "zip_len.cfg:4: aero.case: combine = \"zip\" needs sweeps of the same length" <<'EOF'
+seeds = 2;
+combine = "zip";
+sweep = ( { key = "wind.shear.v_ref"; values = [1.0, 2.0]; },
+          { key = "aero.case"; values = ["none"]; } );
+EOF
+  bad syntax "syntax.cfg:2: syntax error" <<'EOF'
+seeds = 2;
+sweep = ( { key = "wind.shear.v_ref"; values = [1.0; } );
+EOF
+  bad stats "stats.cfg:2: stats: unknown statistic 'position_sdt'" <<'EOF'
+seeds = 2;
+stats = ["position_sdt"];
+EOF
+  bad seeds0 "seeds0.cfg:1: seeds: expected a whole number" <<'EOF'
+seeds = 0;
+EOF
+  bad point "point.cfg:3: scenario.stats_t0 (20 s) must be before the end (10 s) (at sweep point 1: scenario.duration=10)" <<'EOF'
+seeds = 2;
+base = { scenario = { duration = 30.0; }; };
+sweep = ( { key = "scenario.duration"; values = [30.0, 10.0]; } );
+EOF
+  # a base scenario file, relative to the campaign file: fine
+  mkdir -p sub && printf 'scenario = { duration = 3.0; stats_t0 = 1.0; };\n' > sub/short.cfg
+  printf 'seeds = 2;\nbase = "short.cfg";\nset = ["wind.shear.v_ref=4"];\n' > sub/ok.cfg
+  expect 0 "$QW" sweep sub/ok.cfg --out ok
+  grep -q ' v_ref = 4.0;' ok/base.cfg || fail "base file + set: $(grep -n v_ref ok/base.cfg)"
+  grep -q ' duration = 3.0;' ok/base.cfg || fail "base file: $(grep -n duration ok/base.cfg)"
+  # usage errors
+  expect 2 "$QW" sweep
+  expect 2 "$QW" sweep sub/ok.cfg --jobs 0
+  expect 2 "$QW" sweep sub/ok.cfg --bogus
+  expect 0 "$QW" sweep --help
+  grep -q "usage: quadwind sweep FILE" out.txt || fail "sweep --help"
+  ;;
+progress)
+  command -v script >/dev/null 2>&1 || { echo "SKIP: no 'script' to make a terminal"; exit 77; }
+  script -qec "'$QW' sweep '$C/threads.cfg' --jobs 2 --out tty" /dev/null > tty.txt 2>&1 \
+    || fail "sweep on a terminal failed: $(tail -c 300 tty.txt)"
+  tr '\r' '\n' < tty.txt | grep -q '24/24 runs (100%).*runs/s.*ETA' || fail "no progress on a terminal: $(tr '\r' '\n' < tty.txt | head -5)"
+  expect 0 "$QW" sweep "$C/threads.cfg" --jobs 2 --out notty
+  [ ! -s err.txt ] || fail "progress without a terminal: $(head -c 200 err.txt)"
+  ;;
+examples)
+  for f in "$SRC"/scenarios/campaigns/*.cfg; do
+    expect 0 "$QW" sweep "$f" --dry-run
+    grep -q "runs" out.txt || fail "$f: $(cat out.txt err.txt)"
+  done
+  ;;
+*)
+  echo "unknown test $T"
+  exit 1
+  ;;
+esac
+if [ $fails -ne 0 ]; then
+  echo "$T: $fails failure(s)"
+  exit 1
+fi
+echo "$T: ok"
+exit 0
