@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "quadwind/quadwind.h"
+int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out);  // bench_campaign.c
 
 static double now_s(void) {
   struct timespec ts;
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--reps") && i + 1 < argc) {
       reps = atoi(argv[++i]);
+    } else if (!strcmp(argv[i], "--campaign")) {  // 1000 hover runs of 60 s, 1 and all cores
+      return qw_bench_campaign(1000, 60.0, 0, stdout);
     } else if (!strcmp(argv[i], "--help")) {
       printf("usage: quadwind-bench [--reps N]\n"
              "Prints full-model closed-loop steps per second on one core (median of N\n"
