@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #define QWC_PATH 4096
-#define QWC_MAX_POINTS 2000  // most samples drawn per curve (every step-th row): ~3 per pixel
+#define QWC_MAX_POINTS 2000  // most samples drawn per curve (every step-th row): 2-3 per pixel
 #define QWC_MAX_JOBS 16
 
 const char* const qwc_study_scenarios[2] = {"hover", "track"};
@@ -422,10 +422,14 @@ static int load_run(const char* dir, qwc_run_info* ri, char* err, size_t err_sz)
 
 // ---------------------------------------------------------------- script text
 
-// a gnuplot single-quoted string ('' is a quote)
+// a gnuplot single-quoted string ('' is a quote); a newline becomes "\n"
 static void gp_str(FILE* f, const char* s) {
   fputc('\'', f);
   for (; *s; s++) {
+    if (*s == '\n') {
+      fputs("' . \"\\n\" . '", f);
+      continue;
+    }
     if (*s == '\'') fputc('\'', f);
     fputc(*s, f);
   }
@@ -466,13 +470,23 @@ typedef struct gp_box {
 
 static gp_box gp_box_of(const qwc_figure* fig) {
   gp_box b;
-  b.l = 90.0 / fig->width;
-  b.r = 1.0 - 230.0 / fig->width;
+  b.l = 108.0 / fig->width;  // tic labels like -0.0007 and the y label
+  b.r = 1.0 - 225.0 / fig->width;
   b.b = 62.0 / fig->height;
-  b.t = 1.0 - 48.0 / fig->height;
+  b.t = 1.0 - 56.0 / fig->height;  // room for a two-line title
   b.gap = 34.0 / fig->height;
   b.key_x = b.r + 14.0 / fig->width;
   return b;
+}
+
+// one settings line, its comment aligned
+static void gp_setting(FILE* f, const char* comment, const char* fmt, ...) {
+  char buf[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  fprintf(f, "%-32s # %s\n", buf, comment);
 }
 
 // the top of every script: what it is, the settings to restyle, the terminal,
@@ -487,19 +501,19 @@ static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
           fig->name);
   fprintf(f, "reset\n");
   fprintf(f, "# ---- settings\n");
-  fprintf(f, "width = %d; height = %d    # pixels\n", fig->width, fig->height);
-  fprintf(f, "fnt = 'Sans,11'              # font, size\n");
-  fprintf(f, "lw_data = 1.2                # data line width\n");
-  fprintf(f, "step = %d                     # draw every step-th sample (1: all %ld rows)\n",
-          ri->step, ri->rows);
-  fprintf(f, "onset = %.9g                  # wind onset, s (summary.json wind_onset_s)\n",
-          ri->onset);
+  gp_setting(f, "pixels", "width = %d; height = %d", fig->width, fig->height);
+  gp_setting(f, "font, size", "fnt = 'Sans,11'");
+  gp_setting(f, "data line width", "lw_data = 1.2");
+  char what[96];
+  snprintf(what, sizeof what, "draw every step-th sample (1: all %ld rows)", ri->rows);
+  gp_setting(f, what, "step = %d", ri->step);
+  gp_setting(f, "wind onset, s (summary.json wind_onset_s)", "onset = %.9g", ri->onset);
   if (ri->have_window)
-    fprintf(f, "w0 = %.9g; w1 = %.9g       # statistics window, s (summary.json window_s)\n",
-            ri->w0, ri->w1);
-  fprintf(f, "m_l = %.4f; m_r = %.4f; m_b = %.4f; m_t = %.4f; m_gap = %.4f; key_x = %.4f"
-             "  # plot area, screen fractions\n",
-          b.l, b.r, b.b, b.t, b.gap, b.key_x);
+    gp_setting(f, "statistics window, s (summary.json window_s)", "w0 = %.9g; w1 = %.9g", ri->w0,
+               ri->w1);
+  gp_setting(f, "plot area and legend, screen fractions",
+             "m_l = %.4f; m_r = %.4f; m_b = %.4f; m_t = %.4f; m_gap = %.4f; key_x = %.4f", b.l,
+             b.r, b.b, b.t, b.gap, b.key_x);
   fprintf(f, "c_x = '#0072B2'; c_y = '#D55E00'; c_z = '#009E73'; c_n = '#000000'\n");
   fprintf(f, "c_cmd = '#000000'; c_cmd_att = '#999999'\n");
   fprintf(f, "c_shear = '#0072B2'; c_gust = '#E69F00'; c_turb = '#009E73'; c_total = '#000000'\n");
@@ -584,7 +598,7 @@ static void gp_title(char* out, size_t sz, const qwc_run_info* ri, const char* w
   int n = snprintf(out, sz, "quadwind %s, %s / %s, seed %s: %s", ri->version, ri->scenario,
                    ri->acase, ri->seed, what);
   if (ri->diverged && n > 0 && (size_t)n < sz)
-    snprintf(out + n, sz - (size_t)n, " (diverged at %.4g s: %s)", ri->div_t, ri->div_reason);
+    snprintf(out + n, sz - (size_t)n, "\ndiverged at %.4g s: %s", ri->div_t, ri->div_reason);
 }
 
 static const char* const k_ax[3] = {"x", "y", "z"};
