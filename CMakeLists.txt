@@ -35,6 +35,7 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 set(QW_CORE_SOURCES
   src/rng.c src/rotation.c src/shear.c src/gust.c src/dryden_paper.c src/wind.c
+  src/turbulence.c src/turb_noise.c src/dryden_mil.c src/von_karman.c src/turb_params.c
   src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c
   src/model.c src/params.c src/sim.c src/stats.c)
 
@@ -74,7 +75,7 @@ if(NOT LIBCONFIG_INCLUDE_DIR OR NOT LIBCONFIG_LIBRARY)
   message(FATAL_ERROR "libconfig not found: apt-get install libconfig-dev")
 endif()
 
-add_library(quadwind_cli STATIC tools/cli/config.c tools/cli/runner.c tools/cli/paper.c)
+add_library(quadwind_cli STATIC tools/cli/config.c tools/cli/runner.c tools/cli/paper.c tools/cli/wind_cmd.c)
 target_include_directories(quadwind_cli PUBLIC tools/cli ${LIBCONFIG_INCLUDE_DIR})
 target_link_libraries(quadwind_cli PUBLIC quadwind_static ${LIBCONFIG_LIBRARY})
 

@@ -1,19 +1,24 @@
 // The paper's Dryden turbulence: first-order filters G_x, G_y, G_z driven by
-// white noise of one-sided PSD 1, discretised exactly (docs/wind.md, "Turbulence").
+// white noise of one-sided PSD 1, discretised exactly (docs/wind.md, "dryden-paper").
+//   G_x = K_x / (T_x s + 1), K = sigma sqrt(L / (pi V)), T_x = L/V, T_y = T_z = 2L/(3V)
+// Stationary variance K^2 pi / (2T): sigma^2/2 (x), 3 sigma^2/4 (y, z), whatever V.
+// Exact step: x <- a x + sqrt(var (1 - a^2)) eta, a = exp(-dt/T).
 #include <math.h>
 
-#include "internal.h"
+#include "wind_internal.h"
 
 // time constant T_i of axis i at speed v
-static double dryden_paper_tau(const qw_turbulence* tb, int i, double v) {
-  return (i == 0 ? 1.0 : 2.0 / 3.0) * tb->length[i] / v;
+static double dryden_paper_tau(double length, int i, double v) {
+  return (i == 0 ? 1.0 : 2.0 / 3.0) * length / v;
+}
+
+// stationary variance of axis i for intensity sigma
+static double dryden_paper_var(int i, double sigma) {
+  return (i == 0 ? 0.5 : 0.75) * sigma * sigma;
 }
 
 void qw_turb_variance(const qw_turbulence* tb, double var[3]) {
-  // K^2 pi / (2 T): sigma^2/2 for x, 3 sigma^2/4 for y and z, whatever V
-  var[0] = 0.5 * tb->sigma[0] * tb->sigma[0];
-  var[1] = 0.75 * tb->sigma[1] * tb->sigma[1];
-  var[2] = 0.75 * tb->sigma[2] * tb->sigma[2];
+  for (int i = 0; i < 3; i++) var[i] = dryden_paper_var(i, tb->sigma[i]);
 }
 
 double qw_turb_speed_of(const qw_turbulence* tb, double v_rel) {
@@ -24,8 +29,36 @@ double qw_turb_speed_of(const qw_turbulence* tb, double v_rel) {
 void qw_turb_advance(const qw_model* m, double v, double dt, double x[3], qw_rng* r) {
   const qw_turbulence* tb = &m->wind.turb;
   for (int i = 0; i < 3; i++) {
-    double a = exp(-dt / dryden_paper_tau(tb, i, v));
+    double a = exp(-dt / dryden_paper_tau(tb->length[i], i, v));
     double sd = sqrt(m->der.turb_var[i] * (1.0 - a * a));
     x[i] = a * x[i] + sd * qw_rng_normal(r);
   }
+}
+
+// the same with the run's sigma and length (which the MIL parameters may vary with height)
+void qw_dryden_paper_step(const qw_model* m, qw_data* d, double v, double dt) {
+  (void)m;
+  qw_turb_state* ts = &d->turb;
+  for (int i = 0; i < 3; i++) {
+    double a = exp(-dt / dryden_paper_tau(ts->length[i], i, v));
+    double sd = sqrt(dryden_paper_var(i, ts->sigma[i]) * (1.0 - a * a));
+    ts->x[i][0] = a * ts->x[i][0] + sd * qw_rng_normal(&d->rng);
+    ts->uvw[i] = ts->x[i][0];
+  }
+}
+
+// the stationary draw at the onset
+void qw_dryden_paper_start(const qw_model* m, qw_data* d) {
+  (void)m;
+  qw_turb_state* ts = &d->turb;
+  for (int i = 0; i < 3; i++) {
+    ts->x[i][0] = sqrt(dryden_paper_var(i, ts->sigma[i])) * qw_rng_normal(&d->rng);
+    ts->uvw[i] = ts->x[i][0];
+  }
+}
+
+// |G_i(j omega)|^2, (m/s)^2 per rad/s
+double qw_dryden_paper_psd(int i, double sigma, double L, double V, double omega) {
+  double T = dryden_paper_tau(L, i, V);
+  return sigma * sigma * L / (QW_PI * V) / (1.0 + T * T * omega * omega);
 }

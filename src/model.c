@@ -38,35 +38,8 @@ qw_model qw_model_default(void) {
   m.env.rho = 1.29;
   m.env.gravity = 9.81;
 
-  // the study's wind, from t = 10 s
-  qw_shear* sh = &m.wind.shear;
-  sh->enabled = 1;
-  sh->t_start = 10.0;
-  sh->v_ref = 5.0;
-  sh->h_ref = 6.096;
-  sh->z0 = 0.61;
-  sh->azimuth = 0.0;
-  qw_gust* g = &m.wind.gust;
-  g->enabled = 1;
-  g->t_start = 10.0;
-  g->t_peak = 3.0;
-  g->v_peak = 5.0;
-  g->azimuth = 0.0;
-  g->elevation = 0.0;
-  qw_turbulence* tb = &m.wind.turb;
-  tb->enabled = 1;
-  tb->model = QW_TURB_DRYDEN_PAPER;
-  tb->t_start = 10.0;
-  // MIL-F-8785C low altitude at h = 5 m with W20 = V'_wq = 5 m/s (docs/wind.md)
-  tb->sigma[0] = 0.97;
-  tb->sigma[1] = 0.97;
-  tb->sigma[2] = 0.50;
-  tb->length[0] = 36.6;
-  tb->length[1] = 36.6;
-  tb->length[2] = 5.0;
-  tb->speed = QW_TURB_V_RELATIVE;
-  tb->v_floor = 1.0;
-  tb->v_fixed = 5.0;
+  // the study's wind, from t = 10 s (src/wind.c)
+  m.wind = qw_wind_default();
 
   m.aero.flapping = 1;
   m.aero.drag = 1;
@@ -272,16 +245,8 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
     FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (hover needs "
          "%g rad/s)", v->omega_max, der->omega_hover);
-  der->ln_z0 = log(m->wind.shear.z0);
-  der->ln_h_ref_z0 = log(m->wind.shear.h_ref / m->wind.shear.z0);
-  qw_turb_variance(&m->wind.turb, der->turb_var);
-  double ce = cos(m->wind.gust.elevation);
-  der->shear_dir[0] = cos(m->wind.shear.azimuth);
-  der->shear_dir[1] = sin(m->wind.shear.azimuth);
-  der->shear_dir[2] = 0.0;
-  der->gust_dir[0] = ce * cos(m->wind.gust.azimuth);
-  der->gust_dir[1] = ce * sin(m->wind.gust.azimuth);
-  der->gust_dir[2] = -sin(m->wind.gust.elevation);
+  // the wind's checks and derived fields (src/wind.c)
+  if (qw_wind_compile(m, key, key_sz, err, err_sz)) return -1;
   der->d_alpha = m->ctrl.d_tau > 0.0 ? 1.0 - exp(-s->dt / m->ctrl.d_tau) : 1.0;
   der->compiled = 1;
   return 0;

@@ -16,7 +16,14 @@
 static const char* const bool_names[] = {"false", "true", NULL};
 static const char* const layout_names[] = {"plus", "x", NULL};
 static const char* const integrator_names[] = {"rk4", "euler", "rk4-richardson", NULL};
-static const char* const turb_model_names[] = {"dryden-paper", NULL};
+static const char* const turb_model_names[] = {"dryden-paper", "dryden-mil-f-8785c",
+                                               "dryden-mil-hdbk-1797", "von-karman", NULL};
+static const char* const turb_params_names[] = {"explicit", "mil", NULL};
+static const char* const turb_severity_names[] = {"custom", "light", "moderate", "severe",
+                                                  "shear", NULL};
+static const char* const turb_axes_names[] = {"mean-wind", "earth", NULL};
+static const char* const shear_profile_names[] = {"log", "power", NULL};
+static const char* const gust_form_names[] = {"time", "distance", NULL};
 static const char* const turb_speed_names[] = {"relative", "fixed", NULL};
 static const char* const tilt_unit_names[] = {"deg", "rad", "accel", NULL};
 static const char* const drag_moment_names[] = {"paper", "signed", "none", NULL};
@@ -34,6 +41,19 @@ static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
 #define A(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help}
 #define B(k, f, help) {k, QW_P_BOOL, OFF(f), 1, bool_names, "", 0, 1, 0, help}
 #define E(k, f, names, help) {k, QW_P_ENUM, OFF(f), 1, names, "", EXPAND(ANY), help}
+#define I(k, f, lo, hi, help) {k, QW_P_INT, OFF(f), 1, NULL, "", lo, hi, 0, help}
+// one gust of the schedule: "wind.gust" (the first) or "wind.gust2" .. "wind.gust8"
+#define GUST(k, g)                                                                        \
+  B(k ".enabled", g.enabled, "1-cosine gust on"),                                        \
+  D(k ".t_start", g.t_start, 1, "s", NNEG, "gust start"),                                \
+  D(k ".t_peak", g.t_peak, 1, "s", POS, "t_m, time from start to peak (form time)"),     \
+  D(k ".v_peak", g.v_peak, 1, "m/s", ANY, "V_wtm, peak"),                                \
+  A(k ".azimuth", g.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"), \
+  A(k ".elevation", g.elevation, 1, "deg", RANGE(-90.0, 90.0, 0), "above the horizon (air moving up)"), \
+  E(k ".form", g.form, gust_form_names, "rise over time (t_peak) or distance flown through the air (d_m)"), \
+  D(k ".d_m", g.d_m, 1, "m", POS, "d_m, rise length (form distance)"),                   \
+  D(k ".hold", g.hold, 1, "s or m", NNEG, "at the peak before the fall (with decay > 0)"), \
+  D(k ".decay", g.decay, 1, "s or m", NNEG, "1-cosine fall length (0: stays at the peak)")
 #define PID(k, f)                                                                     \
   D(k ".kp", f.kp, 1, "", NNEG, "proportional gain"),                                 \
   D(k ".ki", f.ki, 1, "", NNEG, "integral gain"),                                     \
@@ -59,28 +79,42 @@ static const qw_param table[] = {
     D("env.rho", env.rho, 1, "kg/m^3", POS, "air density"),
     D("env.gravity", env.gravity, 1, "m/s^2", POS, "g"),
 
-    B("wind.shear.enabled", wind.shear.enabled, "log-law shear on"),
+    B("wind.shear.enabled", wind.shear.enabled, "mean wind (shear) on"),
     D("wind.shear.t_start", wind.shear.t_start, 1, "s", NNEG, "shear onset"),
     D("wind.shear.v_ref", wind.shear.v_ref, 1, "m/s", ANY, "V'_wq, speed at h_ref"),
     D("wind.shear.h_ref", wind.shear.h_ref, 1, "m", POS, "h', reference height"),
-    D("wind.shear.z0", wind.shear.z0, 1, "m", POS, "Z_0: 0.046 take-off/landing, 0.61 other"),
+    D("wind.shear.z0", wind.shear.z0, 1, "m", POS, "Z_0 (log law): 0.046 take-off/landing, 0.61 other"),
     A("wind.shear.azimuth", wind.shear.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
+    E("wind.shear.profile", wind.shear.profile, shear_profile_names, "log law (z0) or power law (alpha)"),
+    D("wind.shear.alpha", wind.shear.alpha, 1, "", NNEG, "power-law exponent"),
+    D("wind.shear.v_vertical", wind.shear.v_vertical, 1, "m/s", ANY, "vertical mean wind (positive: air moving up)"),
 
-    B("wind.gust.enabled", wind.gust.enabled, "1-cosine gust on"),
-    D("wind.gust.t_start", wind.gust.t_start, 1, "s", NNEG, "gust start"),
-    D("wind.gust.t_peak", wind.gust.t_peak, 1, "s", POS, "t_m, time from start to peak"),
-    D("wind.gust.v_peak", wind.gust.v_peak, 1, "m/s", ANY, "V_wtm, peak"),
-    A("wind.gust.azimuth", wind.gust.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
-    A("wind.gust.elevation", wind.gust.elevation, 1, "deg", RANGE(-90.0, 90.0, 0), "above the horizon (air moving up)"),
+    GUST("wind.gust", wind.gusts[0]),
+    GUST("wind.gust2", wind.gusts[1]),
+    GUST("wind.gust3", wind.gusts[2]),
+    GUST("wind.gust4", wind.gusts[3]),
+    GUST("wind.gust5", wind.gusts[4]),
+    GUST("wind.gust6", wind.gusts[5]),
+    GUST("wind.gust7", wind.gusts[6]),
+    GUST("wind.gust8", wind.gusts[7]),
 
-    B("wind.turbulence.enabled", wind.turb.enabled, "Dryden turbulence on"),
+    B("wind.turbulence.enabled", wind.turb.enabled, "turbulence on"),
     E("wind.turbulence.model", wind.turb.model, turb_model_names, "turbulence model"),
     D("wind.turbulence.t_start", wind.turb.t_start, 1, "s", NNEG, "turbulence onset"),
-    D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", NNEG, "sigma_x, sigma_y, sigma_z"),
-    D("wind.turbulence.length", wind.turb.length, 3, "m", POS, "L_x, L_y, L_z"),
+    D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", NNEG, "sigma_u, sigma_v, sigma_w (params explicit)"),
+    D("wind.turbulence.length", wind.turb.length, 3, "m", POS, "L_u, L_v, L_w, the model's convention (params explicit)"),
     E("wind.turbulence.speed", wind.turb.speed, turb_speed_names, "V: relative (to the mean wind) or fixed"),
     D("wind.turbulence.v_floor", wind.turb.v_floor, 1, "m/s", POS, "lower bound on V"),
     D("wind.turbulence.v_fixed", wind.turb.v_fixed, 1, "m/s", POS, "V when speed = fixed"),
+    E("wind.turbulence.axes", wind.turb.axes, turb_axes_names, "u along the mean wind (mean-wind) or north (earth)"),
+    E("wind.turbulence.params", wind.turb.params, turb_params_names, "sigma/length as given (explicit) or from the height (mil)"),
+    E("wind.turbulence.severity", wind.turb.severity, turb_severity_names, "mil: light, moderate, severe, custom (w20, poe_level), shear (W20 from the shear)"),
+    D("wind.turbulence.w20", wind.turb.w20, 1, "m/s", NNEG, "mil, custom: wind speed at 20 ft"),
+    I("wind.turbulence.poe_level", wind.turb.poe_level, 1.0, 7.0, "mil: probability-of-exceedance row, 1 (2e-1) .. 7 (1e-6)"),
+    D("wind.turbulence.h_min", wind.turb.h_min, 1, "m", POS, "mil: height floor of the formulas"),
+    B("wind.turbulence.rates", wind.turb.rates, "angular-rate turbulence p, q, r (generated, not applied)"),
+    D("wind.turbulence.span", wind.turb.span, 1, "m", POS, "b, span for p, q, r"),
+    D("wind.turbulence.v_tol", wind.turb.v_tol, 1, "", RANGE(0.0, 0.1, 0), "relative change of V dt that recomputes the discrete filters"),
 
     B("aero.flapping", aero.flapping, "blade flapping on"),
     B("aero.drag", aero.drag, "aerodynamic drag on"),

@@ -13,13 +13,8 @@ static void update_outputs(const qw_model* m, qw_data* d) {
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
 }
 
-// start the turbulence at its onset, drawn from the stationary distribution
-static void turb_start_if_due(const qw_model* m, qw_data* d) {
-  const qw_turbulence* tb = &m->wind.turb;
-  if (!tb->enabled || d->turb_started || d->time < tb->t_start - 1e-12) return;
-  for (int i = 0; i < 3; i++) d->turb_state[i] = sqrt(m->der.turb_var[i]) * qw_rng_normal(&d->rng);
-  d->turb_started = 1;
-}
+// start the turbulence at its onset, drawn from the stationary distribution (src/turbulence.c)
+static void turb_start_if_due(const qw_model* m, qw_data* d) { qw_turb_start_if_due(m, d); }
 
 void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   memset(d, 0, sizeof *d);
@@ -77,21 +72,15 @@ int qw_step(const qw_model* m, qw_data* d) {
     for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i];
   }
 
-  // the turbulence V: speed relative to the mean wind at the start of the step
-  if (d->turb_started) {
-    double vr2 = 0.0;
-    for (int i = 0; i < 3; i++) vr2 += qw_sq(d->body.vel[i] - d->wind.shear[i] - d->wind.gust[i]);
-    d->turb_v = qw_turb_speed_of(&m->wind.turb, sqrt(vr2));
-  }
+  // the wind's V (speed relative to the mean wind) at the start of the step (src/wind.c)
+  qw_wind_prepare(m, d);
 
   qw_integrate(m, d, d->omega, &d->body);
   d->step++;
   d->time = (double)d->step * s->dt;
 
-  if (d->turb_started)
-    qw_turb_advance(m, d->turb_v, s->dt, d->turb_state, &d->rng);
-  else
-    turb_start_if_due(m, d);
+  // distance-domain gusts, turbulence filters or their onset (src/wind.c)
+  qw_wind_advance(m, d);
   update_outputs(m, d);
   d->diverged = check(m, d);
   return d->diverged;

@@ -22,17 +22,59 @@ typedef enum qw_integrator {
   QW_INT_RK4_RICH = 2    // RK4 + Richardson extrapolation, order 5 (reference)
 } qw_integrator;
 
-// turbulence model
+// turbulence model (docs/wind.md)
 typedef enum qw_turb_model {
-  QW_TURB_DRYDEN_PAPER = 0,  // the paper's first-order G_x, G_y, G_z
+  QW_TURB_DRYDEN_PAPER = 0,   // the paper's first-order G_x, G_y, G_z
+  QW_TURB_DRYDEN_8785C = 1,   // MIL-F-8785C Dryden: first-order u, second-order v and w
+  QW_TURB_DRYDEN_1797 = 2,    // the same filters, lengths in MIL-HDBK-1797's half-length form
+  QW_TURB_VON_KARMAN = 3,     // rational approximations of the von Karman spectra
   QW_TURB_COUNT
 } qw_turb_model;
 
-// what the turbulence filters take as V
+// what the turbulence filters (and the distance-domain gusts) take as V
 typedef enum qw_turb_speed {
   QW_TURB_V_RELATIVE = 0,  // |V_e - (V_wq + V_wt)|, floored at v_floor
   QW_TURB_V_FIXED = 1      // the constant v_fixed
 } qw_turb_speed;
+
+// where the turbulence intensities and scale lengths come from
+typedef enum qw_turb_params {
+  QW_TURB_PARAMS_EXPLICIT = 0,  // sigma[] and length[] as given
+  QW_TURB_PARAMS_MIL = 1        // from the height (MIL low altitude, POE table above 2000 ft)
+} qw_turb_params;
+
+// MIL severity: W20 and probability-of-exceedance level
+typedef enum qw_turb_severity {
+  QW_SEV_CUSTOM = 0,    // w20 and poe_level as given
+  QW_SEV_LIGHT = 1,     // W20 = 15 kt, POE 1e-2 (level 3)
+  QW_SEV_MODERATE = 2,  // W20 = 30 kt, POE 1e-3 (level 4)
+  QW_SEV_SEVERE = 3,    // W20 = 45 kt, POE 1e-5 (level 6)
+  QW_SEV_SHEAR = 4      // W20 from the shear profile at 20 ft, poe_level as given
+} qw_turb_severity;
+
+// axes of the turbulence components u, v, w
+typedef enum qw_turb_axes {
+  QW_TURB_AXES_MEAN_WIND = 0,  // u along the mean wind (wind.shear.azimuth), v to its right, w down
+  QW_TURB_AXES_EARTH = 1       // u north, v east, w down
+} qw_turb_axes;
+
+// mean-wind profile over height
+typedef enum qw_shear_profile {
+  QW_SHEAR_LOG = 0,   // V' ln(h/Z0) / ln(h'/Z0) (paper, MIL-F-8785C)
+  QW_SHEAR_POWER = 1  // V' (h/h')^alpha
+} qw_shear_profile;
+
+// what a 1-cosine gust rises over
+typedef enum qw_gust_form {
+  QW_GUST_TIME = 0,     // time since the start, rise t_m (paper: x = V0 t, d_m = V0 t_m)
+  QW_GUST_DISTANCE = 1  // distance flown through the air since the start, rise d_m (MIL)
+} qw_gust_form;
+
+// most 1-cosine gusts in a schedule
+#define QW_GUST_MAX 8
+
+// largest turbulence filter state (v, w with their angular-rate states)
+#define QW_TURB_NX 4
 
 // unit of the horizontal velocity PID output
 typedef enum qw_tilt_unit {
@@ -80,42 +122,64 @@ typedef struct qw_env {
   double gravity;  // g, m/s^2 (acts along earth +z, NED down)
 } qw_env;
 
-// log-law wind shear V_wq
+// mean wind V_wq: horizontal profile over height plus a vertical component
+// (fields after azimuth: zero keeps the paper's log law)
 typedef struct qw_shear {
   int enabled;
   double t_start;  // s
   double v_ref;    // V'_wq, wind speed at h_ref, m/s
   double h_ref;    // h', m
-  double z0;       // Z_0, surface roughness, m
+  double z0;       // Z_0, surface roughness, m (log law)
   double azimuth;  // direction the air moves toward, from north (earth x) to east, rad
+  qw_shear_profile profile;  // log (default) or power law
+  double alpha;      // power-law exponent
+  double v_vertical; // vertical mean wind, m/s, positive: air moves up (earth -z)
 } qw_shear;
 
-// 1-cosine discrete gust V_wt (time-domain form)
+// one 1-cosine discrete gust V_wt: rise, optional hold at the peak, optional fall
+// (fields after elevation: zero keeps the paper's time-domain gust that never ends)
 typedef struct qw_gust {
   int enabled;
   double t_start;    // s
-  double t_peak;     // t_m, time from start to peak, s
+  double t_peak;     // t_m, time from start to peak, s (form time)
   double v_peak;     // V_wtm, m/s
   double azimuth;    // direction the air moves toward, rad
   double elevation;  // above the horizon (positive: air moves up, earth -z), rad
+  qw_gust_form form; // time (t_m) or distance (d_m)
+  double d_m;        // rise length, m (form distance)
+  double hold;       // time (s) or distance (m) at the peak before the fall
+  double decay;      // length of the 1-cosine fall, s or m (0: the gust stays at its peak)
 } qw_gust;
 
-// turbulence V_wd
+// turbulence V_wd (fields after v_fixed left at zero keep the paper model's behaviour)
 typedef struct qw_turbulence {
   int enabled;
   qw_turb_model model;
   double t_start;     // s
-  double sigma[3];    // sigma_x, sigma_y, sigma_z, m/s
-  double length[3];   // L_x, L_y, L_z, m
+  double sigma[3];    // sigma_u, sigma_v, sigma_w (paper: x, y, z), m/s
+  double length[3];   // L_u, L_v, L_w in the model's own convention, m
   qw_turb_speed speed;
   double v_floor;     // lower bound on V, m/s
   double v_fixed;     // V when speed == QW_TURB_V_FIXED, m/s
+  qw_turb_axes axes;  // axes of u, v, w
+  qw_turb_params params;      // explicit sigma/length, or MIL from the height
+  qw_turb_severity severity;  // for params == MIL
+  double w20;         // wind speed at 20 ft, m/s (severity custom)
+  int poe_level;      // probability-of-exceedance row 1..7 (severity custom or shear)
+  double h_min;       // height floor of the MIL formulas, m
+  int rates;          // also generate angular-rate turbulence p, q, r
+  double span;        // b, rotor-to-rotor span for p, q, r, m
+  double v_tol;       // relative change of V dt (or of the parameters) that recomputes the
+                      // discrete filters (0: whenever it changes)
 } qw_turbulence;
 
 // the whole wind field
 typedef struct qw_wind {
   qw_shear shear;
-  qw_gust gust;
+  union {
+    qw_gust gust;                  // the first gust of the schedule (the paper's)
+    qw_gust gusts[QW_GUST_MAX];    // the schedule; gusts[0] is gust
+  };
   qw_turbulence turb;
 } qw_wind;
 
@@ -174,6 +238,22 @@ typedef struct qw_scenario {
   double ground_h;       // the vehicle reaching this height (m) ends the run
 } qw_scenario;
 
+// one turbulence channel as a normalised filter: unit sigma, unit white noise of one-sided
+// PSD 1, distance flown through the air in units of its scale length (docs/wind.md,
+// "Discretisation"). Channels: 0 u, 1 v (+ r), 2 w (+ q), 3 p.
+typedef struct qw_turb_filter {
+  int n;                              // state size (0: channel unused)
+  int nout;                           // outputs: 1, or 2 with an angular rate
+  double a[QW_TURB_NX][QW_TURB_NX];   // dx/ds = a x + b noise, s in scale lengths
+  double b[QW_TURB_NX];
+  double c[2][QW_TURB_NX];            // output rows: velocity per sigma; rate per sigma/L
+  double p[QW_TURB_NX][QW_TURB_NX];   // stationary covariance
+  double p_chol[QW_TURB_NX][QW_TURB_NX];  // its lower Cholesky factor (start-up draw)
+  double var[2];                      // stationary variance of each output row
+  int order[QW_TURB_NX];              // state order of the noise factor: the states the
+                                      // noise reaches first (largest step covariance) first
+} qw_turb_filter;
+
 // derived quantities filled by qw_model_compile (do not set by hand)
 typedef struct qw_derived {
   double rotor_pos[4][2];   // rotor (x, y) in body FRD, m
@@ -184,7 +264,7 @@ typedef struct qw_derived {
   double omega_hover;       // rad/s
   double ln_h_ref_z0;       // ln(h'/Z0)
   double ln_z0;             // ln(Z0)
-  double turb_var[3];       // stationary variance of each turbulence axis, (m/s)^2
+  double turb_var[3];       // stationary variance of each turbulence axis (explicit sigma), (m/s)^2
   double d_alpha;           // derivative low-pass gain per step, 1 - exp(-dt/d_tau)
   double thrust_max;        // 4 c_T omega_max^2, N
   double inv_mass;          // 1/m, 1/kg
@@ -192,7 +272,21 @@ typedef struct qw_derived {
   double inv_dt;            // 1/dt, 1/s
   double cos_max_tilt;      // cos(scenario.max_tilt)
   double shear_dir[3];      // unit vector, earth NED
-  double gust_dir[3];       // unit vector, earth NED
+  union {
+    double gust_dir[3];                 // unit vector of the first gust, earth NED
+    double gust_dirs[QW_GUST_MAX][3];   // of every gust of the schedule
+  };
+  // wind (src/wind.c, qw_wind_compile)
+  double ln_h_ref;          // ln(h'), power-law shear
+  int n_gust_time;          // enabled time-domain gusts, and their indices
+  int gust_time[QW_GUST_MAX];
+  int n_gust_dist;          // enabled distance-domain gusts, and their indices
+  int gust_dist[QW_GUST_MAX];
+  double gust_dist_t0;      // earliest start of a distance-domain gust, s
+  double turb_axes[3][3];   // turbulence axes (columns u, v, w) in earth NED
+  int turb_axes_identity;   // turb_axes is the identity
+  double turb_p_scale;      // 4b/pi, the p channel's scale length, m
+  qw_turb_filter turb_filter[4];  // normalised filters at the explicit lengths
   int compiled;
 } qw_derived;
 
@@ -234,11 +328,33 @@ typedef struct qw_rng {
 
 // wind at one instant, all earth NED, m/s (air velocity)
 typedef struct qw_wind_sample {
-  double shear[3];   // V_wq
-  double gust[3];    // V_wt
+  double shear[3];   // V_wq (with the vertical component)
+  double gust[3];    // V_wt, every gust of the schedule
   double turb[3];    // V_wd
   double total[3];   // V_w
+  double turb_uvw[3];  // V_wd in the turbulence axes (u, v, w), m/s
+  double turb_pqr[3];  // angular-rate turbulence p, q, r about the turbulence axes, rad/s
+                       // (generated, not applied to the dynamics)
 } qw_wind_sample;
+
+// turbulence state of one run (src/turbulence.c)
+typedef struct qw_turb_state {
+  int started;
+  double h;             // height the parameters are for, m (-1: none yet)
+  double sigma[3];      // sigma_u, sigma_v, sigma_w in use, m/s
+  double length[3];     // filter lengths L_u, L_v, L_w in use (MIL-F-8785C form), m
+  double sigma_p;       // p intensity in use, rad/s
+  double ds;            // V dt the discrete matrices are for, m (0: none yet)
+  uint64_t n_discretise;  // how often the discrete matrices were computed
+  qw_turb_filter f[4];  // the filters in use
+  double phi[4][QW_TURB_NX][QW_TURB_NX];  // state transition of each channel
+  double g[4][QW_TURB_NX][QW_TURB_NX];    // lower factor of its noise covariance, in the
+                                          // filter's order (state f.order[i] gets row i)
+  double x[4][QW_TURB_NX];  // filter states (dryden-paper: x[i][0], m/s)
+  double uvw[3];        // output, turbulence axes, m/s
+  double pqr[3];        // angular rates, turbulence axes, rad/s
+  double earth[3];      // uvw in earth NED, m/s
+} qw_turb_state;
 
 // per-run state
 typedef struct qw_data {
@@ -256,10 +372,14 @@ typedef struct qw_data {
   double att_cmd[3];    // roll, pitch, yaw command, rad
   double rate_cmd[3];   // p, q, r command, rad/s
   double u[4];          // U1 thrust N, U2..U4 moments N m (as commanded)
-  // turbulence
-  double turb_state[3]; // filter output, turbulence axes, m/s
-  double turb_v;        // V used by the filters this step, m/s
-  int turb_started;
+  // wind state (src/wind.c, src/turbulence.c)
+  double turb_state[3]; // the wind held over a step, earth NED, m/s: turbulence V_wd plus
+                        // the distance-domain gusts (the integrator adds it to the mean wind)
+  double turb_v;        // V of the turbulence filters and distance gusts this step, m/s
+  int turb_started;     // turb_state is live (turbulence started or a distance gust begun)
+  double turb_h;        // height at the start of this step, m
+  double gust_dist[QW_GUST_MAX];  // distance flown through the air since each gust began, m
+  qw_turb_state turb;
   qw_rng rng;
   uint64_t seed;
   // outputs of the last step

@@ -8,6 +8,7 @@
 #include "paper.h"
 #include "runner.h"
 #include "sweep.h"
+#include "wind_cmd.h"
 
 #define MAX_SETS 256
 
@@ -272,6 +273,7 @@ int main(int argc, char** argv) {
   if (!strcmp(c, "paper")) return cmd_paper(argc, argv);
   if (!strcmp(c, "check")) return cmd_check(argc, argv);
   if (!strcmp(c, "sweep")) return qwc_cmd_sweep(argc, argv);
+  if (!strcmp(c, "wind")) return qwc_cmd_wind(argc, argv);
   if (!strcmp(c, "params")) return cmd_params(argc, argv);
   if (!strcmp(c, "version") || !strcmp(c, "--version")) {
     printf("quadwind %s\n", QW_VERSION_STRING);

@@ -1,0 +1,421 @@
+// Turbulence: the models' normalised filters, their exact discretisation, the per-run
+// cache of the discrete matrices, start-up and stepping (docs/wind.md, "Discretisation").
+//
+// Every standard channel is a filter H(s) = sigma sqrt(T) k N(z)/D(z), z = T s, T = L/V,
+// driven by white noise of one-sided PSD 1. In the distance flown through the air,
+// measured in scale lengths (s_hat = V t / L), the state obeys dx = A x ds_hat + B dW with
+// A, B free of V, L and sigma, so one step of V dt is exactly
+//   x <- Phi x + G eta,  Phi = exp(A V dt / L),  G G^T = Q = P - Phi P Phi^T,
+// P the stationary covariance (A P + P A^T + pi B B^T = 0; Q equals Van Loan's integral).
+// The variance stays sigma^2 (C P C^T) for any step and any change of V between steps.
+#include <math.h>
+#include <string.h>
+
+#include "wind_internal.h"
+
+#define NX QW_TURB_NX
+
+static const char* const model_names[] = {"dryden-paper", "dryden-mil-f-8785c",
+                                          "dryden-mil-hdbk-1797", "von-karman"};
+
+const char* qw_turb_model_name(qw_turb_model model) {
+  return model >= 0 && model < QW_TURB_COUNT ? model_names[model] : "unknown";
+}
+
+// ---------------------------------------------------------------- small linear algebra
+
+void qw_mat_mul_n(int n, const double* a, const double* b, double* c) {
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      double s = 0.0;
+      for (int k = 0; k < n; k++) s += a[i * n + k] * b[k * n + j];
+      c[i * n + j] = s;
+    }
+}
+
+static double norm_inf(int n, const double* a) {
+  double m = 0.0;
+  for (int i = 0; i < n; i++) {
+    double s = 0.0;
+    for (int j = 0; j < n; j++) s += fabs(a[i * n + j]);
+    if (s > m) m = s;
+  }
+  return m;
+}
+
+void qw_expm(int n, const double* a, double* e) {
+  double s[64], term[64], tmp[64];
+  double nrm = norm_inf(n, a);
+  int sq = 0;
+  double scale = 1.0;
+  while (nrm * scale > 0.5 && sq < 60) {
+    scale *= 0.5;
+    sq++;
+  }
+  // Taylor series of exp(scale A) until the terms stop mattering
+  for (int i = 0; i < n * n; i++) {
+    s[i] = (i % (n + 1)) == 0 ? 1.0 : 0.0;
+    term[i] = s[i];
+  }
+  for (int k = 1; k <= 30; k++) {
+    qw_mat_mul_n(n, term, a, tmp);
+    double f = scale / k, tn = 0.0;
+    for (int i = 0; i < n * n; i++) {
+      term[i] = tmp[i] * f;
+      s[i] += term[i];
+    }
+    tn = norm_inf(n, term);
+    if (tn <= 1e-18 * norm_inf(n, s)) break;
+  }
+  for (int k = 0; k < sq; k++) {
+    qw_mat_mul_n(n, s, s, tmp);
+    memcpy(s, tmp, sizeof(double) * (size_t)(n * n));
+  }
+  memcpy(e, s, sizeof(double) * (size_t)(n * n));
+}
+
+void qw_van_loan(int n, const double* a, const double* bwb, double dt, double* phi, double* qd) {
+  // M = [[-A, BWB^T], [0, A^T]] dt; exp(M) = [[., F12], [0, F22]]:
+  // phi = F22^T, qd = phi F12
+  int m = 2 * n;
+  double M[64], E[64];
+  memset(M, 0, sizeof M);
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      M[i * m + j] = -a[i * n + j] * dt;
+      M[i * m + n + j] = bwb[i * n + j] * dt;
+      M[(n + i) * m + n + j] = a[j * n + i] * dt;
+    }
+  qw_expm(m, M, E);
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) phi[i * n + j] = E[(n + j) * m + n + i];
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      double s = 0.0;
+      for (int k = 0; k < n; k++) s += phi[i * n + k] * E[k * m + n + j];
+      qd[i * n + j] = s;
+    }
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < i; j++) qd[i * n + j] = qd[j * n + i] = 0.5 * (qd[i * n + j] + qd[j * n + i]);
+}
+
+int qw_chol_n(int n, const double* a, double* l) {
+  int clamped = 0;
+  double dmax = 0.0;
+  for (int i = 0; i < n; i++)
+    if (a[i * n + i] > dmax) dmax = a[i * n + i];
+  for (int i = 0; i < n * n; i++) l[i] = 0.0;
+  for (int j = 0; j < n; j++) {
+    double d = a[j * n + j];
+    for (int k = 0; k < j; k++) d -= l[j * n + k] * l[j * n + k];
+    // a pivot lost to rounding (a direction with next to no noise): no noise there
+    if (!(d > 1e-15 * dmax)) {
+      clamped++;
+      continue;
+    }
+    double ljj = sqrt(d);
+    l[j * n + j] = ljj;
+    for (int i = j + 1; i < n; i++) {
+      double s = a[i * n + j];
+      for (int k = 0; k < j; k++) s -= l[i * n + k] * l[j * n + k];
+      l[i * n + j] = s / ljj;
+    }
+  }
+  return clamped;
+}
+
+int qw_lyap_n(int n, const double* a, const double* q, double* p) {
+  // (I (x) A + A (x) I) vec(P) = -vec(Q), Gaussian elimination with partial pivoting
+  int N = n * n;
+  double M[16][17];
+  for (int r = 0; r < N; r++) {
+    int i = r / n, j = r % n;  // unknown P[i][j] is column r
+    for (int c = 0; c < N; c++) M[r][c] = 0.0;
+    for (int k = 0; k < n; k++) {
+      M[r][k * n + j] += a[i * n + k];  // (A P)_ij = A_ik P_kj
+      M[r][i * n + k] += a[j * n + k];  // (P A^T)_ij = P_ik A_jk
+    }
+    M[r][N] = -q[i * n + j];
+  }
+  for (int c = 0; c < N; c++) {
+    int piv = c;
+    for (int r = c + 1; r < N; r++)
+      if (fabs(M[r][c]) > fabs(M[piv][c])) piv = r;
+    if (fabs(M[piv][c]) < 1e-300) return -1;
+    if (piv != c)
+      for (int k = 0; k <= N; k++) {
+        double t = M[c][k];
+        M[c][k] = M[piv][k];
+        M[piv][k] = t;
+      }
+    for (int r = c + 1; r < N; r++) {
+      double f = M[r][c] / M[c][c];
+      if (f == 0.0) continue;
+      for (int k = c; k <= N; k++) M[r][k] -= f * M[c][k];
+    }
+  }
+  double x[16];
+  for (int r = N - 1; r >= 0; r--) {
+    double s = M[r][N];
+    for (int k = r + 1; k < N; k++) s -= M[r][k] * x[k];
+    x[r] = s / M[r][r];
+  }
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) p[i * n + j] = 0.5 * (x[i * n + j] + x[j * n + i]);
+  return 0;
+}
+
+// ---------------------------------------------------------------- filters
+
+void qw_turb_filter_build(qw_turb_model model, int ch, double beta, qw_turb_filter* f) {
+  memset(f, 0, sizeof *f);
+  qw_tf t = model == QW_TURB_VON_KARMAN ? qw_von_karman_tf(ch) : qw_dryden_mil_tf(ch);
+  int n = t.n;
+  double lead = t.den[n];
+  // controllable canonical form of k N(z) / D(z) (D made monic)
+  for (int i = 0; i + 1 < n; i++) f->a[i][i + 1] = 1.0;
+  for (int j = 0; j < n; j++) f->a[n - 1][j] = -t.den[j] / lead;
+  f->b[n - 1] = 1.0;
+  for (int j = 0; j < n; j++) f->c[0][j] = t.k * t.num[j] / lead;
+  f->nout = 1;
+  if (beta > 0.0 && (ch == 1 || ch == 2)) {
+    // rate filter: x_f' = (y - x_f)/beta, rate = sign (y - x_f)/beta (per sigma/L):
+    // (s/V) / (1 + beta T s) applied to the velocity, in z = T s
+    double sign = ch == 2 ? 1.0 : -1.0;  // q = +dw/dx, r = -dv/dx
+    for (int j = 0; j < n; j++) {
+      f->a[n][j] = f->c[0][j] / beta;
+      f->c[1][j] = sign * f->c[0][j] / beta;
+    }
+    f->a[n][n] = -1.0 / beta;
+    f->c[1][n] = -sign / beta;
+    n++;
+    f->nout = 2;
+  }
+  f->n = n;
+  double A[NX * NX], Q[NX * NX], P[NX * NX], L[NX * NX];
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      A[i * n + j] = f->a[i][j];
+      Q[i * n + j] = QW_PI * f->b[i] * f->b[j];  // unit one-sided PSD: intensity pi
+    }
+  qw_lyap_n(n, A, Q, P);
+  qw_chol_n(n, P, L);
+  // the noise factor's order: by the step covariance at a short step, largest first, so
+  // that the factor's small pivots (a noise reaching a state only through integrations,
+  // covariance ~ step^3, ^5) come last and the factor is continuous in the step
+  double Phi[NX * NX], Qd[NX * NX];
+  qw_van_loan(n, A, Q, 1e-3, Phi, Qd);
+  for (int i = 0; i < n; i++) f->order[i] = i;
+  for (int i = 1; i < n; i++)
+    for (int j = i; j > 0 && Qd[f->order[j] * (n + 1)] > Qd[f->order[j - 1] * (n + 1)]; j--) {
+      int tmp = f->order[j];
+      f->order[j] = f->order[j - 1];
+      f->order[j - 1] = tmp;
+    }
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      f->p[i][j] = P[i * n + j];
+      f->p_chol[i][j] = L[i * n + j];
+    }
+  for (int r = 0; r < f->nout; r++) {
+    double v = 0.0;
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) v += f->c[r][i] * f->p[i][j] * f->c[r][j];
+    f->var[r] = v;
+  }
+}
+
+double qw_turb_psd(qw_turb_model model, int i, double sigma, double L, double V, double omega) {
+  double given[3] = {L, L, L}, lf[3];
+  qw_turb_filter_lengths(model, given, lf);
+  switch (model) {
+    case QW_TURB_DRYDEN_PAPER: return qw_dryden_paper_psd(i, sigma, L, V, omega);
+    case QW_TURB_VON_KARMAN: return qw_von_karman_psd_rational(i, sigma, lf[i], V, omega);
+    default: return qw_dryden_mil_psd(i, sigma, lf[i], V, omega);
+  }
+}
+
+// ---------------------------------------------------------------- the run's turbulence
+
+// scale length of channel ch, m
+static double channel_scale(const qw_model* m, const qw_turb_state* ts, int ch) {
+  return ch < 3 ? ts->length[ch] : m->der.turb_p_scale;
+}
+
+// the rate filters' span ratios at the lengths in use
+static void rate_betas(const qw_model* m, const qw_turb_state* ts, double beta[3]) {
+  double b = m->wind.turb.span;
+  beta[0] = 0.0;
+  beta[1] = 3.0 * b / (QW_PI * ts->length[1]);
+  beta[2] = 4.0 * b / (QW_PI * ts->length[2]);
+}
+
+// parameters at height h; returns 1 if the filter lengths changed
+static int set_params(const qw_model* m, qw_turb_state* ts, double h) {
+  double sigma[3], length[3], sp;
+  qw_turb_params_at(m, h, sigma, length, &sp);
+  int paper = m->wind.turb.model == QW_TURB_DRYDEN_PAPER;
+  if (paper && ts->started)
+    for (int i = 0; i < 3; i++)  // the paper's states are in m/s: keep their variance
+      if (ts->sigma[i] > 0.0) ts->x[i][0] *= sigma[i] / ts->sigma[i];
+  int changed = 0;
+  for (int i = 0; i < 3; i++) {
+    if (length[i] != ts->length[i]) changed = 1;
+    ts->sigma[i] = sigma[i];
+    ts->length[i] = length[i];
+  }
+  ts->sigma_p = sp;
+  ts->h = h;
+  if (changed && !paper && m->wind.turb.rates && m->wind.turb.params == QW_TURB_PARAMS_MIL) {
+    // the rate filters depend on span / length: rebuild them (the state carries over)
+    double beta[3];
+    rate_betas(m, ts, beta);
+    for (int ch = 1; ch < 3; ch++) qw_turb_filter_build(m->wind.turb.model, ch, beta[ch], &ts->f[ch]);
+  }
+  if (changed) ts->ds = 0.0;
+  return changed;
+}
+
+// refresh the parameters if the height moved by more than the tolerance
+static void update_params(const qw_model* m, qw_turb_state* ts, double h) {
+  const qw_turbulence* tb = &m->wind.turb;
+  if (tb->params != QW_TURB_PARAMS_MIL) return;
+  double hc = h > tb->h_min ? h : tb->h_min, ho = ts->h > tb->h_min ? ts->h : tb->h_min;
+  if (hc == ho) return;
+  if (fabs(hc - ho) > tb->v_tol * ho) set_params(m, ts, h);
+}
+
+// the discrete matrices of every channel for a step of ds = V dt through the air
+static void discretise(const qw_model* m, qw_turb_state* ts, double ds) {
+  for (int ch = 0; ch < 4; ch++) {
+    const qw_turb_filter* f = &ts->f[ch];
+    int n = f->n;
+    if (n == 0) continue;
+    double delta = ds / channel_scale(m, ts, ch);
+    double A[NX * NX], E[NX * NX], PE[NX * NX], Q[NX * NX], Qo[NX * NX], G[NX * NX],
+        P[NX * NX];
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) {
+        A[i * n + j] = f->a[i][j] * delta;
+        P[i * n + j] = f->p[i][j];
+      }
+    qw_expm(n, A, E);
+    // Q = P - E P E^T
+    qw_mat_mul_n(n, E, P, PE);
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j <= i; j++) {
+        double s = 0.0;
+        for (int k = 0; k < n; k++) s += PE[i * n + k] * E[j * n + k];
+        Q[i * n + j] = Q[j * n + i] = P[i * n + j] - s;
+      }
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) Qo[i * n + j] = Q[f->order[i] * n + f->order[j]];
+    qw_chol_n(n, Qo, G);
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) {
+        ts->phi[ch][i][j] = E[i * n + j];
+        ts->g[ch][i][j] = G[i * n + j];
+      }
+  }
+  ts->ds = ds;
+  ts->n_discretise++;
+}
+
+// outputs from the filter states; rotation into earth NED
+static void outputs(const qw_model* m, qw_turb_state* ts) {
+  if (m->wind.turb.model != QW_TURB_DRYDEN_PAPER) {
+    for (int ch = 0; ch < 3; ch++) {
+      const qw_turb_filter* f = &ts->f[ch];
+      double y = 0.0;
+      for (int j = 0; j < f->n; j++) y += f->c[0][j] * ts->x[ch][j];
+      ts->uvw[ch] = ts->sigma[ch] * y;
+    }
+    if (m->wind.turb.rates) {
+      double y[3] = {0.0, 0.0, 0.0};
+      for (int j = 0; j < ts->f[3].n; j++) y[0] += ts->f[3].c[0][j] * ts->x[3][j];
+      for (int ch = 1; ch < 3; ch++)
+        for (int j = 0; j < ts->f[ch].n; j++) y[ch] += ts->f[ch].c[1][j] * ts->x[ch][j];
+      ts->pqr[0] = ts->sigma_p * y[0];
+      ts->pqr[1] = ts->sigma[2] / ts->length[2] * y[2];  // q from w
+      ts->pqr[2] = ts->sigma[1] / ts->length[1] * y[1];  // r from v
+    }
+  }
+  if (m->der.turb_axes_identity) {
+    for (int i = 0; i < 3; i++) ts->earth[i] = ts->uvw[i];
+  } else {
+    qw_mat_vec(m->der.turb_axes, ts->uvw, ts->earth);
+  }
+}
+
+void qw_turb_start_if_due(const qw_model* m, qw_data* d) {
+  const qw_turbulence* tb = &m->wind.turb;
+  qw_turb_state* ts = &d->turb;
+  if (!tb->enabled || ts->started || d->time < tb->t_start - 1e-12) return;
+  memset(ts->length, 0, sizeof ts->length);
+  set_params(m, ts, -d->body.pos[2]);
+  if (tb->model == QW_TURB_DRYDEN_PAPER) {
+    qw_dryden_paper_start(m, d);
+  } else {
+    if (!(tb->rates && tb->params == QW_TURB_PARAMS_MIL)) {
+      memcpy(ts->f, m->der.turb_filter, sizeof ts->f);
+    } else {
+      double beta[3];
+      rate_betas(m, ts, beta);
+      for (int ch = 0; ch < 4; ch++)
+        qw_turb_filter_build(tb->model, ch, ch == 3 || ch == 0 ? 0.0 : beta[ch], &ts->f[ch]);
+    }
+    if (!tb->rates) ts->f[3].n = 0;
+    for (int ch = 0; ch < 4; ch++) {
+      const qw_turb_filter* f = &ts->f[ch];
+      double eta[NX];
+      for (int j = 0; j < f->n; j++) eta[j] = qw_turb_normal(&d->rng);
+      for (int i = 0; i < f->n; i++) {
+        double s = 0.0;
+        for (int j = 0; j <= i; j++) s += f->p_chol[i][j] * eta[j];
+        ts->x[ch][i] = s;
+      }
+    }
+    ts->ds = 0.0;
+  }
+  ts->started = 1;
+  outputs(m, ts);
+  qw_wind_hold(m, d);
+}
+
+void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt) {
+  const qw_turbulence* tb = &m->wind.turb;
+  qw_turb_state* ts = &d->turb;
+  update_params(m, ts, d->turb_h);
+  if (tb->model == QW_TURB_DRYDEN_PAPER) {
+    if (tb->params == QW_TURB_PARAMS_EXPLICIT) {
+      // the core's step, bit for bit
+      double x[3] = {ts->x[0][0], ts->x[1][0], ts->x[2][0]};
+      qw_turb_advance(m, v, dt, x, &d->rng);
+      for (int i = 0; i < 3; i++) ts->uvw[i] = ts->x[i][0] = x[i];
+    } else {
+      qw_dryden_paper_step(m, d, v, dt);
+    }
+  } else {
+    double ds = v * dt;
+    if (!(ts->ds > 0.0) || fabs(ds - ts->ds) > tb->v_tol * ts->ds) discretise(m, ts, ds);
+    for (int ch = 0; ch < 4; ch++) {
+      int n = ts->f[ch].n;
+      if (n == 0) continue;
+      const int* o = ts->f[ch].order;
+      double eta[NX], xn[NX];
+      for (int j = 0; j < n; j++) eta[j] = qw_turb_normal(&d->rng);
+      for (int i = 0; i < n; i++) {
+        double s = 0.0;
+        for (int j = 0; j < n; j++) s += ts->phi[ch][i][j] * ts->x[ch][j];
+        xn[i] = s;
+      }
+      for (int i = 0; i < n; i++) {
+        double s = 0.0;
+        for (int j = 0; j <= i; j++) s += ts->g[ch][i][j] * eta[j];
+        xn[o[i]] += s;
+      }
+      for (int i = 0; i < n; i++) ts->x[ch][i] = xn[i];
+    }
+  }
+  outputs(m, ts);
+}
