@@ -79,6 +79,12 @@ add_library(quadwind_cli STATIC tools/cli/config.c tools/cli/runner.c tools/cli/
 target_include_directories(quadwind_cli PUBLIC tools/cli ${LIBCONFIG_INCLUDE_DIR})
 target_link_libraries(quadwind_cli PUBLIC quadwind_static ${LIBCONFIG_LIBRARY})
 
+# figures (gnuplot, run as a program) and the report
+add_library(quadwind_plot STATIC tools/cli/plot.c tools/cli/report.c)
+target_include_directories(quadwind_plot PUBLIC tools/cli)
+target_link_libraries(quadwind_plot PUBLIC m)
+target_link_libraries(quadwind_cli PUBLIC quadwind_plot)
+
 add_executable(quadwind tools/cli/main.c)
 target_link_libraries(quadwind PRIVATE quadwind_cli)
 

@@ -7,6 +7,6 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake pkg-config \
-  libconfig-dev libcmocka-dev libfftw3-dev \
+  libconfig-dev libcmocka-dev libfftw3-dev zlib1g-dev \
   gnuplot-nox openmpi-bin libopenmpi-dev >/dev/null
 echo "install-deps: done"

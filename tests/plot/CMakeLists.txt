@@ -1,11 +1,7 @@
 # quadwind_plot: the figures and report module of the command-line tool
 # (tools/cli/plot.c, report.c), and its tests. Added from the top level with
 # add_subdirectory(tests/plot); paths are relative to this folder.
-set(QWC_CLI_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/cli)
-
-add_library(quadwind_plot STATIC ${QWC_CLI_DIR}/plot.c ${QWC_CLI_DIR}/report.c)
-target_include_directories(quadwind_plot PUBLIC ${QWC_CLI_DIR})
-target_link_libraries(quadwind_plot PUBLIC m)
+# (the library quadwind_plot itself is defined in the top-level CMakeLists.txt)
 
 # sample run folders, simulated with the library (stands in for the runner)
 add_library(qwc_sample STATIC sample.c)

@@ -6,6 +6,7 @@
 
 #include "config.h"
 #include "paper.h"
+#include "plot.h"
 #include "runner.h"
 #include "sweep.h"
 #include "wind_cmd.h"
@@ -20,6 +21,7 @@ static const char* const usage_main =
     "commands:\n"
     "  run [FILE]     fly one scenario (FILE, or the paper's hover by default)\n"
     "  paper          the paper's study: hover and tracking in four aero cases\n"
+    "  plot DIR       figures and a report of a run or study folder\n"
     "  check FILE     validate a scenario file and its overrides, fly nothing\n"
     "  sweep FILE     a campaign: Monte Carlo seeds and parameter sweeps, all cores\n"
     "  params         list every parameter key with its unit and default\n"
@@ -51,7 +53,15 @@ static const char* const usage_paper =
     "  --out DIR         output folder (default results/paper)\n"
     "  --seed N          turbulence seed (default 1)\n"
     "  --set KEY=VALUE   override a parameter in every run (not the aero case)\n"
-    "  --no-plots        skip the figures and the report\n";
+    "  --no-plots        skip the figures (the report is still written)\n";
+
+static const char* const usage_plot =
+    "usage: quadwind plot DIR\n"
+    "\n"
+    "Draws the figures of a run folder (from quadwind run) or of a study folder\n"
+    "(from quadwind paper) into DIR/figures/, with the gnuplot script of each\n"
+    "figure beside it, and writes DIR/report.html and DIR/report.md. Needs gnuplot\n"
+    "(apt-get install gnuplot-nox). docs/figures.md describes the figures.\n";
 
 static const char* const usage_check =
     "usage: quadwind check FILE [--set KEY=VALUE]...\n"
@@ -236,6 +246,26 @@ static int cmd_check(int argc, char** argv) {
   return 0;
 }
 
+static int cmd_plot(int argc, char** argv) {
+  if (argc > 2 && is_help(argv[2])) return fputs(usage_plot, stdout), 0;
+  if (argc != 3 || argv[2][0] == '-') {
+    fprintf(stderr, "quadwind plot: one run or study folder is needed (see quadwind plot --help)\n");
+    return 2;
+  }
+  char err[1024];
+  int rc = qwc_plot_dir(argv[2], err, sizeof err);
+  if (rc != 0) {
+    fprintf(stderr, "quadwind plot: %s\n", err);
+    return 2;
+  }
+  if (qwc_report_write(argv[2], QW_VERSION_STRING, err, sizeof err)) {
+    fprintf(stderr, "quadwind plot: report: %s\n", err);
+    return 2;
+  }
+  printf("figures in %s/figures/, report in %s/report.html\n", argv[2], argv[2]);
+  return 0;
+}
+
 static int cmd_params(int argc, char** argv) {
   if (argc > 2 && is_help(argv[2])) return fputs(usage_params, stdout), 0;
   if (argc > 2) {
@@ -272,6 +302,7 @@ int main(int argc, char** argv) {
   if (!strcmp(c, "run")) return cmd_run(argc, argv);
   if (!strcmp(c, "paper")) return cmd_paper(argc, argv);
   if (!strcmp(c, "check")) return cmd_check(argc, argv);
+  if (!strcmp(c, "plot")) return cmd_plot(argc, argv);
   if (!strcmp(c, "sweep")) return qwc_cmd_sweep(argc, argv);
   if (!strcmp(c, "wind")) return qwc_cmd_wind(argc, argv);
   if (!strcmp(c, "params")) return cmd_params(argc, argv);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "plot.h"
 #include "runner.h"
 
 static const char* const cases[4] = {"none", "flapping", "drag", "both"};
@@ -125,7 +126,20 @@ int qwc_paper(const qwc_paper_opts* o, FILE* out) {
     fprintf(stderr, "quadwind paper: %s\n", err);
     return 2;
   }
-  fprintf(out, "\nresults in %s/ (hover/<case>/, track/<case>/, paper_table.md, paper_table.csv)\n",
-          o->out_dir);
+  if (o->plots) {
+    int pr = qwc_plot_study(o->out_dir, err, sizeof err);
+    if (pr == QWC_PLOT_NO_GNUPLOT)
+      fprintf(stderr, "quadwind paper: %s\n", err);
+    else if (pr != 0) {
+      fprintf(stderr, "quadwind paper: figures: %s\n", err);
+      return 2;
+    }
+  }
+  if (qwc_report_write(o->out_dir, QW_VERSION_STRING, err, sizeof err)) {
+    fprintf(stderr, "quadwind paper: report: %s\n", err);
+    return 2;
+  }
+  fprintf(out, "\nresults in %s/: report.html, report.md, paper_table.md, paper_table.csv, "
+          "figures/, hover/<case>/, track/<case>/\n", o->out_dir);
   return any_div ? 3 : 0;
 }
