@@ -1,6 +1,6 @@
 # The command-line tool, tested as a user runs it.
 set(QW_CLI_TESTS
-  help run_files same_seed bad_input divergence paper presets check params overrides)
+  help run_files same_seed bad_input divergence paper presets check params overrides plot no_gnuplot)
 foreach(t ${QW_CLI_TESTS})
   add_test(NAME cli_${t}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${t}

@@ -175,6 +175,36 @@ overrides)
   awk -v y="$yaw" 'BEGIN { exit !(y > 89.9 && y < 90.1) }' || fail "yaw held at 90 deg: $yaw"
   awk -F, 'NR > 1 && $32 != 0 { bad = 1 } END { exit bad }' o/timeseries.csv || fail "turbulence not off"
   ;;
+plot)
+  # quadwind paper draws the study's figures and writes the report
+  expect 0 "$QW" paper --out p $short
+  for f in report.html report.md figures/hover_position.png figures/track_attitude.png \
+           hover/both/figures/position.png track/drag/figures/wind.png; do
+    [ -s p/$f ] || fail "p/$f missing"
+  done
+  grep -q 'report.html' out.txt || fail "paper does not point to the report"
+  # quadwind plot on a run folder
+  expect 0 "$QW" run $short --out r
+  expect 0 "$QW" plot r
+  for f in position attitude wind rotors error path; do
+    [ -s r/figures/$f.png ] && [ -s r/figures/$f.gp ] || fail "r/figures/$f missing"
+  done
+  [ -s r/report.html ] || fail "no report for a run folder"
+  expect 2 "$QW" plot
+  expect 2 "$QW" plot nowhere
+  ;;
+no_gnuplot)
+  # without gnuplot on the PATH: paper still writes every result and says how to get figures
+  mkdir -p emptybin
+  expect 0 env PATH="$PWD/emptybin" "$QW" paper --out p $short
+  grep -qi "gnuplot" err.txt || fail "no message about gnuplot: $(cat err.txt)"
+  grep -q "apt-get install gnuplot-nox" err.txt || fail "no hint how to get the figures"
+  [ -s p/paper_table.csv ] && [ -s p/hover/both/summary.json ] && [ -s p/report.html ] || fail "results missing"
+  ls p/figures/*.png >/dev/null 2>&1 && fail "figures without gnuplot?"
+  expect 0 "$QW" run $short --out r
+  expect 2 env PATH="$PWD/emptybin" "$QW" plot r
+  grep -q "apt-get install gnuplot-nox" err.txt || fail "plot without gnuplot: $(cat err.txt)"
+  ;;
 *) fail "unknown test $T" ;;
 esac
 [ $fails -eq 0 ] && echo "cli_$T: ok" || { echo "cli_$T: $fails failure(s)"; exit 1; }
