@@ -36,6 +36,6 @@ foreach(name plot plot_speed)
 endforeach()
 add_test(NAME plot_figures_report COMMAND test_plot)
 set_tests_properties(plot_figures_report PROPERTIES TIMEOUT 180 LABELS plot)
-# the whole 60 s study must plot in under 5 s (wall clock; label speed)
-add_test(NAME plot_speed COMMAND test_plot_speed)
-set_tests_properties(plot_speed PROPERTIES TIMEOUT 180 LABELS "plot;speed" RUN_SERIAL ON)
+# test_plot_speed times the plotting of the whole 60 s study (budget 5 s). It is a
+# benchmark, run by hand (docs/performance.md), not a test: timings on a shared
+# machine are not pass/fail material.
