@@ -28,8 +28,28 @@ static int keep_rec(void* ctx, const qwc_rec* r) {
   return 0;
 }
 
-// one campaign on `jobs` threads; vehicle-steps per second, or -1
-static double run_once(const qwc_campaign* c, int jobs, qwc_rec* recs, double* wall) {
+static double cpu_s(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+         (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
+// the 1-minute load average before we start (Linux), or -1
+static double load1(void) {
+  FILE* f = fopen("/proc/loadavg", "r");
+  double v = -1.0;
+  if (f) {
+    if (fscanf(f, "%lf", &v) != 1) v = -1.0;
+    fclose(f);
+  }
+  return v;
+}
+
+// one campaign on `jobs` threads; vehicle-steps per second, or -1; *cpu: the
+// processor time it took (all threads)
+static double run_once(const qwc_campaign* c, int jobs, qwc_rec* recs, double* wall,
+                       double* cpu) {
   keep k = {recs, qwc_campaign_runs(c)};
   qwc_exec e;
   memset(&e, 0, sizeof e);
@@ -38,9 +58,10 @@ static double run_once(const qwc_campaign* c, int jobs, qwc_rec* recs, double* w
   e.on_rec = keep_rec;
   e.ctx = &k;
   char err[512];
-  double t0 = now_s();
+  double c0 = cpu_s(), t0 = now_s();
   int rc = qwc_campaign_execute(&e, err, sizeof err);
   *wall = now_s() - t0;
+  *cpu = cpu_s() - c0;
   if (rc) {
     fprintf(stderr, "quadwind-bench: %s\n", err);
     return -1.0;
@@ -72,11 +93,12 @@ int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out) {
     qwc_campaign_free(c);
     return 1;
   }
-  double w1 = 0, wn = 0;
-  double s1 = run_once(c, 1, a, &w1);
-  double sn = cores > 1 ? run_once(c, cores, b, &wn) : s1;
+  double w1 = 0, wn = 0, c1 = 0, cn = 0, la = load1();
+  double s1 = run_once(c, 1, a, &w1, &c1);
+  double sn = cores > 1 ? run_once(c, cores, b, &wn, &cn) : s1;
   if (cores == 1) {
     wn = w1;
+    cn = c1;
     memcpy(b, a, (size_t)runs * sizeof *a);
   }
   int same = 1;
@@ -98,6 +120,14 @@ int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out) {
   fprintf(out, "campaign_steps_per_second_%d_threads: %.0f\n", cores, sn);
   fprintf(out, "campaign_wall_s_1_thread: %.3f\n", w1);
   fprintf(out, "campaign_wall_s_%d_threads: %.3f\n", cores, wn);
+  // processor time per wall second: below the thread count, other processes
+  // had part of the cores (the speed-up then says more about the machine)
+  fprintf(out, "campaign_cores_busy_1_thread: %.2f\n", w1 > 0 ? c1 / w1 : 0.0);
+  fprintf(out, "campaign_cores_busy_%d_threads: %.2f\n", cores, wn > 0 ? cn / wn : 0.0);
+  fprintf(out, "campaign_steps_per_cpu_second_1_thread: %.0f\n", c1 > 0 ? s1 * w1 / c1 : 0.0);
+  fprintf(out, "campaign_steps_per_cpu_second_%d_threads: %.0f\n", cores,
+          cn > 0 ? sn * wn / cn : 0.0);
+  if (la >= 0) fprintf(out, "load_average_before: %.2f\n", la);
   fprintf(out, "campaign_speedup: %.3f\n", speedup);
   fprintf(out, "campaign_parallel_efficiency: %.3f\n", eff);
   fprintf(out, "campaign_identical_results: %s\n", same ? "yes" : "NO");

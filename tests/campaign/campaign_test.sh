@@ -92,6 +92,32 @@ mpi)
   rm -f part/aggregate.csv part/aggregate.json
   expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep "$C/threads.cfg" --out part --resume
   same j1 part
+  # and of a finished one: nothing to fly on any rank
+  expect 0 timeout 60 "$MPIEXEC" $flags -np 2 "$QW" sweep "$C/threads.cfg" --out part --resume
+  grep -q "^0 flown" out.txt || fail "MPI resume of a finished campaign: $(cat out.txt err.txt)"
+  same j1 part
+  # SIGTERM to mpirun half-way (it passes it on to the ranks), then resume under MPI
+  # (600 runs of 20 s: mpirun takes a while to pass the signal on)
+  sed 's/^seeds = 100;/seeds = 300;/' "$C/resume.cfg" > long.cfg
+  expect 0 "$QW" sweep long.cfg --jobs 2 --out rref
+  "$MPIEXEC" $flags -np 2 "$QW" sweep long.cfg --out mcut >/dev/null 2>mcut.txt &
+  pid=$!
+  for _ in $(seq 1 6000); do
+    [ "$(rows mcut/runs.csv)" -ge 20 ] && break
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.005
+  done
+  kill -TERM $pid 2>/dev/null
+  wait $pid
+  n=$(rows mcut/runs.csv)
+  if [ "$n" -ge 600 ]; then
+    fail "MPI: the campaign finished before it could be stopped"
+  else
+    echo "MPI: SIGTERM to mpirun after $n of 600 runs"
+    grep -q "stopped by SIGTERM" mcut.txt || fail "MPI SIGTERM: no message: $(head -c 400 mcut.txt)"
+    expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep long.cfg --out mcut --resume
+    same rref mcut
+  fi
   # bad input: every rank says no, exit 2
   printf 'seeds = 2;\nsweep = ( { key = "no.such.key"; values = [1.0]; } );\n' > bad.cfg
   expect 2 "$MPIEXEC" $flags -np 2 "$QW" sweep bad.cfg --out bad

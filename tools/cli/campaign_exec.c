@@ -26,6 +26,15 @@ int qwc_ncores(void) {
   return n < 1 ? 1 : (n > 1024 ? 1024 : (int)n);
 }
 
+#ifdef QUADWIND_MPI
+// a millisecond's sleep while only waiting for messages (MPI's blocking calls
+// poll at full speed and would take a core from the workers)
+static void nap(void) {
+  struct timespec ts = {0, 1000000L};
+  nanosleep(&ts, NULL);
+}
+#endif
+
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -366,7 +375,10 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
       pthread_mutex_unlock(&sh->mu);
       if (left) continue;
 #ifdef QUADWIND_MPI
-      if (size > 1 && ranks_done < size - 1) continue;
+      if (size > 1 && ranks_done < size - 1) {
+        nap();
+        continue;
+      }
 #endif
       break;
     }
@@ -381,9 +393,14 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
     } else {
       // consume what rank 0 still sends (a late stop) until it says final
       for (;;) {
-        int dummy;
+        int dummy, flag = 0;
         MPI_Status st;
-        MPI_Recv(&dummy, 1, MPI_INT, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+        MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        if (!flag) {
+          nap();
+          continue;
+        }
+        MPI_Recv(&dummy, 1, MPI_INT, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (st.MPI_TAG == TAG_FINAL) break;
       }
     }

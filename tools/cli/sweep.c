@@ -499,7 +499,8 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   e.on_tick = on_tick;
   e.ctx = &k;
   int rc = 0;
-  if (!root || k.ndone < runs) rc = qwc_campaign_execute(&e, err, sizeof err);
+  // collective under MPI: every rank calls it, even with nothing left to fly
+  rc = qwc_campaign_execute(&e, err, sizeof err);
   double wall = now_s() - k.t0;
   int sig = atomic_load(&g_stop);
   sigaction(SIGINT, &old_int, NULL);
@@ -536,11 +537,12 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
                (long long)k.session, wall, where, wall > 0 ? (double)k.steps / wall : 0.0, dir);
       }
     } else {
-      int s = sig ? sig : SIGINT;
+      // sig 0: another rank was stopped
+      int s = sig ? sig : SIGTERM;
       fprintf(stderr, "quadwind sweep: stopped by %s: %lld of %lld runs done and kept in %s; "
               "continue with: quadwind sweep %s --out %s --resume\n",
-              s == SIGTERM ? "SIGTERM" : "SIGINT", (long long)k.ndone, (long long)runs, p_runs,
-              o.file, dir);
+              sig == 0 ? "a signal to another rank" : s == SIGTERM ? "SIGTERM" : "SIGINT",
+              (long long)k.ndone, (long long)runs, p_runs, o.file, dir);
       code = 128 + s;
     }
   }
