@@ -192,7 +192,7 @@ void qw_turb_filter_build(qw_turb_model model, int ch, double beta, qw_turb_filt
     f->nout = 2;
   }
   f->n = n;
-  double A[NX * NX], Q[NX * NX], P[NX * NX], L[NX * NX];
+  double A[NX * NX], Q[NX * NX], P[NX * NX] = {0.0}, L[NX * NX];
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) {
       A[i * n + j] = f->a[i][j];

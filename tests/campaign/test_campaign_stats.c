@@ -26,18 +26,22 @@
 static void t_quantiles(void** st) {
   (void)st;
   // t(0.975, df) to 17 digits (mpmath: betainc root, 30 digits)
-  NEAR(qwc_t975(1), 12.706204736174704, 1e-9);
-  NEAR(qwc_t975(2), 4.3026527297494637, 1e-10);
-  NEAR(qwc_t975(4), 2.7764451051977943, 1e-10);
-  NEAR(qwc_t975(9), 2.2621571627982055, 1e-10);
-  NEAR(qwc_t975(19), 2.0930240544083097, 1e-10);
-  NEAR(qwc_t975(29), 2.0452296421327043, 1e-10);
-  NEAR(qwc_t975(99), 1.9842169515864175, 1e-10);
-  NEAR(qwc_t975(999), 1.9623414611334500, 1e-9);
-  NEAR(qwc_t975(100000000), 1.959963984540054, 1e-12);
+  NEAR(qwc_t975(1), 12.706204736174704, 1e-11);
+  NEAR(qwc_t975(2), 4.3026527297494637, 1e-12);
+  NEAR(qwc_t975(4), 2.7764451051977943, 1e-12);
+  NEAR(qwc_t975(9), 2.2621571627982055, 1e-12);
+  NEAR(qwc_t975(19), 2.0930240544083097, 1e-12);
+  NEAR(qwc_t975(29), 2.0452296421327043, 1e-12);
+  NEAR(qwc_t975(99), 1.9842169515864175, 1e-12);
+  NEAR(qwc_t975(999), 1.9623414611334500, 1e-12);
+  NEAR(qwc_t975(1000), 1.9623390808264085, 1e-12);
+  NEAR(qwc_t975(1001), 1.9623367052808799, 1e-12);
+  NEAR(qwc_t975(5000), 1.9604385517065079, 1e-12);
+  NEAR(qwc_t975(100000), 1.9599877075346096, 1e-12);
+  NEAR(qwc_t975(100000000), 1.9599640082627668, 1e-12);
   assert_true(isnan(qwc_t975(0)));
-  // falls with df
-  for (int df = 1; df < 200; df++) assert_true(qwc_t975(df + 1) < qwc_t975(df));
+  // falls with df, also across the switch to the expansion at 1000
+  for (int df = 1; df < 1200; df++) assert_true(qwc_t975(df + 1) < qwc_t975(df));
 }
 
 static void aggregate_exact(void** st) {

@@ -1,6 +1,9 @@
 // Campaigns: one statistics-only flight, the per-run statistics, and their
 // aggregation over seeds (mean, std, Student-t confidence interval).
 #include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #include <string.h>
 
 #include "runner.h"
@@ -72,58 +75,46 @@ int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec
 
 // ---------------------------------------------------------------- Student t
 
-// continued fraction of the regularised incomplete beta function (modified Lentz)
-static double betacf(double a, double b, double x) {
-  const double tiny = 1e-300, eps = 1e-16;
-  double qab = a + b, qap = a + 1.0, qam = a - 1.0;
-  double c = 1.0, d = 1.0 - qab * x / qap;
-  if (fabs(d) < tiny) d = tiny;
-  d = 1.0 / d;
-  double h = d;
-  for (int m = 1; m <= 1000; m++) {
-    int m2 = 2 * m;
-    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-    d = 1.0 + aa * d;
-    if (fabs(d) < tiny) d = tiny;
-    c = 1.0 + aa / c;
-    if (fabs(c) < tiny) c = tiny;
-    d = 1.0 / d;
-    h *= d * c;
-    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-    d = 1.0 + aa * d;
-    if (fabs(d) < tiny) d = tiny;
-    c = 1.0 + aa / c;
-    if (fabs(c) < tiny) c = tiny;
-    d = 1.0 / d;
-    double del = d * c;
-    h *= del;
-    if (fabs(del - 1.0) < eps) break;
+// P(|T| < t) for integer df, closed form (Abramowitz & Stegun 26.7.3/26.7.4):
+// theta = atan(t / sqrt(df)); a finite sum in cos^2(theta). No special
+// functions, no global state (lgamma would set signgam).
+static double t_central(double t, int64_t df) {
+  double th = atan(t / sqrt((double)df));
+  double c = cos(th), s = sin(th), c2 = c * c;
+  if (df == 1) return 2.0 / M_PI * th;
+  double sum = 1.0, term = 1.0;
+  if (df % 2 == 0) {
+    // sin(th) (1 + 1/2 c^2 + 1*3/(2*4) c^4 + ... + 1*3..(df-3)/(2*4..(df-2)) c^(df-2))
+    for (int64_t k = 2; k <= df - 2; k += 2) {
+      term *= c2 * (double)(k - 1) / (double)k;
+      sum += term;
+    }
+    return s * sum;
   }
-  return h;
+  // 2/pi (th + sin cos (1 + 2/3 c^2 + ... + 2*4..(df-3)/(3*5..(df-2)) c^(df-3)))
+  for (int64_t k = 3; k <= df - 2; k += 2) {
+    term *= c2 * (double)(k - 1) / (double)k;
+    sum += term;
+  }
+  return 2.0 / M_PI * (th + s * c * sum);
 }
-
-// I_x(a, b)
-static double ibeta(double a, double b, double x) {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
-  double lbt = lgamma(a + b) - lgamma(a) - lgamma(b) + a * log(x) + b * log1p(-x);
-  double bt = exp(lbt);
-  if (x < (a + 1.0) / (a + b + 2.0)) return bt * betacf(a, b, x) / a;
-  return 1.0 - bt * betacf(b, a, 1.0 - x) / b;
-}
-
-// P(T > t) for t >= 0
-static double t_upper(double t, double df) { return 0.5 * ibeta(0.5 * df, 0.5, df / (df + t * t)); }
 
 double qwc_t975(int64_t df) {
   if (df < 1) return NAN;
-  if (df > 10000000) return 1.959963984540054;  // the normal quantile, to 1e-7
-  double v = (double)df;
-  // bracket: t(0.975, 1) = 12.706...; the quantile falls with df
-  double lo = 1.959963984540054, hi = 12.8;
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; i++) {
+  const double z = 1.959963984540054;  // the normal 0.975 quantile
+  if (df > 1000) {
+    // Cornish-Fisher expansion in 1/df (error below 1e-15 here)
+    double v = (double)df, z2 = z * z, z3 = z2 * z, z5 = z3 * z2, z7 = z5 * z2, z9 = z7 * z2;
+    return z + (z3 + z) / (4.0 * v) + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * v * v) +
+           (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * v * v * v) +
+           (79.0 * z9 + 776.0 * z7 + 1482.0 * z5 - 1920.0 * z3 - 945.0 * z) /
+               (92160.0 * v * v * v * v);
+  }
+  // bisection for P(|T| < t) = 0.95; t(0.975, 1) = 12.706...
+  double lo = z, hi = 12.8;
+  for (int i = 0; i < 200 && hi - lo > 4e-16 * hi; i++) {
     double mid = 0.5 * (lo + hi);
-    if (t_upper(mid, v) > 0.025)
+    if (t_central(mid, df) < 0.95)
       lo = mid;
     else
       hi = mid;
