@@ -1,7 +1,7 @@
 // wind_bench: closed-loop steps per second of the paper's hover (RK4, all wind and aero,
 // no logging) with each turbulence model, measured interleaved in one process so that
 // the ratios to dryden-paper hold on a busy machine. Median of the repeats.
-//   wind_bench [--reps N] [--rates]
+//   wind_bench [--reps N] [--rates] [--track]
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,14 +23,16 @@ static int cmp(const void* a, const void* b) {
 #define NM 5
 
 int main(int argc, char** argv) {
-  int reps = 11, rates = 0;
+  int reps = 11, rates = 0, track = 0;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--reps") && i + 1 < argc)
       reps = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--rates"))
       rates = 1;
+    else if (!strcmp(argv[i], "--track"))
+      track = 1;
     else {
-      fprintf(stderr, "usage: wind_bench [--reps N] [--rates]\n");
+      fprintf(stderr, "usage: wind_bench [--reps N] [--rates] [--track]\n");
       return 2;
     }
   }
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
   char key[96], err[256];
   for (int k = 0; k < NM; k++) {
     m[k] = qw_model_default();
+    if (track) qw_scenario_set_track(&m[k]);
     for (int j = 0; j < 2; j++)
       if (sets[k][j] && qw_param_apply(&m[k], sets[k][j], err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
@@ -82,8 +85,9 @@ int main(int argc, char** argv) {
     qsort(rate[k], (size_t)reps, sizeof(double), cmp);
     med[k] = rate[k][reps / 2];
   }
-  printf("paper hover, %g s at dt = %g s, shear + gust + turbulence%s, flapping + drag, RK4; "
-         "median of %d\n", m[0].scn.duration, m[0].scn.dt, rates ? " (with p, q, r)" : "", reps);
+  printf("paper %s, %g s at dt = %g s, shear + gust + turbulence%s, flapping + drag, RK4; "
+         "median of %d\n", track ? "tracking" : "hover", m[0].scn.duration, m[0].scn.dt,
+         rates ? " (with p, q, r)" : "", reps);
   printf("%-26s %14s %10s %12s %14s\n", "model", "steps_per_s", "ns_step", "vs_paper", "discretisations");
   for (int k = 0; k < NM; k++)
     printf("%-26s %14.0f %10.1f %11.1f%% %14.0f\n", names[k], med[k], 1e9 / med[k],
