@@ -35,15 +35,15 @@ void qw_turb_advance(const qw_model* m, double v, double dt, double x[3], qw_rng
   }
 }
 
-// the same with the run's sigma and length (which the MIL parameters may vary with height)
+// the same with the run's sigma and length (which the MIL parameters may vary with height);
+// the state is the output, d->turb.uvw
 void qw_dryden_paper_step(const qw_model* m, qw_data* d, double v, double dt) {
   (void)m;
   qw_turb_state* ts = &d->turb;
   for (int i = 0; i < 3; i++) {
     double a = exp(-dt / dryden_paper_tau(ts->length[i], i, v));
     double sd = sqrt(dryden_paper_var(i, ts->sigma[i]) * (1.0 - a * a));
-    ts->x[i][0] = a * ts->x[i][0] + sd * qw_rng_normal(&d->rng);
-    ts->uvw[i] = ts->x[i][0];
+    ts->uvw[i] = a * ts->uvw[i] + sd * qw_rng_normal(&d->rng);
   }
 }
 
@@ -52,8 +52,7 @@ void qw_dryden_paper_start(const qw_model* m, qw_data* d) {
   (void)m;
   qw_turb_state* ts = &d->turb;
   for (int i = 0; i < 3; i++) {
-    ts->x[i][0] = sqrt(dryden_paper_var(i, ts->sigma[i])) * qw_rng_normal(&d->rng);
-    ts->uvw[i] = ts->x[i][0];
+    ts->uvw[i] = sqrt(dryden_paper_var(i, ts->sigma[i])) * qw_rng_normal(&d->rng);
   }
 }
 

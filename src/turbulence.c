@@ -257,7 +257,7 @@ static int set_params(const qw_model* m, qw_turb_state* ts, double h) {
   int paper = m->wind.turb.model == QW_TURB_DRYDEN_PAPER;
   if (paper && ts->started)
     for (int i = 0; i < 3; i++)  // the paper's states are in m/s: keep their variance
-      if (ts->sigma[i] > 0.0) ts->x[i][0] *= sigma[i] / ts->sigma[i];
+      if (ts->sigma[i] > 0.0) ts->uvw[i] *= sigma[i] / ts->sigma[i];
   int changed = 0;
   for (int i = 0; i < 3; i++) {
     if (length[i] != ts->length[i]) changed = 1;
@@ -388,10 +388,7 @@ void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt) {
   update_params(m, ts, d->turb_h);
   if (tb->model == QW_TURB_DRYDEN_PAPER) {
     if (tb->params == QW_TURB_PARAMS_EXPLICIT) {
-      // the core's step, bit for bit
-      double x[3] = {ts->x[0][0], ts->x[1][0], ts->x[2][0]};
-      qw_turb_advance(m, v, dt, x, &d->rng);
-      for (int i = 0; i < 3; i++) ts->uvw[i] = ts->x[i][0] = x[i];
+      qw_turb_advance(m, v, dt, ts->uvw, &d->rng);  // the core's step, bit for bit
     } else {
       qw_dryden_paper_step(m, d, v, dt);
     }

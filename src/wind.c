@@ -126,6 +126,13 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
       der->gust_dist[der->n_gust_dist++] = g;
       if (gu->t_start < der->gust_dist_t0) der->gust_dist_t0 = gu->t_start;
     } else {
+      qw_gust_packed* pk = &der->gust_time_packed[der->n_gust_time];
+      pk->t_start = gu->t_start;
+      pk->t_peak = gu->t_peak;
+      pk->v_peak = gu->v_peak;
+      pk->hold = gu->hold;
+      pk->decay = gu->decay;
+      for (int i = 0; i < 3; i++) pk->dir[i] = der->gust_dirs[g][i];
       der->gust_time[der->n_gust_time++] = g;
     }
   }
@@ -166,23 +173,46 @@ static inline double shear_fast(const qw_model* m, double h) {
   return s->v_ref * (log(h) - m->der.ln_z0) / m->der.ln_h_ref_z0;
 }
 
+// qw_gust_speed on a packed gust, same arithmetic; 0 before its start
+static inline double packed_speed(const qw_gust_packed* g, double t) {
+  double tau = t - g->t_start;
+  if (tau < 0.0) return 0.0;
+  if (tau > g->t_peak) {
+    if (g->decay <= 0.0) return g->v_peak;
+    double y = tau - g->t_peak - g->hold;
+    if (y <= 0.0) return g->v_peak;
+    if (y >= g->decay) return 0.0;
+    return 0.5 * g->v_peak * (1.0 + cos(QW_PI * y / g->decay));
+  }
+  return 0.5 * g->v_peak * (1.0 - cos(QW_PI * tau / g->t_peak));
+}
+
+// the time-domain gusts at t, added to out (the first apart: the common one-gust case
+// then costs what the core's single gust did)
+static inline void time_gusts(const qw_derived* der, double t, double out[3]) {
+  const qw_gust_packed* g = der->gust_time_packed;
+  int n = der->n_gust_time;
+  if (n == 0) return;
+  if (t >= g[0].t_start) {
+    double v = packed_speed(&g[0], t);
+    for (int i = 0; i < 3; i++) out[i] += v * g[0].dir[i];
+  }
+  for (int k = 1; k < n; k++)
+    if (t >= g[k].t_start) {
+      double v = packed_speed(&g[k], t);
+      for (int i = 0; i < 3; i++) out[i] += v * g[k].dir[i];
+    }
+}
+
 void qw_wind_mean(const qw_model* m, double t, double h, double out[3]) {
   const qw_wind* w = &m->wind;
-  const qw_derived* der = &m->der;
   out[0] = out[1] = out[2] = 0.0;
   if (w->shear.enabled && t >= w->shear.t_start) {
     double s = shear_fast(m, h);
-    for (int i = 0; i < 3; i++) out[i] += s * der->shear_dir[i];
+    for (int i = 0; i < 3; i++) out[i] += s * m->der.shear_dir[i];
     if (w->shear.v_vertical != 0.0) out[2] -= w->shear.v_vertical;
   }
-  for (int k = 0; k < der->n_gust_time; k++) {
-    const qw_gust* g = &w->gusts[der->gust_time[k]];
-    if (t >= g->t_start) {
-      double v = qw_gust_speed(g, t);
-      const double* dir = der->gust_dirs[der->gust_time[k]];
-      for (int i = 0; i < 3; i++) out[i] += v * dir[i];
-    }
-  }
+  time_gusts(&m->der, t, out);
 }
 
 // ---------------------------------------------------------------- per-step state
@@ -191,6 +221,8 @@ void qw_wind_hold(const qw_model* m, qw_data* d) {
   const qw_derived* der = &m->der;
   int live = d->turb.started;
   for (int i = 0; i < 3; i++) d->turb_state[i] = live ? d->turb.earth[i] : 0.0;
+  d->turb_started = live;
+  if (der->n_gust_dist == 0) return;
   for (int k = 0; k < der->n_gust_dist; k++) {
     int g = der->gust_dist[k];
     if (d->time < m->wind.gusts[g].t_start) continue;
@@ -241,13 +273,7 @@ void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double po
     w->gust[i] = 0.0;
   }
   if (sh_on && wd->shear.v_vertical != 0.0) w->shear[2] -= wd->shear.v_vertical;
-  for (int k = 0; k < der->n_gust_time; k++) {
-    const qw_gust* g = &wd->gusts[der->gust_time[k]];
-    if (t < g->t_start) continue;
-    double v = qw_gust_speed(g, t);
-    const double* dir = der->gust_dirs[der->gust_time[k]];
-    for (int i = 0; i < 3; i++) w->gust[i] += v * dir[i];
-  }
+  time_gusts(der, t, w->gust);
   for (int k = 0; k < der->n_gust_dist; k++) {
     int gi = der->gust_dist[k];
     const qw_gust* g = &wd->gusts[gi];

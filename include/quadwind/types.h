@@ -254,6 +254,12 @@ typedef struct qw_turb_filter {
                                       // noise reaches first (largest step covariance) first
 } qw_turb_filter;
 
+// a time-domain gust as the RK stages read it (qw_wind_compile packs the enabled ones)
+typedef struct qw_gust_packed {
+  double t_start, t_peak, v_peak, hold, decay;  // as in qw_gust
+  double dir[3];                                // unit vector, earth NED
+} qw_gust_packed;
+
 // derived quantities filled by qw_model_compile (do not set by hand)
 typedef struct qw_derived {
   double rotor_pos[4][2];   // rotor (x, y) in body FRD, m
@@ -278,8 +284,9 @@ typedef struct qw_derived {
   };
   // wind (src/wind.c, qw_wind_compile)
   double ln_h_ref;          // ln(h'), power-law shear
-  int n_gust_time;          // enabled time-domain gusts, and their indices
+  int n_gust_time;          // enabled time-domain gusts, their indices, and packed
   int gust_time[QW_GUST_MAX];
+  qw_gust_packed gust_time_packed[QW_GUST_MAX];
   int n_gust_dist;          // enabled distance-domain gusts, and their indices
   int gust_dist[QW_GUST_MAX];
   double gust_dist_t0;      // earliest start of a distance-domain gust, s
@@ -350,8 +357,8 @@ typedef struct qw_turb_state {
   double phi[4][QW_TURB_NX][QW_TURB_NX];  // state transition of each channel
   double g[4][QW_TURB_NX][QW_TURB_NX];    // lower factor of its noise covariance, in the
                                           // filter's order (state f.order[i] gets row i)
-  double x[4][QW_TURB_NX];  // filter states (dryden-paper: x[i][0], m/s)
-  double uvw[3];        // output, turbulence axes, m/s
+  double x[4][QW_TURB_NX];  // filter states of the standard models
+  double uvw[3];        // output, turbulence axes, m/s (dryden-paper: its filter states)
   double pqr[3];        // angular rates, turbulence axes, rad/s
   double earth[3];      // uvw in earth NED, m/s
 } qw_turb_state;
