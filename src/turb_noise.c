@@ -10,8 +10,9 @@
 #define ZIG_R 3.442619855899  // start of the tail
 
 // block edges x_i (x_0 = V / f(R) for the base block, x_1 = R, x_128 = 0) and x_{i+1}/x_i,
-// from the setup of Doornik (2005) with V = 9.91256303526217e-3
-static const double zig_x[129] = {
+// from the setup of Doornik (2005) with V = 9.91256303526217e-3; the fast path that reads
+// them is qw_turb_normal in src/wind_internal.h
+const double qw_zig_x[129] = {
     3.7130862467425505, 3.4426198558990002, 3.2230849845811416, 3.0832288582168683,
     2.9786962526477803, 2.8943440070215289, 2.8231253505489105, 2.7611693723871769,
     2.7061135731218195, 2.6564064112613597, 2.6109722484318474, 2.5690336259249378,
@@ -46,7 +47,7 @@ static const double zig_x[129] = {
     0.47743783729668982, 0.42654798635542351, 0.36287143109703196, 0.27232086481396467,
     0,
 };
-static const double zig_r[128] = {
+const double qw_zig_r[128] = {
     0.92715860260966809, 0.93623028957388921, 0.95660799295292287, 0.96609638454488822,
     0.97168148798278098, 0.97539385218210217, 0.97805411716851776, 0.98006069464048895,
     0.98163153152396454, 0.98289638112718658, 0.98393754566633251, 0.98480987047335344,
@@ -94,16 +95,17 @@ static double tail(qw_rng* r, int negative) {
   return negative ? x - ZIG_R : ZIG_R - x;
 }
 
-double qw_turb_normal(qw_rng* r) {
+double qw_turb_normal_slow(qw_rng* r, double u, int i) {
   for (;;) {
-    uint64_t b = qw_rng_next(r);
-    double u = 2.0 * ((double)(b >> 11) * 0x1.0p-53) - 1.0;
-    int i = (int)(b & 0x7F);
-    if (fabs(u) < zig_r[i]) return u * zig_x[i];  // inside the block's rectangle
     if (i == 0) return tail(r, u < 0.0);
-    double x = u * zig_x[i];
-    double f0 = exp(-0.5 * (zig_x[i] * zig_x[i] - x * x));
-    double f1 = exp(-0.5 * (zig_x[i + 1] * zig_x[i + 1] - x * x));
+    double x = u * qw_zig_x[i];
+    double f0 = exp(-0.5 * (qw_zig_x[i] * qw_zig_x[i] - x * x));
+    double f1 = exp(-0.5 * (qw_zig_x[i + 1] * qw_zig_x[i + 1] - x * x));
     if (f1 + uniform53(r) * (f0 - f1) < 1.0) return x;  // under the curve in the wedge
+    // rejected: a new draw (the fast path of qw_turb_normal, src/wind_internal.h)
+    uint64_t b = qw_rng_next(r);
+    u = 2.0 * ((double)(b >> 11) * 0x1.0p-53) - 1.0;
+    i = (int)(b & 0x7F);
+    if (fabs(u) < qw_zig_r[i]) return u * qw_zig_x[i];
   }
 }

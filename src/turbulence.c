@@ -321,7 +321,16 @@ static void discretise(const qw_model* m, qw_turb_state* ts, double ds) {
   ts->n_discretise++;
 }
 
-// outputs from the filter states; rotation into earth NED
+// the turbulence axes to earth NED
+static inline void rotate(const qw_model* m, qw_turb_state* ts) {
+  if (m->der.turb_axes_identity) {
+    for (int i = 0; i < 3; i++) ts->earth[i] = ts->uvw[i];
+  } else {
+    qw_mat_vec(m->der.turb_axes, ts->uvw, ts->earth);
+  }
+}
+
+// outputs from the filter states (at the onset; qw_turb_step forms them as it steps)
 static void outputs(const qw_model* m, qw_turb_state* ts) {
   if (m->wind.turb.model != QW_TURB_DRYDEN_PAPER) {
     for (int ch = 0; ch < 3; ch++) {
@@ -340,11 +349,7 @@ static void outputs(const qw_model* m, qw_turb_state* ts) {
       ts->pqr[2] = ts->sigma[1] / ts->length[1] * y[1];  // r from v
     }
   }
-  if (m->der.turb_axes_identity) {
-    for (int i = 0; i < 3; i++) ts->earth[i] = ts->uvw[i];
-  } else {
-    qw_mat_vec(m->der.turb_axes, ts->uvw, ts->earth);
-  }
+  rotate(m, ts);
 }
 
 void qw_turb_start_if_due(const qw_model* m, qw_data* d) {
@@ -382,6 +387,31 @@ void qw_turb_start_if_due(const qw_model* m, qw_data* d) {
   qw_wind_hold(m, d);
 }
 
+// one exact step of a channel of n states: x <- phi x + G eta (G in the filter's order);
+// y[r] = c[r] x afterwards. n is a constant at each call, so the loops unroll.
+static inline void channel_step(const int n, const int nout, const qw_turb_filter* f,
+                                double phi[NX][NX], double g[NX][NX], double* x,
+                                qw_rng* r, double y[2]) {
+  double eta[NX], xn[NX];
+  for (int j = 0; j < n; j++) eta[j] = qw_turb_normal(r);
+  for (int i = 0; i < n; i++) {
+    double s = 0.0;
+    for (int j = 0; j < n; j++) s += phi[i][j] * x[j];
+    xn[i] = s;
+  }
+  for (int i = 0; i < n; i++) {
+    double s = 0.0;
+    for (int j = 0; j <= i; j++) s += g[i][j] * eta[j];
+    xn[f->order[i]] += s;
+  }
+  for (int k = 0; k < nout; k++) {
+    double s = 0.0;
+    for (int i = 0; i < n; i++) s += f->c[k][i] * xn[i];
+    y[k] = s;
+  }
+  for (int i = 0; i < n; i++) x[i] = xn[i];
+}
+
 void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt) {
   const qw_turbulence* tb = &m->wind.turb;
   qw_turb_state* ts = &d->turb;
@@ -392,27 +422,28 @@ void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt) {
     } else {
       qw_dryden_paper_step(m, d, v, dt);
     }
-  } else {
-    double ds = v * dt;
-    if (!(ts->ds > 0.0) || fabs(ds - ts->ds) > tb->v_tol * ts->ds) discretise(m, ts, ds);
-    for (int ch = 0; ch < 4; ch++) {
-      int n = ts->f[ch].n;
-      if (n == 0) continue;
-      const int* o = ts->f[ch].order;
-      double eta[NX], xn[NX];
-      for (int j = 0; j < n; j++) eta[j] = qw_turb_normal(&d->rng);
-      for (int i = 0; i < n; i++) {
-        double s = 0.0;
-        for (int j = 0; j < n; j++) s += ts->phi[ch][i][j] * ts->x[ch][j];
-        xn[i] = s;
-      }
-      for (int i = 0; i < n; i++) {
-        double s = 0.0;
-        for (int j = 0; j <= i; j++) s += ts->g[ch][i][j] * eta[j];
-        xn[o[i]] += s;
-      }
-      for (int i = 0; i < n; i++) ts->x[ch][i] = xn[i];
+    rotate(m, ts);
+    return;
+  }
+  double ds = v * dt;
+  if (!(ts->ds > 0.0) || fabs(ds - ts->ds) > tb->v_tol * ts->ds) discretise(m, ts, ds);
+  double y[4][2] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+  for (int ch = 0; ch < 4; ch++) {
+    const qw_turb_filter* f = &ts->f[ch];
+    switch (f->n * 2 + f->nout - 1) {  // (states, outputs)
+      case 2: channel_step(1, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
+      case 4: channel_step(2, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
+      case 6: channel_step(3, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
+      case 7: channel_step(3, 2, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
+      case 9: channel_step(4, 2, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
+      default: break;  // unused channel
     }
   }
-  outputs(m, ts);
+  for (int i = 0; i < 3; i++) ts->uvw[i] = ts->sigma[i] * y[i][0];
+  if (tb->rates) {
+    ts->pqr[0] = ts->sigma_p * y[3][0];
+    ts->pqr[1] = ts->sigma[2] / ts->length[2] * y[2][1];  // q from w
+    ts->pqr[2] = ts->sigma[1] / ts->length[1] * y[1][1];  // r from v
+  }
+  rotate(m, ts);
 }

@@ -42,8 +42,17 @@ void qw_wind_hold(const qw_model* m, qw_data* d);
 // advance the started turbulence over one step of dt at speed v (src/turbulence.c)
 void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt);
 
-// a standard normal deviate from the run's stream, ziggurat method (src/turb_noise.c)
-double qw_turb_normal(qw_rng* r);
+// a standard normal deviate from the run's stream, ziggurat method (src/turb_noise.c):
+// the rectangle test inline (about 99 % of the draws), the wedges and the tail out of line
+extern const double qw_zig_x[129], qw_zig_r[128];
+double qw_turb_normal_slow(qw_rng* r, double u, int i);
+static inline double qw_turb_normal(qw_rng* r) {
+  uint64_t b = qw_rng_next(r);
+  double u = 2.0 * ((double)(b >> 11) * 0x1.0p-53) - 1.0;
+  int i = (int)(b & 0x7F);
+  if (fabs(u) < qw_zig_r[i]) return u * qw_zig_x[i];
+  return qw_turb_normal_slow(r, u, i);
+}
 
 // small dense linear algebra (src/turbulence.c), row-major n x n
 void qw_mat_mul_n(int n, const double* a, const double* b, double* c);
