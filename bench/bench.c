@@ -19,24 +19,21 @@ static int cmp(const void* a, const void* b) {
   return (x > y) - (x < y);
 }
 
-// median steps/s over reps flights of m
-static double measure(const qw_model* m, int reps, double* checksum) {
-  double rates[64];
-  if (reps > 64) reps = 64;
+// steps/s of one flight of m
+static double one_flight(const qw_model* m, uint64_t seed, double* checksum) {
   uint64_t n = (uint64_t)(m->scn.duration / m->scn.dt + 0.5);
   qw_data d;
-  for (int r = 0; r < reps; r++) {
-    qw_reset(m, &d, (uint64_t)r + 1);
-    double t0 = now_s();
-    for (uint64_t i = 0; i < n; i++)
-      if (qw_step(m, &d)) break;
-    double t1 = now_s();
-    rates[r] = (double)d.step / (t1 - t0);
-    *checksum += d.body.pos[0];
-  }
-  qsort(rates, (size_t)reps, sizeof rates[0], cmp);
-  return rates[reps / 2];
+  qw_reset(m, &d, seed);
+  double t0 = now_s();
+  for (uint64_t i = 0; i < n; i++)
+    if (qw_step(m, &d)) break;
+  double t1 = now_s();
+  *checksum += d.body.pos[0];
+  return (double)d.step / (t1 - t0);
 }
+
+#define NV 5
+#define MAXREPS 64
 
 int main(int argc, char** argv) {
   int reps = 15;
@@ -46,9 +43,11 @@ int main(int argc, char** argv) {
     } else if (!strcmp(argv[i], "--campaign")) {  // 1000 hover runs of 60 s, 1 and all cores
       return qw_bench_campaign(1000, 60.0, 0, stdout);
     } else if (!strcmp(argv[i], "--help")) {
-      printf("usage: quadwind-bench [--reps N]\n"
+      printf("usage: quadwind-bench [--reps N] [--campaign]\n"
              "Prints full-model closed-loop steps per second on one core (median of N\n"
-             "60 s flights of the paper's hover, all wind and aero on, RK4, no logging).\n");
+             "60 s flights of the paper's hover, all wind and aero on, RK4, no logging),\n"
+             "and the same for each standard turbulence model. --campaign: throughput of a\n"
+             "1000-run hover campaign on 1 and on all cores.\n");
       return 0;
     } else {
       fprintf(stderr, "quadwind-bench: unexpected argument '%s'\n", argv[i]);
@@ -59,24 +58,49 @@ int main(int argc, char** argv) {
   char key[64], err[256];
   double sink = 0.0;
 
-  qw_model full = qw_model_default();
-  if (qw_model_compile(&full, key, sizeof key, err, sizeof err)) {
-    fprintf(stderr, "%s\n", err);
-    return 1;
+  // the variants, measured interleaved (one flight of each per round) so that
+  // a change in the machine's load hits them alike; medians over the rounds
+  const char* names[NV] = {"dryden-paper", "no_wind_no_aero", "dryden-mil-f-8785c",
+                           "dryden-mil-hdbk-1797", "von-karman"};
+  const char* sets[NV] = {NULL, NULL, "wind.turbulence.model=dryden-mil-f-8785c",
+                          "wind.turbulence.model=dryden-mil-hdbk-1797",
+                          "wind.turbulence.model=von-karman"};
+  qw_model v[NV];
+  for (int k = 0; k < NV; k++) {
+    v[k] = qw_model_default();
+    if (k == 1) {
+      v[k].wind.shear.enabled = v[k].wind.gust.enabled = v[k].wind.turb.enabled = 0;
+      v[k].aero.flapping = v[k].aero.drag = 0;
+    }
+    if (sets[k] && qw_param_apply(&v[k], sets[k], err, sizeof err)) {
+      fprintf(stderr, "%s\n", err);
+      return 1;
+    }
+    if (qw_model_compile(&v[k], key, sizeof key, err, sizeof err)) {
+      fprintf(stderr, "%s\n", err);
+      return 1;
+    }
   }
-  qw_model calm = full;
-  calm.wind.shear.enabled = calm.wind.gust.enabled = calm.wind.turb.enabled = 0;
-  calm.aero.flapping = calm.aero.drag = 0;
-  qw_model_compile(&calm, key, sizeof key, err, sizeof err);
-
-  double sps = measure(&full, reps, &sink);
-  double sps_calm = measure(&calm, reps, &sink);
-  printf("model: paper hover, shear + gust + dryden-paper turbulence, flapping + drag, RK4, dt = %g s\n",
-         full.scn.dt);
-  printf("steps_per_second: %.0f\n", sps);
-  printf("steps_per_second_no_wind_no_aero: %.0f\n", sps_calm);
-  printf("seconds_per_60s_flight: %.4f\n", 60.0 / full.scn.dt / sps);
-  printf("target_3M: %s\n", sps >= 3e6 ? "met" : "missed");
+  if (reps > MAXREPS) reps = MAXREPS;
+  static double rates[NV][MAXREPS];
+  for (int r = 0; r < reps; r++)
+    for (int k = 0; k < NV; k++) rates[k][r] = one_flight(&v[k], (uint64_t)r + 1, &sink);
+  double med[NV];
+  for (int k = 0; k < NV; k++) {
+    qsort(rates[k], (size_t)reps, sizeof rates[k][0], cmp);
+    med[k] = rates[k][reps / 2];
+  }
+  printf("model: paper hover, shear + gust + dryden-paper turbulence, flapping + drag, RK4, "
+         "dt = %g s, no logging; median of %d 60 s flights, one core\n", v[0].scn.dt, reps);
+  printf("steps_per_second: %.0f\n", med[0]);
+  printf("seconds_per_60s_flight: %.4f\n", 60.0 / v[0].scn.dt / med[0]);
+  printf("target_3M: %s (%.0f%% of it)\n", med[0] >= 3e6 ? "met" : "missed", 100.0 * med[0] / 3e6);
+  printf("steps_per_second_no_wind_no_aero: %.0f\n", med[1]);
+  for (int k = 2; k < NV; k++)
+    printf("steps_per_second_%s: %.0f (cost %+.1f%% over dryden-paper; target <= +20%%)\n",
+           names[k], med[k], 100.0 * (med[0] / med[k] - 1.0));
+  printf("bytes_per_run_state: %zu (qw_data; constant in the flight's duration)\n", sizeof(qw_data));
+  printf("bytes_model: %zu (qw_model, shared by all runs)\n", sizeof(qw_model));
   if (sink == 12345.678) printf("%g\n", sink);
   return 0;
 }

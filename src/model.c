@@ -173,7 +173,8 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
       if (p->lo_open ? !(v > p->lo) : !(v >= p->lo))
         FAIL(p->key, "%s = %g must be %s %g%s%s", p->key, v, p->lo_open ? ">" : ">=", p->lo,
              p->unit[0] ? " " : "", p->unit);
-      if (!(v <= p->hi)) FAIL(p->key, "%s = %g must be <= %g %s", p->key, v, p->hi, p->unit);
+      if (!(v <= p->hi))
+        FAIL(p->key, "%s = %g must be <= %g%s%s", p->key, v, p->hi, p->unit[0] ? " " : "", p->unit);
     }
   }
   qw_vehicle* v = &m->vehicle;
@@ -202,7 +203,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   if (s->kind != QW_SCN_OPEN_LOOP && -s->init_pos[2] <= s->ground_h)
     FAIL("scenario.init_pos", "scenario.init_pos: the start (h = %g m) is at or below the ground "
          "(scenario.ground_h = %g m)", -s->init_pos[2], s->ground_h);
-  for (int i = 0; i < 4; i++)
+  for (int i = 0; i < 4 && s->kind == QW_SCN_OPEN_LOOP; i++)
     if (s->open_loop_omega[i] > v->omega_max)
       FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above "
            "vehicle.omega_max (%g)", i, s->open_loop_omega[i], v->omega_max);

@@ -86,7 +86,7 @@ typedef enum qw_tilt_unit {
 // the drag moment M_wb
 typedef enum qw_drag_moment {
   QW_DRAG_MOMENT_PAPER = 0,   // as the paper writes it: +1/2 rho V^2 c d S, no sign
-  QW_DRAG_MOMENT_SIGNED = 1,  // with sgn(V_k) like the drag force
+  QW_DRAG_MOMENT_SIGNED = 1,  // the paper's form times sgn(V_k): odd in V
   QW_DRAG_MOMENT_NONE = 2     // drag force only
 } qw_drag_moment;
 

@@ -28,6 +28,13 @@ static int origin_line(const qwc_origin* o, const char* key) {
   return -1;
 }
 
+// msg without a leading "key: " (the caller names the key itself)
+static const char* after_key(const char* msg, const char* key) {
+  size_t n = strlen(key);
+  if (strncmp(msg, key, n) == 0 && msg[n] == ':' && msg[n + 1] == ' ') return msg + n + 2;
+  return msg;
+}
+
 static int set_number(qw_model* m, const qw_param* p, int idx, const config_setting_t* s,
                       char* msg, size_t sz) {
   int t = config_setting_type(s);
@@ -97,7 +104,7 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
       }
       for (int j = 0; j < len; j++)
         if (set_number(m, p, j, config_setting_get_elem(s, (unsigned)j), msg, sizeof msg)) {
-          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, msg);
+          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, after_key(msg, key));
           return -1;
         }
     } else {
@@ -107,7 +114,7 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
       }
       for (int j = 0; j < p->count; j++)
         if (set_number(m, p, j, s, msg, sizeof msg)) {
-          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, msg);
+          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, after_key(msg, key));
           return -1;
         }
     }
@@ -165,16 +172,16 @@ int qwc_apply_set(const char* a, qw_model* m, qwc_origin* o, char* err, size_t e
     origin_note(o, "aero.drag", 0);
     return 0;
   }
-  if (qw_param_apply(m, a, msg, sizeof msg)) {
-    snprintf(err, err_sz, "--set %s: %s", a, msg);
-    return -1;
-  }
   char key[96];
   const char* eq = strchr(a, '=');
   size_t kl = eq ? (size_t)(eq - a) : 0;
   if (kl >= sizeof key) kl = sizeof key - 1;
   memcpy(key, a, kl);
   key[kl] = '\0';
+  if (qw_param_apply(m, a, msg, sizeof msg)) {
+    snprintf(err, err_sz, "--set %s: %s", a, after_key(msg, key));
+    return -1;
+  }
   origin_note(o, key, 0);
   return 0;
 }
@@ -208,6 +215,8 @@ static void write_value(FILE* f, const qw_model* m, const qw_param* p, int j) {
   double v = qw_param_get_number(m, p, j);
   if (p->type == QW_P_ENUM)
     fprintf(f, "\"%s\"", p->names[(int)v]);
+  else if (p->type == QW_P_INT)
+    fprintf(f, "%d", (int)v);
   else if (p->type == QW_P_BOOL)
     fprintf(f, "%s", v != 0.0 ? "true" : "false");
   else {

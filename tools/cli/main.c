@@ -24,6 +24,7 @@ static const char* const usage_main =
     "  plot DIR       figures and a report of a run or study folder\n"
     "  check FILE     validate a scenario file and its overrides, fly nothing\n"
     "  sweep FILE     a campaign: Monte Carlo seeds and parameter sweeps, all cores\n"
+    "  wind [FILE]    export the wind alone, at a point or along a path\n"
     "  params         list every parameter key with its unit and default\n"
     "  version        print the version\n"
     "\n"

@@ -55,7 +55,8 @@ const char* qwc_scenario_name(const qw_model* m) {
 double qwc_wind_onset(const qw_model* m) {
   double t = HUGE_VAL;
   if (m->wind.shear.enabled && m->wind.shear.t_start < t) t = m->wind.shear.t_start;
-  if (m->wind.gust.enabled && m->wind.gust.t_start < t) t = m->wind.gust.t_start;
+  for (int i = 0; i < QW_GUST_MAX; i++)
+    if (m->wind.gusts[i].enabled && m->wind.gusts[i].t_start < t) t = m->wind.gusts[i].t_start;
   if (m->wind.turb.enabled && m->wind.turb.t_start < t) t = m->wind.turb.t_start;
   return isfinite(t) ? t : 0.0;
 }
