@@ -13,7 +13,10 @@ option(QUADWIND_TESTS "Build the tests" ON)
 option(QUADWIND_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # determinism: no fused multiply-add contraction, no fast-math
-add_compile_options(-ffp-contract=off -fno-fast-math)
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno)
+# the state vectors are short (13 doubles): auto-vectorised loops with their
+# peeling and store-forwarding stalls run slower than scalar code (docs/performance.md)
+add_compile_options(-fno-tree-vectorize)
 # snprintf truncation is handled where it matters; the warning is noise here
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")

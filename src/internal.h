@@ -29,8 +29,12 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
   y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
 }
 
-// shear + gust (the mean wind) at time t and height h, earth NED
-void qw_wind_mean(const qw_model* m, double t, double h, double out[3]);
+// shear + gust (the mean wind) at time t and height h, earth NED; logs near
+// the step's height from d's cache
+void qw_wind_mean(const qw_model* m, const qw_data* d, double t, double h, double out[3]);
+
+// set d's log cache for the shear at height h
+void qw_wind_log_cache(qw_data* d, double h);
 
 // rotor thrust U1 and moments U2..U4 for rotor speeds omega
 void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]);

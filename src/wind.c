@@ -162,15 +162,30 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
 
 // ---------------------------------------------------------------- the mean wind
 
+void qw_wind_log_cache(qw_data* d, double h) {
+  d->log_h[0] = h;
+  d->log_h[1] = h > 0.0 ? 1.0 / h : 0.0;
+  d->log_h[2] = h > 0.0 ? log(h) : 0.0;
+}
+
+// ln(h) from the step's cache: within 1e-4 of h0 the series of ln(1 + u) to u^4
+// (error below u^5/5 = 2e-21), else log itself
+static inline double cached_log(const qw_data* d, double h) {
+  double u = (h - d->log_h[0]) * d->log_h[1];
+  if (d->log_h[0] > 0.0 && fabs(u) < 1e-4)
+    return d->log_h[2] + u * (1.0 - u * (0.5 - u * (1.0 / 3.0 - u * 0.25)));
+  return log(h);
+}
+
 // the horizontal profile speed with the logs taken from the compiled model
-static inline double shear_fast(const qw_model* m, double h) {
+static inline double shear_fast(const qw_model* m, const qw_data* d, double h) {
   const qw_shear* s = &m->wind.shear;
   if (s->profile == QW_SHEAR_POWER) {
     if (h <= 0.0) return 0.0;
-    return s->v_ref * exp(s->alpha * (log(h) - m->der.ln_h_ref));
+    return s->v_ref * exp(s->alpha * (cached_log(d, h) - m->der.ln_h_ref));
   }
   if (h <= s->z0) return 0.0;
-  return s->v_ref * (log(h) - m->der.ln_z0) / m->der.ln_h_ref_z0;
+  return s->v_ref * (cached_log(d, h) - m->der.ln_z0) / m->der.ln_h_ref_z0;
 }
 
 // qw_gust_speed on a packed gust, same arithmetic; 0 before its start
@@ -204,11 +219,11 @@ static inline void time_gusts(const qw_derived* der, double t, double out[3]) {
     }
 }
 
-void qw_wind_mean(const qw_model* m, double t, double h, double out[3]) {
+void qw_wind_mean(const qw_model* m, const qw_data* d, double t, double h, double out[3]) {
   const qw_wind* w = &m->wind;
   out[0] = out[1] = out[2] = 0.0;
   if (w->shear.enabled && t >= w->shear.t_start) {
-    double s = shear_fast(m, h);
+    double s = shear_fast(m, d, h);
     for (int i = 0; i < 3; i++) out[i] += s * m->der.shear_dir[i];
     if (w->shear.v_vertical != 0.0) out[2] -= w->shear.v_vertical;
   }
@@ -235,6 +250,7 @@ void qw_wind_hold(const qw_model* m, qw_data* d) {
 
 void qw_wind_prepare(const qw_model* m, qw_data* d) {
   d->turb_h = -d->body.pos[2];
+  if (m->wind.shear.enabled) qw_wind_log_cache(d, d->turb_h);
   // the turbulence V: speed relative to the mean wind at the start of the step
   if (d->turb.started ||
       (m->der.n_gust_dist > 0 && d->time + m->scn.dt > m->der.gust_dist_t0)) {
@@ -267,7 +283,7 @@ void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double po
   const qw_derived* der = &m->der;
   double h = -pos[2];
   int sh_on = wd->shear.enabled && t >= wd->shear.t_start;
-  double s = sh_on ? shear_fast(m, h) : 0.0;
+  double s = sh_on ? shear_fast(m, d, h) : 0.0;
   for (int i = 0; i < 3; i++) {
     w->shear[i] = s * der->shear_dir[i];
     w->gust[i] = 0.0;

@@ -385,6 +385,7 @@ typedef struct qw_data {
   double turb_v;        // V of the turbulence filters and distance gusts this step, m/s
   int turb_started;     // turb_state is live (turbulence started or a distance gust begun)
   double turb_h;        // height at the start of this step, m
+  double log_h[3];      // log cache for the shear: height h0 (m), 1/h0, ln(h0)
   double gust_dist[QW_GUST_MAX];  // distance flown through the air since each gust began, m
   qw_turb_state turb;
   qw_rng rng;

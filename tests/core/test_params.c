@@ -190,13 +190,16 @@ static void test_compile_rejects(void** state) {
   expect_reject(with("vehicle.omega_min=1000"), "vehicle.omega_min");  // above
   expect_reject(with("vehicle.inertia=0.04,0,0.04"), "vehicle.inertia");
   expect_reject(with("wind.shear.h_ref=0.5"), "wind.shear.h_ref");  // below z0 = 0.61
-  // omega_max too low to lift 1.45 kg (hover needs 645 rad/s). The open-loop speeds
-  // (default: the hover speed) are checked against omega_max first, even in hover
-  // mode where they are unused, so lower them too to reach the lift check
-  qw_model lo = with("vehicle.omega_max=500");
-  assert_int_equal(apply(&lo, "scenario.open_loop_omega=400"), 0);
-  expect_reject(lo, "vehicle.omega_max");
-  expect_reject(with("scenario.open_loop_omega=0,0,950,0"), "scenario.open_loop_omega");
+  // omega_max too low to lift 1.45 kg (hover needs 645 rad/s): named as such, the
+  // open-loop speeds being unused in hover
+  expect_reject(with("vehicle.omega_max=500"), "vehicle.omega_max");
+  // open-loop speeds above omega_max are checked in open-loop mode only
+  qw_model ol = with("scenario.open_loop_omega=0,0,950,0");
+  qw_model hv = ol;
+  assert_int_equal(apply(&ol, "scenario.kind=open-loop"), 0);
+  expect_reject(ol, "scenario.open_loop_omega");
+  char k[64], e[256];
+  assert_int_equal(qw_model_compile(&hv, k, sizeof k, e, sizeof e), 0);
   // NaN set behind the parser's back is caught by the compile
   qw_model m = qw_model_default();
   m.vehicle.mass = NAN;

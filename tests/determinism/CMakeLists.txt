@@ -1,0 +1,3 @@
+add_executable(test_determinism test_determinism.c)
+target_link_libraries(test_determinism PRIVATE quadwind_static)
+add_test(NAME determinism_golden COMMAND test_determinism)
