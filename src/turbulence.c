@@ -44,6 +44,7 @@ static double norm_inf(int n, const double* a) {
 }
 
 void qw_expm(int n, const double* a, double* e) {
+  if (n < 1 || n > 8) return;  // the filters are at most 4 states; scratch is 8 x 8
   double s[64], term[64], tmp[64];
   double nrm = norm_inf(n, a);
   int sq = 0;
@@ -126,6 +127,7 @@ int qw_chol_n(int n, const double* a, double* l) {
 
 int qw_lyap_n(int n, const double* a, const double* q, double* p) {
   // (I (x) A + A (x) I) vec(P) = -vec(Q), Gaussian elimination with partial pivoting
+  if (n < 1 || n > 4) return -1;  // scratch below is sized for n <= 4
   int N = n * n;
   double M[16][17];
   for (int r = 0; r < N; r++) {
@@ -154,7 +156,7 @@ int qw_lyap_n(int n, const double* a, const double* q, double* p) {
       for (int k = c; k <= N; k++) M[r][k] -= f * M[c][k];
     }
   }
-  double x[16];
+  double x[16] = {0};
   for (int r = N - 1; r >= 0; r--) {
     double s = M[r][N];
     for (int k = r + 1; k < N; k++) s -= M[r][k] * x[k];

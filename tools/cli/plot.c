@@ -323,7 +323,7 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
   // the first two times give the log interval; then count the rows
   double t[2] = {0.0, 0.0};
   long rows = 0;
-  while (rc == 0 && rows < 2 && (n = getline(&line, &cap, f)) > 0) {
+  while (rc == 0 && rows < 2 && getline(&line, &cap, f) > 0) {
     char* end;
     t[rows] = strtod(line, &end);
     if (end == line) {
@@ -335,11 +335,11 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
   if (rc == 0) {
     char buf[65536];
     size_t got;
-    int last = '\n';
+    unsigned char last = '\n';
     while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
       for (size_t i = 0; i < got; i++)
         if (buf[i] == '\n') rows++;
-      last = buf[got - 1];
+      last = (unsigned char)buf[got - 1];
     }
     if (last != '\n') rows++;  // a last row without its newline
     if (ferror(f)) {

@@ -183,7 +183,7 @@ static int parse_vec3(const char* s, double v[3]) {
   char* end = NULL;
   for (int i = 0; i < 3; i++) {
     errno = 0;
-    v[i] = strtod(s, &end);
+    v[i] = strtod(s, &end);  // NOLINT(clang-analyzer-core.NonNullParamChecker): set when the option takes a value
     if (end == s || errno || !isfinite(v[i])) return -1;
     s = end;
     if (i < 2) {
@@ -197,7 +197,7 @@ static int parse_vec3(const char* s, double v[3]) {
 static int parse_num(const char* s, double* v) {
   char* end = NULL;
   errno = 0;
-  *v = strtod(s, &end);
+  *v = strtod(s, &end);  // NOLINT(clang-analyzer-core.NonNullParamChecker): set when the option takes a value
   return (end == s || *end || errno || !isfinite(*v)) ? -1 : 0;
 }
 
@@ -254,7 +254,7 @@ int qwc_cmd_wind(int argc, char** argv) {
     } else if (!strcmp(s, "--seed")) {
       char* end = NULL;
       errno = 0;
-      seed = strtoull(val, &end, 10);
+      seed = strtoull(val, &end, 10);  // NOLINT(clang-analyzer-core.NonNullParamChecker): set when the option takes a value
       bad = val[0] == '-' || !*val || *end || errno;
     } else if (!strcmp(s, "--duration")) {
       bad = parse_num(val, &duration) || !(duration > 0.0);
@@ -352,7 +352,7 @@ int qwc_cmd_wind(int argc, char** argv) {
     m.scn.init_pos[i] = pos[i];
     m.scn.init_vel[i] = v0[i];
   }
-  if (strcmp(out, "-")) {
+  if (strcmp(out, "-")) {  // NOLINT(clang-analyzer-core.NonNullParamChecker): set when the option takes a value
     char dir[1024];
     snprintf(dir, sizeof dir, "%s", out);
     char* slash = strrchr(dir, '/');
