@@ -1,8 +1,11 @@
-// Campaigns: running the flights. Worker threads take runs one at a time from
-// this process's list (an atomic counter) and push each finished record into a
-// bounded queue; the main thread drains it. In an MPI build the pending runs are
-// dealt to the ranks in interleaved blocks, the other ranks' main threads send
-// their records to rank 0, and only rank 0's main thread calls back the caller.
+// Campaigns: running the flights. Worker threads take runs one at a time and
+// push each finished record into a bounded queue; the main thread drains it.
+// Without MPI (or on rank 0) the workers share an atomic counter over the list
+// of pending runs. In an MPI build rank 0 also hands out blocks of that list
+// on request (smaller blocks as the end nears, so ranks of unequal speed
+// finish together); the other ranks' main threads ask for work when their
+// threads are about to run dry and send their records to rank 0, and only
+// rank 0's main thread calls back the caller.
 // One const qw_model per worker and parameter point, one qw_data per run: the
 // memory of a worker does not grow with the flight or the campaign.
 #include <errno.h>
@@ -105,16 +108,21 @@ void qwc_mpi_bcast_bytes(const qwc_mpi* mp, void* buf, size_t n) {
 
 typedef struct shared {
   const qwc_campaign* c;
-  const int64_t* list;
+  const int64_t* list;  // every pending run (the same on every rank)
   int64_t nlist;
-  atomic_llong next;
-  atomic_int* stop;   // the caller's flag (signals)
-  atomic_int halt;    // ours: an error, or rank 0 said stop
+  int local;            // 1: take from `next` (no MPI, or rank 0); 0: from the grants
+  atomic_llong next;    // the next position of list to fly (local == 1)
+  atomic_int* stop;     // the caller's flag (signals)
+  atomic_int halt;      // ours: an error, a signal, or rank 0 said stop
   pthread_mutex_t mu;
-  pthread_cond_t not_empty, not_full;
+  pthread_cond_t not_empty, not_full, more;
   qwc_rec ring[QCAP];
   int head, count;
-  int alive;          // workers still running
+  int alive;            // workers still running
+  // local == 0: positions of list granted by rank 0, taken in order
+  int64_t* mine;
+  int64_t avail, taken;
+  int exhausted;        // rank 0 has nothing more to give
   char err[512];
   int failed;
 } shared;
@@ -124,14 +132,35 @@ static int stopping(shared* sh) {
          (sh->stop && atomic_load_explicit(sh->stop, memory_order_relaxed));
 }
 
+static void halt_all(shared* sh) {
+  atomic_store(&sh->halt, 1);
+  pthread_mutex_lock(&sh->mu);
+  pthread_cond_broadcast(&sh->more);
+  pthread_mutex_unlock(&sh->mu);
+}
+
+// the next position of list to fly, or -1 when there is none (or we stop)
+static int64_t take(shared* sh) {
+  if (stopping(sh)) return -1;
+  if (sh->local) {
+    int64_t j = atomic_fetch_add(&sh->next, 1);
+    return j < sh->nlist ? j : -1;
+  }
+  pthread_mutex_lock(&sh->mu);
+  while (sh->taken >= sh->avail && !sh->exhausted && !stopping(sh))
+    pthread_cond_wait(&sh->more, &sh->mu);
+  int64_t j = sh->taken < sh->avail && !stopping(sh) ? sh->mine[sh->taken++] : -1;
+  pthread_mutex_unlock(&sh->mu);
+  return j;
+}
+
 static void* worker(void* arg) {
   shared* sh = arg;
   qw_model m;
   int64_t cur = -1;
   for (;;) {
-    if (stopping(sh)) break;
-    int64_t j = atomic_fetch_add(&sh->next, 1);
-    if (j >= sh->nlist) break;
+    int64_t j = take(sh);
+    if (j < 0) break;
     int64_t run = sh->list[j];
     int64_t point = run / sh->c->seeds;
     if (point != cur) {
@@ -141,7 +170,7 @@ static void* worker(void* arg) {
         if (!sh->failed) snprintf(sh->err, sizeof sh->err, "%s", err);
         sh->failed = 1;
         pthread_mutex_unlock(&sh->mu);
-        atomic_store(&sh->halt, 1);
+        halt_all(sh);
         break;
       }
       cur = point;
@@ -190,7 +219,8 @@ static int drain(shared* sh, qwc_rec* out, int max, double wait_s, int* alive) {
 
 // ---------------------------------------------------------------- execute
 
-enum { TAG_RESULTS = 11, TAG_DONE = 12, TAG_STOP = 13, TAG_FINAL = 14 };
+enum { TAG_RESULTS = 11, TAG_DONE = 12, TAG_STOP = 13, TAG_FINAL = 14, TAG_REQUEST = 15,
+       TAG_GRANT = 16 };
 
 int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   const qwc_campaign* c = e->c;
@@ -224,29 +254,29 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
     qwc_mpi_bcast_bytes(&mp, done, nbytes);
   }
 #endif
-  // this rank's share of the pending runs: blocks of 8, dealt round the ranks
+  // the pending runs, in run order, identical on every rank
   int64_t npend = 0;
   for (int64_t i = 0; i < runs; i++)
     if (!(done[i >> 3] & (1u << (i & 7)))) npend++;
   int64_t* list = malloc((size_t)(npend > 0 ? npend : 1) * sizeof *list);
   shared* sh = calloc(1, sizeof *sh);
   qwc_rec* batch = malloc(BATCH * sizeof *batch);
-  if (!list || !sh || !batch) {
-    free(done), free(list), free(sh), free(batch);
+  int64_t* mine = rank > 0 ? malloc((size_t)(npend > 0 ? npend : 1) * sizeof *mine) : NULL;
+  if (!list || !sh || !batch || (rank > 0 && !mine)) {
+    free(done), free(list), free(sh), free(batch), free(mine);
     snprintf(err, err_sz, "out of memory");
     return -1;
   }
-  int64_t nl = 0, j = 0;
-  for (int64_t i = 0; i < runs; i++) {
-    if (done[i >> 3] & (1u << (i & 7))) continue;
-    if ((j / 8) % size == rank) list[nl++] = i;
-    j++;
-  }
+  int64_t nl = 0;
+  for (int64_t i = 0; i < runs; i++)
+    if (!(done[i >> 3] & (1u << (i & 7)))) list[nl++] = i;
   free(done);
 
   sh->c = c;
   sh->list = list;
   sh->nlist = nl;
+  sh->local = rank == 0;
+  sh->mine = mine;
   atomic_init(&sh->next, 0);
   atomic_init(&sh->halt, 0);
   sh->stop = e->stop;
@@ -256,6 +286,7 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   pthread_mutex_init(&sh->mu, NULL);
   pthread_cond_init(&sh->not_empty, &ca);
   pthread_cond_init(&sh->not_full, &ca);
+  pthread_cond_init(&sh->more, &ca);
   pthread_condattr_destroy(&ca);
 
   int jobs = e->jobs < 1 ? 1 : e->jobs;
@@ -279,7 +310,7 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   if (jobs > 0 && started == 0) {
     snprintf(err, err_sz, "cannot start worker threads: %s", strerror(errno));
     rc = -1;
-    atomic_store(&sh->halt, 1);
+    halt_all(sh);
   }
 
   double last_tick = now_s();
@@ -287,40 +318,75 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   int cb_failed = 0;
 #ifdef QUADWIND_MPI
   int ranks_done = 0, stop_sent = 0;
-  MPI_Request* reqs = NULL;
+  MPI_Request* reqs = NULL;  // stop and final messages (rank 0)
+  MPI_Request* greq = NULL;  // the grant in flight to each rank (rank 0)
+  int64_t(*gbuf)[2] = NULL;
   int nreq = 0;
-  if (size > 1 && rank == 0) reqs = calloc((size_t)(2 * size), sizeof *reqs);
+  if (size > 1 && rank == 0) {
+    reqs = calloc((size_t)(2 * size), sizeof *reqs);
+    greq = malloc((size_t)size * sizeof *greq);
+    gbuf = calloc((size_t)size, sizeof *gbuf);
+    for (int r = 0; greq && r < size; r++) greq[r] = MPI_REQUEST_NULL;
+  }
   qwc_rec* rbuf = size > 1 && rank == 0 ? malloc(BATCH * sizeof *rbuf) : NULL;
-  int nb = 0;  // records waiting to be sent (rank > 0)
+  int nb = 0;           // records waiting to be sent (rank > 0)
+  int asked = 0;        // a request for work is out (rank > 0)
   double last_send = last_tick;
+  if (size > 1 && rank == 0 && (!reqs || !greq || !gbuf || !rbuf)) {
+    snprintf(err, err_sz, "out of memory");
+    rc = -1;
+    halt_all(sh);
+  }
 #endif
   for (;;) {
-    // 1. our own workers
+    if (sh->stop && atomic_load(sh->stop) && !atomic_load(&sh->halt)) halt_all(sh);
     int n;
 #ifdef QUADWIND_MPI
     if (rank > 0) {
-      n = drain(sh, batch + nb, BATCH - nb, 0.005, &alive);
+      // ask rank 0 for more before the threads run dry
+      pthread_mutex_lock(&sh->mu);
+      int64_t queued = sh->avail - sh->taken;
+      int dry = sh->exhausted;
+      pthread_mutex_unlock(&sh->mu);
+      if (!dry && !asked && queued <= jobs && !stopping(sh)) {
+        int64_t want[2] = {4 * (int64_t)(jobs > 0 ? jobs : 1), 0};
+        MPI_Send(want, (int)sizeof want, MPI_BYTE, 0, TAG_REQUEST, MPI_COMM_WORLD);
+        asked = 1;
+      }
+      n = drain(sh, batch + nb, BATCH - nb, 0.002, &alive);
       nb += n;
       double t = now_s();
-      if (nb == BATCH || (nb > 0 && t - last_send > 0.05) || (alive == 0 && sh->count == 0)) {
-        int last = alive == 0;
+      if (nb == BATCH || (nb > 0 && t - last_send > 0.05) || alive == 0) {
         pthread_mutex_lock(&sh->mu);
-        last = last && sh->count == 0;
+        int last = alive == 0 && sh->count == 0;
         pthread_mutex_unlock(&sh->mu);
-        MPI_Send(batch, nb * (int)sizeof *batch, MPI_BYTE, 0, last ? TAG_DONE : TAG_RESULTS,
-                 MPI_COMM_WORLD);
-        nb = 0;
-        last_send = t;
+        if (nb > 0 || last) {
+          MPI_Send(batch, nb * (int)sizeof *batch, MPI_BYTE, 0, last ? TAG_DONE : TAG_RESULTS,
+                   MPI_COMM_WORLD);
+          nb = 0;
+          last_send = t;
+        }
         if (last) break;
       }
-      int flag = 0;
-      MPI_Iprobe(0, TAG_STOP, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
-      if (flag) {
-        int dummy;
-        MPI_Recv(&dummy, 1, MPI_INT, 0, TAG_STOP, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        atomic_store(&sh->halt, 1);
+      // grants and stop from rank 0
+      for (;;) {
+        int flag = 0;
+        MPI_Status st;
+        MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        if (!flag || (st.MPI_TAG != TAG_GRANT && st.MPI_TAG != TAG_STOP)) break;
+        int64_t msg[2] = {0, 0};
+        MPI_Recv(msg, (int)sizeof msg, MPI_BYTE, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (st.MPI_TAG == TAG_STOP) {
+          halt_all(sh);
+          continue;
+        }
+        asked = 0;
+        pthread_mutex_lock(&sh->mu);
+        for (int64_t k = 0; k < msg[1]; k++) sh->mine[sh->avail++] = msg[0] + k;
+        if (msg[1] == 0) sh->exhausted = 1;
+        pthread_cond_broadcast(&sh->more);
+        pthread_mutex_unlock(&sh->mu);
       }
-      if (sh->stop && atomic_load(sh->stop)) atomic_store(&sh->halt, 1);
       continue;
     }
 #endif
@@ -330,36 +396,58 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
       e->steps += batch[i].steps;
       if (!cb_failed && e->on_rec && e->on_rec(e->ctx, &batch[i])) {
         cb_failed = 1;
-        atomic_store(&sh->halt, 1);
+        halt_all(sh);
       }
     }
 #ifdef QUADWIND_MPI
-    // 2. the other ranks
-    if (size > 1) {
+    // the other ranks: records, requests for work
+    if (size > 1 && rbuf) {
       for (;;) {
         int flag = 0;
         MPI_Status st;
         MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
         if (!flag) break;
+        int src = st.MPI_SOURCE;
+        if (st.MPI_TAG == TAG_REQUEST) {
+          int64_t want[2];
+          MPI_Recv(want, (int)sizeof want, MPI_BYTE, src, TAG_REQUEST, MPI_COMM_WORLD,
+                   MPI_STATUS_IGNORE);
+          // a block of the list: what was asked, at most an (2 x ranks)th of
+          // what is left, at least one run
+          int64_t start = 0, count = 0;
+          if (!stopping(sh)) {
+            int64_t left = nl - atomic_load(&sh->next);
+            int64_t k = left / (2 * size);
+            if (k > want[0]) k = want[0];
+            if (k < 1) k = 1;
+            start = atomic_fetch_add(&sh->next, k);
+            count = start < nl ? (start + k <= nl ? k : nl - start) : 0;
+          }
+          if (greq[src] != MPI_REQUEST_NULL) MPI_Wait(&greq[src], MPI_STATUS_IGNORE);
+          gbuf[src][0] = start;
+          gbuf[src][1] = count;
+          MPI_Isend(gbuf[src], (int)sizeof gbuf[src], MPI_BYTE, src, TAG_GRANT, MPI_COMM_WORLD,
+                    &greq[src]);
+          continue;
+        }
         int bytes = 0;
         MPI_Get_count(&st, MPI_BYTE, &bytes);
-        MPI_Recv(rbuf, bytes, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
-                 MPI_STATUS_IGNORE);
+        MPI_Recv(rbuf, bytes, MPI_BYTE, src, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         int k = bytes / (int)sizeof *rbuf;
         for (int i = 0; i < k; i++) {
           e->finished++;
           e->steps += rbuf[i].steps;
           if (!cb_failed && e->on_rec && e->on_rec(e->ctx, &rbuf[i])) {
             cb_failed = 1;
-            atomic_store(&sh->halt, 1);
+            halt_all(sh);
           }
         }
         if (st.MPI_TAG == TAG_DONE) ranks_done++;
       }
       if (!stop_sent && stopping(sh)) {
-        static const int one = 1;
+        static const int64_t one[2] = {1, 0};
         for (int r = 1; r < size; r++)
-          MPI_Isend(&one, 1, MPI_INT, r, TAG_STOP, MPI_COMM_WORLD, &reqs[nreq++]);
+          MPI_Isend(one, (int)sizeof one, MPI_BYTE, r, TAG_STOP, MPI_COMM_WORLD, &reqs[nreq++]);
         stop_sent = 1;
       }
     }
@@ -385,26 +473,30 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   }
 #ifdef QUADWIND_MPI
   if (size > 1) {
-    static const int zero = 0;
+    static const int64_t zero[2] = {0, 0};
     if (rank == 0) {
       for (int r = 1; r < size; r++)
-        MPI_Isend(&zero, 1, MPI_INT, r, TAG_FINAL, MPI_COMM_WORLD, &reqs[nreq++]);
+        MPI_Isend(zero, (int)sizeof zero, MPI_BYTE, r, TAG_FINAL, MPI_COMM_WORLD, &reqs[nreq++]);
       MPI_Waitall(nreq, reqs, MPI_STATUSES_IGNORE);
+      MPI_Waitall(size, greq, MPI_STATUSES_IGNORE);
     } else {
-      // consume what rank 0 still sends (a late stop) until it says final
+      // consume what rank 0 still sends (a late stop or grant) until it says final
       for (;;) {
-        int dummy, flag = 0;
+        int64_t msg[2];
+        int flag = 0;
         MPI_Status st;
         MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
         if (!flag) {
           nap();
           continue;
         }
-        MPI_Recv(&dummy, 1, MPI_INT, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        MPI_Recv(msg, (int)sizeof msg, MPI_BYTE, 0, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (st.MPI_TAG == TAG_FINAL) break;
       }
     }
     free(reqs);
+    free(greq);
+    free(gbuf);
     free(rbuf);
   }
 #endif
@@ -422,8 +514,10 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   pthread_mutex_destroy(&sh->mu);
   pthread_cond_destroy(&sh->not_empty);
   pthread_cond_destroy(&sh->not_full);
+  pthread_cond_destroy(&sh->more);
   free(sh);
   free(list);
+  free(mine);
   free(batch);
   return rc;
 }
