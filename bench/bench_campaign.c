@@ -1,6 +1,7 @@
 // quadwind-bench --campaign: throughput of a hover campaign (the engine of
 // `quadwind sweep`, statistics only, no files) on 1 core and on all cores.
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,6 +45,23 @@ static double load1(void) {
     fclose(f);
   }
   return v;
+}
+
+// bit for bit (NaN where NaN)
+static int same_double(double x, double y) {
+  uint64_t u, v;
+  memcpy(&u, &x, sizeof u);
+  memcpy(&v, &y, sizeof v);
+  return u == v;
+}
+
+static int same_rec(const qwc_rec* x, const qwc_rec* y) {
+  if (x->run != y->run || x->diverged != y->diverged || x->steps != y->steps ||
+      !same_double(x->t_div, y->t_div))
+    return 0;
+  for (int k = 0; k < QWC_NSTAT; k++)
+    if (!same_double(x->v[k], y->v[k])) return 0;
+  return 1;
 }
 
 // one campaign on `jobs` threads; vehicle-steps per second, or -1; *cpu: the
@@ -102,10 +120,7 @@ int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out) {
     memcpy(b, a, (size_t)runs * sizeof *a);
   }
   int same = 1;
-  for (int i = 0; i < runs && same; i++) {
-    a[i].steps = b[i].steps;  // compare results, not bookkeeping
-    same = memcmp(&a[i], &b[i], sizeof a[i]) == 0;
-  }
+  for (int i = 0; i < runs && same; i++) same = same_rec(&a[i], &b[i]);
   int64_t div = 0;
   for (int i = 0; i < runs; i++) div += a[i].diverged != 0;
   struct rusage ru;

@@ -149,6 +149,12 @@ static void seeds(void** st) {
   assert_true(qwc_derive_seed(1, 0) != qwc_derive_seed(2, 0));
 }
 
+static uint64_t bits(double x) {
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u;
+}
+
 static const char* const text =
     "name = \"unit\";\nseed = 3;\nseeds = 4;\n"
     "base = { scenario = { duration = 2.0; stats_t0 = 0.5; }; };\n"
@@ -203,7 +209,7 @@ static void sweep_values(void** st) {
   assert_int_equal(b.diverged, r.diverged);
   assert_true(b.t_div == r.t_div);
   for (int k = 0; k < QWC_NSTAT; k++)
-    assert_true(k == 3 ? isnan(b.v[k]) : memcmp(&b.v[k], &r.v[k], sizeof r.v[k]) == 0);
+    assert_true(k == 3 ? isnan(b.v[k]) : bits(b.v[k]) == bits(r.v[k]));
   // a damaged tail is refused
   assert_int_equal(qwc_campaign_parse_row_tail(c, "0,tilt,,1\n", &b), -1);
   assert_int_equal(qwc_campaign_parse_row_tail(c, "1,tilt,2.0,1,2\n", &b), -1);

@@ -57,9 +57,8 @@ static void fmt_double(char* buf, size_t sz, double v) {
 // "key: message", or the message alone when it starts with the key already
 static void key_msg(char* out, size_t sz, const char* key, const char* msg) {
   size_t kl = strlen(key);
-  if (strncmp(msg, key, kl) == 0 && (msg[kl] == ' ' || msg[kl] == '[' || msg[kl] == '='))
-    snprintf(out, sz, "%s", msg);
-  else if (strncmp(msg, key, kl) == 0 && msg[kl] == ':')
+  if (strncmp(msg, key, kl) == 0 &&
+      (msg[kl] == ' ' || msg[kl] == '[' || msg[kl] == '=' || msg[kl] == ':'))
     snprintf(out, sz, "%s", msg);
   else
     snprintf(out, sz, "%s: %s", key, msg);
@@ -674,6 +673,7 @@ static int load(config_t* cfg, int ok, const char* file, const char* base_dir, i
   }
   // set = ["key=value", ...]: like --set, after the base
   set_note sets[64];
+  memset(sets, 0, sizeof sets);
   int nsets = 0;
   if (s_set) {
     int t = config_setting_type(s_set);
