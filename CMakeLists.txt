@@ -18,7 +18,7 @@ add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno)
 # peeling and store-forwarding stalls run slower than scalar code (docs/performance.md)
 add_compile_options(-fno-tree-vectorize)
 # snprintf truncation is handled where it matters; the warning is noise here
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-format-truncation)
 endif()

@@ -77,20 +77,20 @@ static void check_long_run(double v, double dt, uint64_t seed) {
     double want = K[i] * K[i] * QWT_PI / (2.0 * T[i]);
     double sum = 0.0;
     for (long k = 0; k < n; k++) sum += x[3 * k + i];
-    double mean = sum / n;
+    double mean = sum / (double)n;
     double s2 = 0.0, c1 = 0.0;
     for (long k = 0; k < n; k++) {
       double e = x[3 * k + i] - mean;
       s2 += e * e;
       if (k + 1 < n) c1 += e * (x[3 * (k + 1) + i] - mean);
     }
-    double var = s2 / (n - 1);
+    double var = s2 / (double)(n - 1);
     double rho = c1 / s2;
     double a = exp(-dt / T[i]);
     // the mean of an OU process over n samples: sd = sqrt(var (1+a)/(1-a) / n)
-    double sd_mean = sqrt(want * (1.0 + a) / (1.0 - a) / n);
+    double sd_mean = sqrt(want * (1.0 + a) / (1.0 - a) / (double)n);
     // lag-1 estimator sd ~ sqrt((1 - a^2) / n)
-    double sd_rho = sqrt((1.0 - a * a) / n);
+    double sd_rho = sqrt((1.0 - a * a) / (double)n);
     print_message("V %.1f dt %.3g axis %d: var %.6g (analytic %.6g, rel %.4f), rho %.6f (exp(-dt/T) "
                   "%.6f), mean %.3g\n", v, dt, i, var, want, var / want - 1.0, rho, a, mean);
     assert_rel(var, want, 0.03);
@@ -207,11 +207,11 @@ static void test_turb_in_simulator(void** state) {
   }
   for (int i = 0; i < 3; i++) {
     double want = K[i] * K[i] * QWT_PI / (2.0 * T[i]), a = exp(-0.1 / T[i]);
-    double var = s2[i] / n, rho = c1[i] / s2[i];
+    double var = s2[i] / (double)n, rho = c1[i] / s2[i];
     print_message("simulator axis %d: var %.5f (analytic %.5f), rho %.5f (exp(-dt/T) %.5f)\n", i,
                   var, want, rho, a);
     assert_rel(var, want, 0.03);
-    assert_near(rho, a, 5.0 * sqrt((1.0 - a * a) / n) + 2e-3);
+    assert_near(rho, a, 5.0 * sqrt((1.0 - a * a) / (double)n) + 2e-3);
   }
 }
 
@@ -225,7 +225,7 @@ static void test_turb_onset_stationary(void** state) {
   double s2[3] = {0, 0, 0};
   for (int k = 0; k < n; k++) {
     qw_data d;
-    qw_reset(&m, &d, 1000 + k);
+    qw_reset(&m, &d, (uint64_t)(1000 + k));
     for (int i = 0; i < 3; i++) s2[i] += d.wind.turb[i] * d.wind.turb[i];
   }
   for (int i = 0; i < 3; i++) {
@@ -249,8 +249,8 @@ static void test_turb_psd_welch(void** state) {
   double* x = run_filter(&m, v, dt, n, 777);
   double K[3], T[3];
   paper_k_t(&m.wind.turb, v, K, T);
-  double* in = fftw_malloc(sizeof(double) * N);
-  fftw_complex* out = fftw_malloc(sizeof(fftw_complex) * (N / 2 + 1));
+  double* in = fftw_malloc(sizeof(double) * (size_t)N);
+  fftw_complex* out = fftw_malloc(sizeof(fftw_complex) * (size_t)(N / 2 + 1));
   fftw_plan plan = fftw_plan_dft_r2c_1d(N, in, out, FFTW_ESTIMATE);
   double* psd = calloc(N / 2 + 1, sizeof(double));
   double win[8192], wsum2 = 0.0;

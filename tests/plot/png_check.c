@@ -112,9 +112,9 @@ int qwc_png_check(const char* path, qwc_png_info* info, char* why, size_t why_sz
     int filter = row[0];
     unsigned char* px = row + 1;
     for (size_t i = 0; i < stride; i++) {
-      int a = i >= (size_t)bpp ? px[i - bpp] : 0;
+      int a = i >= (size_t)bpp ? px[i - (size_t)bpp] : 0;
       int b = prev ? prev[i] : 0;
-      int c = prev && i >= (size_t)bpp ? prev[i - bpp] : 0;
+      int c = prev && i >= (size_t)bpp ? prev[i - (size_t)bpp] : 0;
       int v = px[i];
       switch (filter) {
         case 0: break;

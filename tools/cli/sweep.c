@@ -483,7 +483,7 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;  // a second signal ends the process at once
+  sa.sa_flags = (int)SA_RESETHAND;  // a second signal ends the process at once
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
 
