@@ -726,8 +726,10 @@ static int load(config_t* cfg, int ok, const char* file, const char* base_dir, i
         }
       char e2[1024];
       qwc_compile(&chk, o, e2, sizeof e2);
-      if (s_base)
+      if (s_base && config_setting_type(s_base) == CONFIG_TYPE_STRING)
         snprintf(err, err_sz, "%s:%d: base: %s", file, line_of(s_base), e2);
+      else if (s_base && o->n > 0 && strncmp(e2, file, strlen(file)) == 0)
+        snprintf(err, err_sz, "%s", e2);  // names this file and line already
       else
         snprintf(err, err_sz, "%s: %s", file, e2);
       goto done;
