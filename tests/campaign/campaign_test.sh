@@ -43,12 +43,11 @@ threads)
   [ "$(tail -n +2 j1/runs.csv | cut -d, -f4 | sort -u | wc -l)" -eq 24 ] || fail "seeds repeat"
   k=$(column position_std_x_m j1/runs.csv)
   [ "$(tail -n +2 j1/runs.csv | cut -d, -f"$k" | sort -u | wc -l)" -ge 20 ] || fail "results repeat"
-  # a run is reproduced by `quadwind run` with its seed and parameter values
+  # a run is reproduced by `quadwind run` from base.cfg with its seed and values
   row=$(grep '^13,' j1/runs.csv)
   seed=$(echo "$row" | cut -d, -f4) vref=$(echo "$row" | cut -d, -f5) case=$(echo "$row" | cut -d, -f6)
-  expect 0 "$QW" run --seed "$seed" --case "$case" --set wind.shear.v_ref="$vref" \
-    --set scenario.duration=4 --set scenario.stats_t0=1 --set wind.shear.t_start=0.5 \
-    --set wind.gust.t_start=0.5 --set wind.gust.t_peak=1 --set wind.turbulence.t_start=0.5 --out r13
+  expect 0 "$QW" run j1/base.cfg --seed "$seed" --set aero.case="$case" \
+    --set wind.shear.v_ref="$vref" --out r13
   want=$(printf '%.9g' "$(echo "$row" | cut -d, -f"$k")")
   got=$(grep -o '"position_std_m": {"x": [-0-9.eE+]*' r13/summary.json | awk '{print $NF}')
   [ "$want" = "$got" ] || fail "run 13 position std x: sweep $want, quadwind run $got"
