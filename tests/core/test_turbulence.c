@@ -252,7 +252,7 @@ static void test_turb_psd_welch(void** state) {
   double* in = fftw_malloc(sizeof(double) * (size_t)N);
   fftw_complex* out = fftw_malloc(sizeof(fftw_complex) * (size_t)(N / 2 + 1));
   fftw_plan plan = fftw_plan_dft_r2c_1d(N, in, out, FFTW_ESTIMATE);
-  double* psd = calloc(N / 2 + 1, sizeof(double));
+  double* psd = calloc((size_t)(N / 2 + 1), sizeof(double));
   double win[8192], wsum2 = 0.0;
   for (int j = 0; j < N; j++) {
     win[j] = 0.5 * (1.0 - cos(2.0 * QWT_PI * j / N));
