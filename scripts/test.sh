@@ -3,6 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DQUADWIND_WERROR=ON ${CMAKE_ARGS:-} >/dev/null
+# MPI on when OpenMPI is installed (scripts/install-deps.sh), so the MPI campaign test runs
+mpi=OFF; command -v mpicc >/dev/null && mpi=ON
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DQUADWIND_WERROR=ON -DQUADWIND_MPI=$mpi ${CMAKE_ARGS:-} >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"
 ctest --test-dir "$BUILD" --output-on-failure -j"$(nproc)"
