@@ -190,7 +190,8 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     FAIL("scenario.dt", "scenario.dt (%g s) must be shorter than scenario.duration (%g s)", s->dt,
          s->duration);
   if (s->duration / s->dt > 1e10)
-    FAIL("scenario.duration", "scenario.duration / scenario.dt is over 1e10 steps");
+    FAIL("scenario.dt", "scenario.dt = %g s makes over 1e10 steps of scenario.duration (%g s)",
+         s->dt, s->duration);
   if (s->log_rate * s->dt > 1.0 + 1e-9)
     FAIL("scenario.log_rate", "scenario.log_rate (%g Hz) is above the step rate (%g Hz)",
          s->log_rate, 1.0 / s->dt);

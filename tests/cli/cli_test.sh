@@ -81,8 +81,7 @@ bad_input)
     grep -q "bad$n.cfg:$1" err.txt || fail "case $n: no file:line ($1) in: $(cat err.txt)"
     [ -z "$2" ] || grep -q -- "$2" err.txt || fail "case $n: key $2 not named in: $(cat err.txt)"
     [ "$(wc -l < err.txt)" -eq 1 ] || fail "case $n: more than one line of message"
-    [ -e out$n/summary.json ] && fail "case $n: a summary was written"
-    [ -e out$n/timeseries.csv ] && fail "case $n: a time series was written"
+    [ -e out$n ] && fail "case $n: an output folder was left behind"
   }
   check_bad 2 "" 'vehicle = { mass = 1.45 \n'
   check_bad 2 "vehicle.mas" 'vehicle = {\n  mas = 1.45;\n};\n'
@@ -101,6 +100,27 @@ bad_input)
   check_bad 1 "vehicle.mass" 'vehicle = { mass = 1e400; };\n'
   check_bad 1 "aero.case" 'aero = { case = "all"; };\n'
   check_bad 1 "" '\x01\x02garbage\xff'
+  check_bad 1 "" ''
+  check_bad 1 "" '# only a comment\n\n'
+  check_bad 1 "scenario.dt" 'scenario = { dt = 1e-320; };\n'
+  check_bad 1 "" "$(printf 'k%.0s' $(seq 1 6000)) = 1;\n"
+  check_bad 1 "foo.bar" 'foo = { bar = 1; };\n'
+  check_bad 1 "vehicle.mass.x" 'vehicle = { mass = { x = 1.0; }; };\n'
+  check_bad 1 "" 'vehicle = { inertia = [0.04, "a", 0.04]; };\n'
+  check_bad 1 "vehicle.inertia" 'vehicle = { inertia = ("a", 0.04, 0.04); };\n'
+  check_bad 1 "wind.turbulence.sigma" 'wind = { turbulence = { sigma = [-1.0, 1.0, 1.0]; }; };\n'
+  check_bad 1 "wind.shear.z0" 'wind = { shear = { z0 = -0.1; }; };\n'
+  check_bad 1 "scenario.stats_t1" 'scenario = { stats_t0 = 30.0; stats_t1 = 25.0; };\n'
+  check_bad 1 "scenario.log_rate" 'scenario = { log_rate = 5000.0; };\n'
+  check_bad 1 "" 'vehicle = { mass = 1.0; mass = 2.0; };\n'
+  check_bad 1 "wind.gust.t_peak" 'wind = { gust = { t_peak = 0.0; }; };\n'
+  check_bad 1 "controller.tilt_max" 'controller = { tilt_max = 95.0; };\n'
+  check_bad 1 "scenario.init_euler" 'scenario = { init_euler = [0.0, 200.0, 0.0]; };\n'
+  check_bad 1 "aero.flapping" 'aero = { flapping = "yes"; };\n'
+  check_bad 1 "scenario.init_pos" 'scenario = { init_pos = [0.0, 0.0, 1.0]; };\n'
+  check_bad 1 "controller.vel_x.kp" 'controller = { vel_x = { kp = -12.0; }; };\n'
+  [ $n -ge 30 ] || fail "only $n malformed files"
+
   # overrides: the message names --set and the key
   expect 2 "$QW" run --set vehicle.mass=nan --out o1
   grep -q -- "--set vehicle.mass" err.txt || fail "NaN override: $(cat err.txt)"

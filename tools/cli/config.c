@@ -136,6 +136,11 @@ static int load(config_t* cfg, int ok, const char* name, qw_model* m, qwc_origin
                config_error_text(cfg));
     return -1;
   }
+  if (config_setting_length(config_root_setting(cfg)) == 0) {
+    // most likely the wrong file: say so rather than fly the defaults
+    snprintf(err, err_sz, "%s:1: the file holds no settings (an empty scenario)", name);
+    return -1;
+  }
   qw_model tmp = *m;
   int rc = walk(config_root_setting(cfg), "", name, &tmp, o, err, err_sz);
   if (rc == 0) *m = tmp;
@@ -191,13 +196,7 @@ int qwc_compile(qw_model* m, const qwc_origin* o, char* err, size_t err_sz) {
   if (qw_model_compile(m, key, sizeof key, msg, sizeof msg) == 0) return 0;
   int line = origin_line(o, key);
   // messages from the library begin with the key; name it once
-  size_t kl = strlen(key);
-  const char* rest = msg;
-  if (strncmp(msg, key, kl) == 0) {
-    rest = msg + kl;
-    while (*rest == ':' || *rest == ' ') rest++;
-    if (rest[0] == '(' || rest[0] == '=' || rest[0] == '[') rest = msg;
-  }
+  const char* rest = after_key(msg, key);
   const char* sep = rest == msg ? "" : ": ";
   const char* k = rest == msg ? "" : key;
   if (line > 0)
