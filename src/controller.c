@@ -33,11 +33,7 @@ static double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, d
   return qw_clamp(u, -g->out_limit, g->out_limit);
 }
 
-static double wrap_pi(double a) {
-  while (a > QW_PI) a -= 2.0 * QW_PI;
-  while (a < -QW_PI) a += 2.0 * QW_PI;
-  return a;
-}
+static double wrap_pi(double a) { return remainder(a, 2.0 * QW_PI); }
 
 void qw_controller_update(const qw_model* m, qw_data* d) {
   const qw_controller* c = &m->ctrl;

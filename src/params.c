@@ -47,7 +47,7 @@ static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
   B(k ".enabled", g.enabled, "1-cosine gust on"),                                        \
   D(k ".t_start", g.t_start, 1, "s", NNEG, "gust start"),                                \
   D(k ".t_peak", g.t_peak, 1, "s", POS, "t_m, time from start to peak (form time)"),     \
-  D(k ".v_peak", g.v_peak, 1, "m/s", ANY, "V_wtm, peak"),                                \
+  D(k ".v_peak", g.v_peak, 1, "m/s", RANGE(-200.0, 200.0, 0), "V_wtm, peak"),                              \
   A(k ".azimuth", g.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"), \
   A(k ".elevation", g.elevation, 1, "deg", RANGE(-90.0, 90.0, 0), "above the horizon (air moving up)"), \
   E(k ".form", g.form, gust_form_names, "rise over time (t_peak) or distance flown through the air (d_m)"), \
@@ -62,26 +62,26 @@ static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
   D(k ".out_limit", f.out_limit, 1, "", POS, "largest output, output units")
 
 static const qw_param table[] = {
-    D("vehicle.mass", vehicle.mass, 1, "kg", POS, "m"),
-    D("vehicle.arm", vehicle.arm, 1, "m", POS, "d, arm length, centre to rotor"),
-    D("vehicle.inertia", vehicle.inertia, 3, "kg m^2", POS, "J_x, J_y, J_z"),
-    D("vehicle.k_flap", vehicle.k_flap, 1, "N/(m/s)", NNEG, "k, blade-flapping coefficient"),
-    D("vehicle.l_flap", vehicle.l_flap, 1, "m", ANY, "l, rotor plane to centre of mass along Z_b"),
-    D("vehicle.c_thrust", vehicle.c_thrust, 1, "N/(rad/s)^2", POS, "c_T"),
-    D("vehicle.c_torque", vehicle.c_torque, 1, "N m/(rad/s)^2", POS, "c_Q"),
-    D("vehicle.c_drag", vehicle.c_drag, 3, "", NNEG, "c_x, c_y, c_z"),
-    D("vehicle.area", vehicle.area, 3, "m^2", NNEG, "S_x, S_y, S_z"),
-    D("vehicle.omega_min", vehicle.omega_min, 1, "rad/s", NNEG, "lowest rotor speed"),
-    D("vehicle.omega_max", vehicle.omega_max, 1, "rad/s", POS, "highest rotor speed"),
-    D("vehicle.motor_tau", vehicle.motor_tau, 1, "s", NNEG, "rotor speed lag (0: none)"),
+    D("vehicle.mass", vehicle.mass, 1, "kg", RANGE(1e-3, 1e4, 0), "m"),
+    D("vehicle.arm", vehicle.arm, 1, "m", RANGE(1e-3, 100.0, 0), "d, arm length, centre to rotor"),
+    D("vehicle.inertia", vehicle.inertia, 3, "kg m^2", RANGE(1e-7, 1e4, 0), "J_x, J_y, J_z"),
+    D("vehicle.k_flap", vehicle.k_flap, 1, "N/(m/s)", RANGE(0.0, 1e3, 0), "k, blade-flapping coefficient"),
+    D("vehicle.l_flap", vehicle.l_flap, 1, "m", RANGE(-100.0, 100.0, 0), "l, rotor plane to centre of mass along Z_b"),
+    D("vehicle.c_thrust", vehicle.c_thrust, 1, "N/(rad/s)^2", RANGE(1e-12, 1.0, 0), "c_T"),
+    D("vehicle.c_torque", vehicle.c_torque, 1, "N m/(rad/s)^2", RANGE(1e-14, 1.0, 0), "c_Q"),
+    D("vehicle.c_drag", vehicle.c_drag, 3, "", RANGE(0.0, 100.0, 0), "c_x, c_y, c_z"),
+    D("vehicle.area", vehicle.area, 3, "m^2", RANGE(0.0, 1e4, 0), "S_x, S_y, S_z"),
+    D("vehicle.omega_min", vehicle.omega_min, 1, "rad/s", RANGE(0.0, 1e5, 0), "lowest rotor speed"),
+    D("vehicle.omega_max", vehicle.omega_max, 1, "rad/s", RANGE(0.0, 1e5, 1), "highest rotor speed"),
+    D("vehicle.motor_tau", vehicle.motor_tau, 1, "s", RANGE(0.0, 10.0, 0), "rotor speed lag (0: none)"),
     E("vehicle.layout", vehicle.layout, layout_names, "rotor layout: plus or x"),
 
-    D("env.rho", env.rho, 1, "kg/m^3", POS, "air density"),
-    D("env.gravity", env.gravity, 1, "m/s^2", POS, "g"),
+    D("env.rho", env.rho, 1, "kg/m^3", RANGE(0.0, 100.0, 1), "air density"),
+    D("env.gravity", env.gravity, 1, "m/s^2", RANGE(0.0, 1000.0, 1), "g"),
 
     B("wind.shear.enabled", wind.shear.enabled, "mean wind (shear) on"),
     D("wind.shear.t_start", wind.shear.t_start, 1, "s", NNEG, "shear onset"),
-    D("wind.shear.v_ref", wind.shear.v_ref, 1, "m/s", ANY, "V'_wq, speed at h_ref"),
+    D("wind.shear.v_ref", wind.shear.v_ref, 1, "m/s", RANGE(-200.0, 200.0, 0), "V'_wq, speed at h_ref"),
     D("wind.shear.h_ref", wind.shear.h_ref, 1, "m", POS, "h', reference height"),
     D("wind.shear.z0", wind.shear.z0, 1, "m", POS, "Z_0 (log law): 0.046 take-off/landing, 0.61 other"),
     A("wind.shear.azimuth", wind.shear.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
@@ -101,8 +101,8 @@ static const qw_param table[] = {
     B("wind.turbulence.enabled", wind.turb.enabled, "turbulence on"),
     E("wind.turbulence.model", wind.turb.model, turb_model_names, "turbulence model"),
     D("wind.turbulence.t_start", wind.turb.t_start, 1, "s", NNEG, "turbulence onset"),
-    D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", NNEG, "sigma_u, sigma_v, sigma_w (params explicit)"),
-    D("wind.turbulence.length", wind.turb.length, 3, "m", POS, "L_u, L_v, L_w, the model's convention (params explicit)"),
+    D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", RANGE(0.0, 100.0, 0), "sigma_u, sigma_v, sigma_w (params explicit)"),
+    D("wind.turbulence.length", wind.turb.length, 3, "m", RANGE(0.0, 1e5, 1), "L_u, L_v, L_w, the model's convention (params explicit)"),
     E("wind.turbulence.speed", wind.turb.speed, turb_speed_names, "V: relative (to the mean wind) or fixed"),
     D("wind.turbulence.v_floor", wind.turb.v_floor, 1, "m/s", POS, "lower bound on V"),
     D("wind.turbulence.v_fixed", wind.turb.v_fixed, 1, "m/s", POS, "V when speed = fixed"),
@@ -136,19 +136,19 @@ static const qw_param table[] = {
     D("controller.ff_velocity", ctrl.ff_velocity, 1, "", RANGE(0.0, 1.0, 0), "reference velocity feed-forward (0: paper)"),
 
     E("scenario.kind", scn.kind, kind_names, "hover, track or open-loop"),
-    D("scenario.duration", scn.duration, 1, "s", POS, "flight time"),
+    D("scenario.duration", scn.duration, 1, "s", RANGE(0.0, 1e7, 1), "flight time"),
     D("scenario.dt", scn.dt, 1, "s", RANGE(0.0, 0.1, 1), "integration and control step"),
     E("scenario.integrator", scn.integrator, integrator_names, "rk4, euler or rk4-richardson"),
-    D("scenario.ref_offset", scn.ref_offset, 3, "m", ANY, "reference offset, earth NED"),
-    D("scenario.ref_amp", scn.ref_amp, 3, "m", ANY, "reference sine amplitude, earth NED"),
-    D("scenario.ref_omega", scn.ref_omega, 3, "rad/s", ANY, "reference sine frequency"),
-    A("scenario.ref_phase", scn.ref_phase, 3, "deg", ANY, "reference sine phase"),
-    A("scenario.yaw_cmd", scn.yaw_cmd, 1, "deg", ANY, "yaw command"),
-    D("scenario.init_pos", scn.init_pos, 3, "m", ANY, "initial position, earth NED"),
-    D("scenario.init_vel", scn.init_vel, 3, "m/s", ANY, "initial velocity, earth NED"),
+    D("scenario.ref_offset", scn.ref_offset, 3, "m", RANGE(-1e6, 1e6, 0), "reference offset, earth NED"),
+    D("scenario.ref_amp", scn.ref_amp, 3, "m", RANGE(-1e6, 1e6, 0), "reference sine amplitude, earth NED"),
+    D("scenario.ref_omega", scn.ref_omega, 3, "rad/s", RANGE(-1e3, 1e3, 0), "reference sine frequency"),
+    A("scenario.ref_phase", scn.ref_phase, 3, "deg", RANGE(-1e4, 1e4, 0), "reference sine phase"),
+    A("scenario.yaw_cmd", scn.yaw_cmd, 1, "deg", RANGE(-720.0, 720.0, 0), "yaw command"),
+    D("scenario.init_pos", scn.init_pos, 3, "m", RANGE(-1e6, 1e6, 0), "initial position, earth NED"),
+    D("scenario.init_vel", scn.init_vel, 3, "m/s", RANGE(-1e3, 1e3, 0), "initial velocity, earth NED"),
     A("scenario.init_euler", scn.init_euler, 3, "deg", RANGE(-180.0, 180.0, 0), "initial roll, pitch, yaw"),
-    A("scenario.init_rates", scn.init_rates, 3, "deg/s", ANY, "initial p, q, r"),
-    D("scenario.open_loop_omega", scn.open_loop_omega, 4, "rad/s", NNEG, "rotor speeds in open-loop mode"),
+    A("scenario.init_rates", scn.init_rates, 3, "deg/s", RANGE(-1e5, 1e5, 0), "initial p, q, r"),
+    D("scenario.open_loop_omega", scn.open_loop_omega, 4, "rad/s", RANGE(0.0, 1e5, 0), "rotor speeds in open-loop mode"),
     D("scenario.stats_t0", scn.stats_t0, 1, "s", NNEG, "statistics window start"),
     D("scenario.stats_t1", scn.stats_t1, 1, "s", NNEG, "statistics window end (0: end of run)"),
     D("scenario.log_rate", scn.log_rate, 1, "Hz", NNEG, "time series rate (0: none)"),
@@ -201,6 +201,10 @@ int qw_param_set_number(qw_model* m, const qw_param* p, int idx, double value, c
         while (p->names[n]) n++;
       if (value != floor(value) || (p->names && (value < 0 || value >= n))) {
         snprintf(err, err_sz, "%s: %g is not a valid choice", p->key, value);
+        return -1;
+      }
+      if (!p->names && (value < p->lo || value > p->hi || fabs(value) > 1e9)) {
+        snprintf(err, err_sz, "%s = %g must be >= %g and <= %g", p->key, value, p->lo, p->hi);
         return -1;
       }
       *iptr(m, p) = (int)value;

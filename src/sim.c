@@ -13,9 +13,6 @@ static void update_outputs(const qw_model* m, qw_data* d) {
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
 }
 
-// start the turbulence at its onset, drawn from the stationary distribution (src/turbulence.c)
-static void turb_start_if_due(const qw_model* m, qw_data* d) { qw_turb_start_if_due(m, d); }
-
 void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   memset(d, 0, sizeof *d);
   const qw_scenario* s = &m->scn;
@@ -32,7 +29,7 @@ void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   }
   d->seed = seed;
   qw_rng_seed(&d->rng, seed);
-  turb_start_if_due(m, d);
+  qw_turb_start_if_due(m, d);  // drawn from the stationary distribution
   qw_wind_log_cache(d, -d->body.pos[2]);
   update_outputs(m, d);
   for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
@@ -66,17 +63,24 @@ int qw_step(const qw_model* m, qw_data* d) {
   } else {
     qw_controller_update(m, d);
   }
+  // rotors: with a lag, the step is flown on the mean of the exact first-order
+  // response over the step, and omega ends the step at the response's end value
+  double w_step[4];
   if (m->vehicle.motor_tau > 0.0) {
-    double a = exp(-s->dt / m->vehicle.motor_tau);
-    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i] + (d->omega[i] - d->omega_cmd[i]) * a;
+    double r = s->dt / m->vehicle.motor_tau, a = exp(-r), mean = (1.0 - a) / r;
+    for (int i = 0; i < 4; i++) {
+      double e = d->omega[i] - d->omega_cmd[i];
+      w_step[i] = d->omega_cmd[i] + e * mean;
+      d->omega[i] = d->omega_cmd[i] + e * a;
+    }
   } else {
-    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i];
+    for (int i = 0; i < 4; i++) w_step[i] = d->omega[i] = d->omega_cmd[i];
   }
 
   // the wind's V (speed relative to the mean wind) at the start of the step (src/wind.c)
   qw_wind_prepare(m, d);
 
-  qw_integrate(m, d, d->omega, &d->body);
+  qw_integrate(m, d, w_step, &d->body);
   d->step++;
   d->time = (double)d->step * s->dt;
 

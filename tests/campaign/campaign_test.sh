@@ -156,7 +156,7 @@ resume)
     fi
     [ ! -e $d/aggregate.csv ] || fail "SIG$sig: an interrupted campaign has aggregate.csv"
     expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
-    grep -q "from an earlier session" out.txt || fail "SIG$sig: resume did not use the earlier runs"
+    grep -q "from an earlier invocation" out.txt || fail "SIG$sig: resume did not use the earlier runs"
     flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
     [ "$flown" -le $((200 - n)) ] || fail "SIG$sig: resume flew $flown runs, $((200 - n)) were left"
     same ref $d
@@ -233,7 +233,7 @@ EOF
 seeds = 2;
 sweep = ( { key = "wind.shear.v_ref"; from = 5.0; to = 1.0; step = 1.0; } );
 EOF
-  bad bad_value "bad_value.cfg:4: vehicle.mass = -1 must be > 0" <<'EOF'
+  bad bad_value "bad_value.cfg:4: vehicle.mass = -1 must be >= 0.001" <<'EOF'
 seeds = 2;
 sweep = ( { key = "vehicle.mass";
             values = [1.4,

@@ -54,9 +54,12 @@ static void check_stable(int track) {
     print_message("%s %-8s: max error %.4f m, window std (%.4f, %.4f, %.5f) m, max tilt %.2f deg\n",
                   track ? "track" : "hover", CASES[c], max_err, qw_stat_std(&st.pos_err[0]),
                   qw_stat_std(&st.pos_err[1]), qw_stat_std(&st.pos_err[2]), max_tilt / QWT_DEG);
-    assert_true(max_err < 1.0);
+    // measured over the whole flight (the gust's transient included): hover max
+    // error <= 0.26 m, window std <= 0.027 m; tracking (the lag of the position
+    // loop on the 1 m sine) max error <= 0.47 m, window std <= 0.14 m
+    assert_true(max_err < (track ? 0.7 : 0.4));
     assert_true(max_tilt < 15.0 * QWT_DEG);
-    for (int i = 0; i < 3; i++) assert_true(qw_stat_std(&st.pos_err[i]) < 0.25);
+    for (int i = 0; i < 3; i++) assert_true(qw_stat_std(&st.pos_err[i]) < (track ? 0.2 : 0.05));
     assert_true(st.t1 >= 60.0 - 1e-9 && st.t0 <= 20.0 + 1e-9);
   }
 }

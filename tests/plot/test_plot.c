@@ -221,7 +221,6 @@ static void test_no_gnuplot(void** state) {
   int rs = qwc_plot_study(g_study, err + 512, sizeof err - 512);
   setenv("PATH", g_path0, 1);
   assert_int_equal(rc, QWC_PLOT_NO_GNUPLOT);
-  assert_int_equal(QWC_PLOT_NO_GNUPLOT, 1);
   assert_non_null(strstr(err, "gnuplot"));
   assert_non_null(strstr(err, "skipped"));
   assert_non_null(strstr(err, "apt-get install gnuplot-nox"));

@@ -603,7 +603,8 @@ static int load(config_t* cfg, int ok, const char* file, const char* base_dir, i
     if (dot && dot != c->name) *dot = '\0';
   }
   for (char* p = c->name; *p; p++)
-    if (*p == '"' || *p == '\\' || (unsigned char)*p < 0x20) *p = '_';
+    if (*p == '"' || *p == '\\' || *p == '/' || (unsigned char)*p < 0x20) *p = '_';
+  if (!strcmp(c->name, ".") || !strcmp(c->name, "..") || !c->name[0]) snprintf(c->name, sizeof c->name, "_");
   // seeds
   long long v;
   c->seed = 1;

@@ -207,7 +207,8 @@ static int cmd_run(int argc, char** argv) {
   if (r.diverged) {
     fprintf(stderr, "quadwind run: diverged at t = %.4f s: %s; %s\n", r.t_end,
             qw_divergence_name(r.diverged), r.state);
-    fprintf(stderr, "quadwind run: the time series up to then is in %s/timeseries.csv\n", a.out);
+    if (m.scn.log_rate > 0.0)
+      fprintf(stderr, "quadwind run: the time series up to then is in %s/timeseries.csv\n", a.out);
     return 3;
   }
   printf("%s, case %s, seed %llu: %.0f s in %.3f s; position std x %.4f y %.4f z %.5f m, "

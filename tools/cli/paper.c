@@ -139,7 +139,7 @@ int qwc_paper(const qwc_paper_opts* o, FILE* out) {
     fprintf(stderr, "quadwind paper: report: %s\n", err);
     return 2;
   }
-  fprintf(out, "\nresults in %s/: report.html, report.md, paper_table.md, paper_table.csv, "
-          "figures/, hover/<case>/, track/<case>/\n", o->out_dir);
+  fprintf(out, "\nresults in %s/: report.html, report.md, paper_table.md, paper_table.csv, %s"
+          "hover/<case>/, track/<case>/\n", o->out_dir, o->plots ? "figures/, " : "");
   return any_div ? 3 : 0;
 }

@@ -158,7 +158,8 @@ int qwc_run(const qw_model* m, uint64_t seed, const char* out_dir, qwc_result* r
              d.body.vel[2], d.euler[0] * QWC_DEG, d.euler[1] * QWC_DEG, d.euler[2] * QWC_DEG,
              d.body.rate[0] * QWC_DEG, d.body.rate[1] * QWC_DEG, d.body.rate[2] * QWC_DEG);
   if (ts) {
-    int bad = fclose(ts) != 0;
+    int bad = ferror(ts) != 0;
+    bad |= fclose(ts) != 0;
     free(buf);
     if (bad) {
       snprintf(err, err_sz, "cannot write '%s/timeseries.csv': %s", out_dir, strerror(errno));

@@ -214,7 +214,7 @@ typedef struct coll {
   const qwc_campaign* c;
   qwc_rec* recs;      // one per run, indexed by run
   uint8_t* done;      // bitmap
-  int64_t ndone;      // runs with a record (earlier sessions + this one)
+  int64_t ndone;      // runs with a record (earlier invocations + this one)
   int64_t nresumed;   // from runs.csv at the start
   int64_t ndiverged;
   FILE* runs;         // runs.csv, appending
@@ -226,7 +226,7 @@ typedef struct coll {
   // progress
   int tty;
   double t0;
-  int64_t session;    // finished in this session
+  int64_t session;    // finished in this invocation
   uint64_t steps;
   int shown;
 } coll;
@@ -386,10 +386,11 @@ static int prepare(const opts* o, const char* dir, coll* k, char* err, size_t er
     }
     if (load_runs(k, p_runs, err, err_sz)) return 2;
   } else {
-    if (qwc_mkdir_p(dir, err, err_sz)) return 1;
-    if (write_atomic(dir, "campaign.json", c, w_manifest, NULL, err, err_sz)) return 1;
-    if (write_atomic(dir, "base.cfg", c, w_base, NULL, err, err_sz)) return 1;
-    if (write_atomic(dir, "runs.csv", c, w_header, NULL, err, err_sz)) return 1;
+    // a missing or unwritable output folder is bad input (exit 2), before any run
+    if (qwc_mkdir_p(dir, err, err_sz)) return 2;
+    if (write_atomic(dir, "campaign.json", c, w_manifest, NULL, err, err_sz)) return 2;
+    if (write_atomic(dir, "base.cfg", c, w_base, NULL, err, err_sz)) return 2;
+    if (write_atomic(dir, "runs.csv", c, w_header, NULL, err, err_sz)) return 2;
   }
   // aggregates exist only for a finished campaign
   join(p, sizeof p, dir, "aggregate.csv");
@@ -532,7 +533,7 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
         printf("%s: %lld runs (%lld points x %lld seeds), %lld diverged", qwc_campaign_name(c),
                (long long)runs, (long long)qwc_campaign_points(c),
                (long long)qwc_campaign_seeds(c), (long long)k.ndiverged);
-        if (k.nresumed) printf(", %lld from an earlier session", (long long)k.nresumed);
+        if (k.nresumed) printf(", %lld from an earlier invocation", (long long)k.nresumed);
         printf("\n%lld flown in %.2f s on %s: %.3g vehicle-steps/s\nresults in %s/\n",
                (long long)k.session, wall, where, wall > 0 ? (double)k.steps / wall : 0.0, dir);
       }
