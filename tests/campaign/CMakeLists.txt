@@ -11,7 +11,7 @@ add_executable(test_campaign_stats test_campaign_stats.c)
 target_include_directories(test_campaign_stats PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_campaign_stats PRIVATE quadwind_cli ${CMOCKA_LIBRARY} m)
 add_test(NAME campaign_stats COMMAND test_campaign_stats)
-set_tests_properties(campaign_stats PROPERTIES TIMEOUT 60 LABELS campaign)
+set_tests_properties(campaign_stats PROPERTIES TIMEOUT ${QW_T60} LABELS campaign)
 
 if(QUADWIND_MPI)
   set(QW_CAMPAIGN_MPI ON)
@@ -26,7 +26,7 @@ foreach(t threads mpi resume diverge bad_input progress examples)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t}
             ${QW_CAMPAIGN_MPI} ${QW_CAMPAIGN_MPIEXEC})
-  set_tests_properties(campaign_${t} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS campaign)
+  set_tests_properties(campaign_${t} PROPERTIES TIMEOUT ${QW_T120} SKIP_RETURN_CODE 77 LABELS campaign)
 endforeach()
 # about 7 s in Release, a minute under ThreadSanitizer (scripts/hardening.sh tsan)
-set_tests_properties(campaign_resume campaign_mpi PROPERTIES TIMEOUT 300)
+set_tests_properties(campaign_resume campaign_mpi PROPERTIES TIMEOUT ${QW_T300})

@@ -19,7 +19,7 @@ foreach(name IN LISTS QW_CORE_TESTS)
                              ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_${name} PRIVATE quadwind_static ${CMOCKA_LIBRARY} m)
   add_test(NAME core_${name} COMMAND test_${name})
-  set_tests_properties(core_${name} PROPERTIES TIMEOUT 120 LABELS core)
+  set_tests_properties(core_${name} PROPERTIES TIMEOUT ${QW_T120} LABELS core)
 endforeach()
 
 # the Welch PSD check needs FFTW3 (test only; the library stays libm-only)

@@ -35,7 +35,7 @@ foreach(name plot plot_speed)
                         ${QWC_CMOCKA_LIBRARY} m)
 endforeach()
 add_test(NAME plot_figures_report COMMAND test_plot)
-set_tests_properties(plot_figures_report PROPERTIES TIMEOUT 180 LABELS plot)
+set_tests_properties(plot_figures_report PROPERTIES TIMEOUT ${QW_T180} LABELS plot)
 # test_plot_speed times the plotting of the whole 60 s study (budget 5 s). It is a
 # benchmark, run by hand (docs/performance.md), not a test: timings on a shared
 # machine are not pass/fail material.

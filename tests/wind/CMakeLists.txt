@@ -23,7 +23,7 @@ foreach(name IN LISTS QW_WIND_TESTS)
                              ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(wind_test_${name} PRIVATE quadwind_static ${WT_CMOCKA_LIBRARY} m)
   add_test(NAME wind_${name} COMMAND wind_test_${name})
-  set_tests_properties(wind_${name} PROPERTIES TIMEOUT 120 LABELS wind)
+  set_tests_properties(wind_${name} PROPERTIES TIMEOUT ${QW_T120} LABELS wind)
 endforeach()
 
 if(WT_FFTW3_INCLUDE_DIR AND WT_FFTW3_LIBRARY)
@@ -46,5 +46,5 @@ foreach(t ${QW_WIND_CLI_TESTS})
   add_test(NAME wind_cli_${t}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/wind_cli_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
-  set_tests_properties(wind_cli_${t} PROPERTIES TIMEOUT 120 LABELS wind)
+  set_tests_properties(wind_cli_${t} PROPERTIES TIMEOUT ${QW_T120} LABELS wind)
 endforeach()
