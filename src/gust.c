@@ -7,24 +7,9 @@
 
 double qw_gust_shape(const qw_gust* g, double x) {
   double rise = g->form == QW_GUST_DISTANCE ? g->d_m : g->t_peak;
-  if (x < 0.0) return 0.0;
-  if (x <= rise) return 0.5 * g->v_peak * (1.0 - cos(QW_PI * x / rise));
-  if (g->decay <= 0.0) return g->v_peak;
-  double y = x - rise - g->hold;
-  if (y <= 0.0) return g->v_peak;
-  if (y >= g->decay) return 0.0;
-  return 0.5 * g->v_peak * (1.0 + cos(QW_PI * y / g->decay));
+  return qw_one_cosine(g->v_peak, rise, g->hold, g->decay, x);
 }
 
 double qw_gust_speed(const qw_gust* g, double t) {
-  double tau = t - g->t_start;
-  if (tau < 0.0) return 0.0;
-  if (tau > g->t_peak) {
-    if (g->decay <= 0.0) return g->v_peak;
-    double y = tau - g->t_peak - g->hold;
-    if (y <= 0.0) return g->v_peak;
-    if (y >= g->decay) return 0.0;
-    return 0.5 * g->v_peak * (1.0 + cos(QW_PI * y / g->decay));
-  }
-  return 0.5 * g->v_peak * (1.0 - cos(QW_PI * tau / g->t_peak));
+  return qw_one_cosine(g->v_peak, g->t_peak, g->hold, g->decay, t - g->t_start);
 }

@@ -188,18 +188,9 @@ static inline double shear_fast(const qw_model* m, const qw_data* d, double h) {
   return s->v_ref * (cached_log(d, h) - m->der.ln_z0) / m->der.ln_h_ref_z0;
 }
 
-// qw_gust_speed on a packed gust, same arithmetic; 0 before its start
+// qw_gust_speed on a packed gust; 0 before its start
 static inline double packed_speed(const qw_gust_packed* g, double t) {
-  double tau = t - g->t_start;
-  if (tau < 0.0) return 0.0;
-  if (tau > g->t_peak) {
-    if (g->decay <= 0.0) return g->v_peak;
-    double y = tau - g->t_peak - g->hold;
-    if (y <= 0.0) return g->v_peak;
-    if (y >= g->decay) return 0.0;
-    return 0.5 * g->v_peak * (1.0 + cos(QW_PI * y / g->decay));
-  }
-  return 0.5 * g->v_peak * (1.0 - cos(QW_PI * tau / g->t_peak));
+  return qw_one_cosine(g->v_peak, g->t_peak, g->hold, g->decay, t - g->t_start);
 }
 
 // the time-domain gusts at t, added to out (the first apart: the common one-gust case

@@ -59,4 +59,16 @@ void qw_mat_mul_n(int n, const double* a, const double* b, double* c);
 int qw_chol_n(int n, const double* a, double* l);  // clamps non-positive pivots; returns their count
 int qw_lyap_n(int n, const double* a, const double* q, double* p);  // a p + p a^T + q = 0
 
+// the 1-cosine gust profile at x (time or distance since its start): rise over
+// `rise`, hold at v_peak, optional 1-cosine fall over `decay` (0: none)
+static inline double qw_one_cosine(double v_peak, double rise, double hold, double decay, double x) {
+  if (x < 0.0) return 0.0;
+  if (x <= rise) return 0.5 * v_peak * (1.0 - cos(QW_PI * x / rise));
+  if (decay <= 0.0) return v_peak;
+  double y = x - rise - hold;
+  if (y <= 0.0) return v_peak;
+  if (y >= decay) return 0.0;
+  return 0.5 * v_peak * (1.0 + cos(QW_PI * y / decay));
+}
+
 #endif

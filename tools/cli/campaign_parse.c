@@ -14,18 +14,6 @@
 
 // ---------------------------------------------------------------- small helpers
 
-static void origin_put(qwc_origin* o, const char* key, int line) {
-  for (int i = 0; i < o->n; i++)
-    if (strcmp(o->at[i].key, key) == 0) {
-      o->at[i].line = line;
-      return;
-    }
-  if (o->n >= QWC_MAX_KEYS) return;
-  snprintf(o->at[o->n].key, sizeof o->at[o->n].key, "%s", key);
-  o->at[o->n].line = line;
-  o->n++;
-}
-
 static int line_of(const config_setting_t* s) { return s ? (int)config_setting_source_line(s) : 0; }
 
 static char* xstrdup(const char* s) {
@@ -226,8 +214,8 @@ static int walk_base(const config_setting_t* g, const char* prefix, const char* 
                  file, line);
         return -1;
       }
-      origin_put(o, "aero.flapping", line);
-      origin_put(o, "aero.drag", line);
+      qwc_origin_note(o, "aero.flapping", line);
+      qwc_origin_note(o, "aero.drag", line);
       continue;
     }
     const qw_param* p = qw_param_find(key);
@@ -262,7 +250,7 @@ static int walk_base(const config_setting_t* g, const char* prefix, const char* 
           return -1;
         }
     }
-    origin_put(o, key, line);
+    qwc_origin_note(o, key, line);
   }
   return 0;
 }

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void origin_note(qwc_origin* o, const char* key, int line) {
+void qwc_origin_note(qwc_origin* o, const char* key, int line) {
   if (!o) return;
   for (int i = 0; i < o->n; i++)
     if (strcmp(o->at[i].key, key) == 0) {
@@ -85,8 +85,8 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
                  file, line);
         return -1;
       }
-      origin_note(o, "aero.flapping", line);
-      origin_note(o, "aero.drag", line);
+      qwc_origin_note(o, "aero.flapping", line);
+      qwc_origin_note(o, "aero.drag", line);
       continue;
     }
     const qw_param* p = qw_param_find(key);
@@ -118,7 +118,7 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
           return -1;
         }
     }
-    origin_note(o, key, line);
+    qwc_origin_note(o, key, line);
   }
   return 0;
 }
@@ -173,8 +173,8 @@ int qwc_apply_set(const char* a, qw_model* m, qwc_origin* o, char* err, size_t e
       snprintf(err, err_sz, "--set %s: expected none, flapping, drag or both", a);
       return -1;
     }
-    origin_note(o, "aero.flapping", 0);
-    origin_note(o, "aero.drag", 0);
+    qwc_origin_note(o, "aero.flapping", 0);
+    qwc_origin_note(o, "aero.drag", 0);
     return 0;
   }
   char key[96];
@@ -187,7 +187,7 @@ int qwc_apply_set(const char* a, qw_model* m, qwc_origin* o, char* err, size_t e
     snprintf(err, err_sz, "--set %s: %s", a, after_key(msg, key));
     return -1;
   }
-  origin_note(o, key, 0);
+  qwc_origin_note(o, key, 0);
   return 0;
 }
 

@@ -20,6 +20,9 @@ typedef struct qwc_origin {
   } at[QWC_MAX_KEYS];
 } qwc_origin;
 
+// record that key was set at line (0: from --set)
+void qwc_origin_note(qwc_origin* o, const char* key, int line);
+
 // load path into m (which holds the defaults to start from); 0 or -1 with
 // "file:line: key: message" in err
 int qwc_load_file(const char* path, qw_model* m, qwc_origin* o, char* err, size_t err_sz);
