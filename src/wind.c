@@ -133,7 +133,7 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
       pk->hold = gu->hold;
       pk->decay = gu->decay;
       for (int i = 0; i < 3; i++) pk->dir[i] = der->gust_dirs[g][i];
-      der->gust_time[der->n_gust_time++] = g;
+      der->n_gust_time++;
     }
   }
 

@@ -278,14 +278,10 @@ typedef struct qw_derived {
   double inv_dt;            // 1/dt, 1/s
   double cos_max_tilt;      // cos(scenario.max_tilt)
   double shear_dir[3];      // unit vector, earth NED
-  union {
-    double gust_dir[3];                 // unit vector of the first gust, earth NED
-    double gust_dirs[QW_GUST_MAX][3];   // of every gust of the schedule
-  };
+  double gust_dirs[QW_GUST_MAX][3];  // unit vector of each gust of the schedule, earth NED
   // wind (src/wind.c, qw_wind_compile)
   double ln_h_ref;          // ln(h'), power-law shear
-  int n_gust_time;          // enabled time-domain gusts, their indices, and packed
-  int gust_time[QW_GUST_MAX];
+  int n_gust_time;          // enabled time-domain gusts, packed for the stages
   qw_gust_packed gust_time_packed[QW_GUST_MAX];
   int n_gust_dist;          // enabled distance-domain gusts, and their indices
   int gust_dist[QW_GUST_MAX];
