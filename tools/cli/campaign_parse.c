@@ -170,91 +170,6 @@ int qwc_axis_index(const qwc_campaign* c, int64_t point, int k) {
 
 // ---------------------------------------------------------------- the base scenario
 
-// an embedded group of scenario keys (the same rules as config.c's scenario files)
-static int set_elem(qw_model* m, const qw_param* p, int idx, const config_setting_t* s, char* msg,
-                    size_t sz) {
-  int t = config_setting_type(s);
-  if (p->type == QW_P_ENUM) {
-    if (t != CONFIG_TYPE_STRING) return snprintf(msg, sz, "expected a name in quotes"), -1;
-    return qw_param_set_text(m, p, idx, config_setting_get_string(s), msg, sz);
-  }
-  if (p->type == QW_P_BOOL) {
-    if (t != CONFIG_TYPE_BOOL) return snprintf(msg, sz, "expected true or false"), -1;
-    return qw_param_set_number(m, p, idx, config_setting_get_bool(s) ? 1.0 : 0.0, msg, sz);
-  }
-  double v;
-  if (t == CONFIG_TYPE_FLOAT)
-    v = config_setting_get_float(s);
-  else if (t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64)
-    v = (double)config_setting_get_int64(s);
-  else
-    return snprintf(msg, sz, "expected a number%s", p->count > 1 ? " or a list of numbers" : ""),
-           -1;
-  return qw_param_set_number(m, p, idx, v, msg, sz);
-}
-
-static int walk_base(const config_setting_t* g, const char* prefix, const char* file, qw_model* m,
-                     qwc_origin* o, char* err, size_t err_sz) {
-  int n = config_setting_length(g);
-  for (int i = 0; i < n; i++) {
-    const config_setting_t* s = config_setting_get_elem(g, (unsigned)i);
-    const char* name = config_setting_name(s);
-    int line = line_of(s);
-    char key[160];
-    snprintf(key, sizeof key, "%s%s%s", prefix, prefix[0] ? "." : "", name ? name : "?");
-    int t = config_setting_type(s);
-    if (t == CONFIG_TYPE_GROUP) {
-      if (walk_base(s, key, file, m, o, err, err_sz)) return -1;
-      continue;
-    }
-    if (strcmp(key, "aero.case") == 0) {
-      if (t != CONFIG_TYPE_STRING || qw_aero_set_case(&m->aero, config_setting_get_string(s))) {
-        snprintf(err, err_sz,
-                 "%s:%d: base.aero.case: expected \"none\", \"flapping\", \"drag\" or \"both\"",
-                 file, line);
-        return -1;
-      }
-      qwc_origin_note(o, "aero.flapping", line);
-      qwc_origin_note(o, "aero.drag", line);
-      continue;
-    }
-    const qw_param* p = qw_param_find(key);
-    if (!p) {
-      snprintf(err, err_sz, "%s:%d: base.%s: unknown key (quadwind params lists them all)", file,
-               line, key);
-      return -1;
-    }
-    char msg[384];
-    if (t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST) {
-      int len = config_setting_length(s);
-      if (p->count == 1 || len != p->count) {
-        snprintf(err, err_sz, "%s:%d: base.%s: expected %d value%s, got a list of %d", file, line,
-                 key, p->count, p->count > 1 ? "s" : "", len);
-        return -1;
-      }
-      for (int j = 0; j < len; j++)
-        if (set_elem(m, p, j, config_setting_get_elem(s, (unsigned)j), msg, sizeof msg)) {
-          snprintf(err, err_sz, "%s:%d: base.%s: %s", file, line, key, msg);
-          return -1;
-        }
-    } else {
-      if (p->count > 1 &&
-          !(t == CONFIG_TYPE_FLOAT || t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64)) {
-        snprintf(err, err_sz, "%s:%d: base.%s: expected a list of %d numbers", file, line, key,
-                 p->count);
-        return -1;
-      }
-      for (int j = 0; j < p->count; j++)
-        if (set_elem(m, p, j, s, msg, sizeof msg)) {
-          snprintf(err, err_sz, "%s:%d: base.%s: %s", file, line, key, msg);
-          return -1;
-        }
-    }
-    qwc_origin_note(o, key, line);
-  }
-  return 0;
-}
-
 // ---------------------------------------------------------------- sweeps
 
 static int add_value(qwc_axis* a, const char* text, const char* json, int is_string, int line) {
@@ -653,7 +568,7 @@ static int load(config_t* cfg, int ok, const char* file, const char* base_dir, i
       }
     } else if (t == CONFIG_TYPE_GROUP) {
       snprintf(o->file, sizeof o->file, "%s", file);
-      if (walk_base(s_base, "", file, &c->base, o, err, err_sz)) goto done;
+      if (qwc_load_group(s_base, file, "base.", &c->base, o, err, err_sz)) goto done;
     } else {
       snprintf(err, err_sz, "%s:%d: base: expected a scenario file name in quotes or a group "
                "{ ... } of scenario settings", file, line_of(s_base));

@@ -64,8 +64,8 @@ static int set_number(qw_model* m, const qw_param* p, int idx, const config_sett
   return qw_param_set_number(m, p, idx, v, msg, sz);
 }
 
-static int walk(const config_setting_t* g, const char* prefix, const char* file, qw_model* m,
-                qwc_origin* o, char* err, size_t err_sz) {
+static int walk(const config_setting_t* g, const char* prefix, const char* file, const char* label,
+                qw_model* m, qwc_origin* o, char* err, size_t err_sz) {
   int n = config_setting_length(g);
   for (int i = 0; i < n; i++) {
     const config_setting_t* s = config_setting_get_elem(g, (unsigned)i);
@@ -75,14 +75,14 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
     snprintf(key, sizeof key, "%s%s%s", prefix, prefix[0] ? "." : "", name ? name : "?");
     int t = config_setting_type(s);
     if (t == CONFIG_TYPE_GROUP) {
-      if (walk(s, key, file, m, o, err, err_sz)) return -1;
+      if (walk(s, key, file, label, m, o, err, err_sz)) return -1;
       continue;
     }
     char msg[384];
     if (strcmp(key, "aero.case") == 0) {
       if (t != CONFIG_TYPE_STRING || qw_aero_set_case(&m->aero, config_setting_get_string(s))) {
-        snprintf(err, err_sz, "%s:%d: aero.case: expected \"none\", \"flapping\", \"drag\" or \"both\"",
-                 file, line);
+        snprintf(err, err_sz, "%s:%d: %saero.case: expected \"none\", \"flapping\", \"drag\" or \"both\"",
+                 file, line, label);
         return -1;
       }
       qwc_origin_note(o, "aero.flapping", line);
@@ -91,36 +91,42 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
     }
     const qw_param* p = qw_param_find(key);
     if (!p) {
-      snprintf(err, err_sz, "%s:%d: %s: unknown key (quadwind params lists them all)", file, line,
-               key);
+      snprintf(err, err_sz, "%s:%d: %s%s: unknown key (quadwind params lists them all)", file, line,
+               label, key);
       return -1;
     }
     if (t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST) {
       int len = config_setting_length(s);
       if (p->count == 1 || len != p->count) {
-        snprintf(err, err_sz, "%s:%d: %s: expected %d value%s, got a list of %d", file, line, key,
+        snprintf(err, err_sz, "%s:%d: %s%s: expected %d value%s, got a list of %d", file, line, label, key,
                  p->count, p->count > 1 ? "s" : "", len);
         return -1;
       }
       for (int j = 0; j < len; j++)
         if (set_number(m, p, j, config_setting_get_elem(s, (unsigned)j), msg, sizeof msg)) {
-          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, after_key(msg, key));
+          snprintf(err, err_sz, "%s:%d: %s%s: %s", file, line, label, key, after_key(msg, key));
           return -1;
         }
     } else {
       if (p->count > 1 && !(t == CONFIG_TYPE_FLOAT || t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64)) {
-        snprintf(err, err_sz, "%s:%d: %s: expected a list of %d numbers", file, line, key, p->count);
+        snprintf(err, err_sz, "%s:%d: %s%s: expected a list of %d numbers", file, line, label, key,
+                 p->count);
         return -1;
       }
       for (int j = 0; j < p->count; j++)
         if (set_number(m, p, j, s, msg, sizeof msg)) {
-          snprintf(err, err_sz, "%s:%d: %s: %s", file, line, key, after_key(msg, key));
+          snprintf(err, err_sz, "%s:%d: %s%s: %s", file, line, label, key, after_key(msg, key));
           return -1;
         }
     }
     qwc_origin_note(o, key, line);
   }
   return 0;
+}
+
+int qwc_load_group(const config_setting_t* g, const char* file, const char* label, qw_model* m,
+                   qwc_origin* o, char* err, size_t err_sz) {
+  return walk(g, "", file, label, m, o, err, err_sz);
 }
 
 static int load(config_t* cfg, int ok, const char* name, qw_model* m, qwc_origin* o, char* err,
@@ -142,7 +148,7 @@ static int load(config_t* cfg, int ok, const char* name, qw_model* m, qwc_origin
     return -1;
   }
   qw_model tmp = *m;
-  int rc = walk(config_root_setting(cfg), "", name, &tmp, o, err, err_sz);
+  int rc = walk(config_root_setting(cfg), "", name, "", &tmp, o, err, err_sz);
   if (rc == 0) *m = tmp;
   return rc;
 }

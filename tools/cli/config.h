@@ -23,6 +23,12 @@ typedef struct qwc_origin {
 // record that key was set at line (0: from --set)
 void qwc_origin_note(qwc_origin* o, const char* key, int line);
 
+// apply a libconfig group of scenario keys (as in a scenario file) to m; label
+// is put before the keys in messages (e.g. "base." for a campaign's base)
+struct config_setting_t;
+int qwc_load_group(const struct config_setting_t* g, const char* file, const char* label,
+                   qw_model* m, qwc_origin* o, char* err, size_t err_sz);
+
 // load path into m (which holds the defaults to start from); 0 or -1 with
 // "file:line: key: message" in err
 int qwc_load_file(const char* path, qw_model* m, qwc_origin* o, char* err, size_t err_sz);
