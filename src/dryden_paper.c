@@ -26,13 +26,16 @@ double qw_turb_speed_of(const qw_turbulence* tb, double v_rel) {
   return v_rel > tb->v_floor ? v_rel : tb->v_floor;
 }
 
+// one exact step of axis i: state x, stationary variance var, scale length L
+static double axis_step(double x, double var, double length, int i, double v, double dt,
+                        qw_rng* r) {
+  double a = exp(-dt / dryden_paper_tau(length, i, v));
+  return a * x + sqrt(var * (1.0 - a * a)) * qw_rng_normal(r);
+}
+
 void qw_turb_advance(const qw_model* m, double v, double dt, double x[3], qw_rng* r) {
   const qw_turbulence* tb = &m->wind.turb;
-  for (int i = 0; i < 3; i++) {
-    double a = exp(-dt / dryden_paper_tau(tb->length[i], i, v));
-    double sd = sqrt(m->der.turb_var[i] * (1.0 - a * a));
-    x[i] = a * x[i] + sd * qw_rng_normal(r);
-  }
+  for (int i = 0; i < 3; i++) x[i] = axis_step(x[i], m->der.turb_var[i], tb->length[i], i, v, dt, r);
 }
 
 // the same with the run's sigma and length (which the MIL parameters may vary with height);
@@ -40,11 +43,9 @@ void qw_turb_advance(const qw_model* m, double v, double dt, double x[3], qw_rng
 void qw_dryden_paper_step(const qw_model* m, qw_data* d, double v, double dt) {
   (void)m;
   qw_turb_state* ts = &d->turb;
-  for (int i = 0; i < 3; i++) {
-    double a = exp(-dt / dryden_paper_tau(ts->length[i], i, v));
-    double sd = sqrt(dryden_paper_var(i, ts->sigma[i]) * (1.0 - a * a));
-    ts->uvw[i] = a * ts->uvw[i] + sd * qw_rng_normal(&d->rng);
-  }
+  for (int i = 0; i < 3; i++)
+    ts->uvw[i] = axis_step(ts->uvw[i], dryden_paper_var(i, ts->sigma[i]), ts->length[i], i, v,
+                           dt, &d->rng);
 }
 
 // the stationary draw at the onset
