@@ -98,6 +98,9 @@ target_link_libraries(quadwind PRIVATE quadwind_cli)
 
 add_executable(quadwind-bench bench/bench.c)
 target_link_libraries(quadwind-bench PRIVATE quadwind_static)
+# instructions per step under callgrind (scripts/instr-per-step.sh)
+add_executable(instr_step bench/instr_step.c)
+target_link_libraries(instr_step PRIVATE quadwind_static)
 install(TARGETS quadwind quadwind-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # the embedding example, linked against the shared library as a user would

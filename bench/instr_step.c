@@ -1,0 +1,25 @@
+// instr_step: flies the default model (paper's hover, everything on) for the
+// number of seconds given, no logging. scripts/instr-per-step.sh runs it under
+// callgrind at two durations; the difference over the extra steps is the
+// instructions per full-model step.
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "quadwind/quadwind.h"
+
+int main(int argc, char** argv) {
+  qw_model m = qw_model_default();
+  m.scn.duration = argc > 1 ? atof(argv[1]) : 60.0;
+  char key[64], err[256];
+  if (qw_model_compile(&m, key, sizeof key, err, sizeof err)) {
+    fprintf(stderr, "instr_step: %s\n", err);
+    return 2;
+  }
+  qw_data d;
+  qw_reset(&m, &d, 1);
+  long n = (long)(m.scn.duration / m.scn.dt + 0.5);
+  for (long i = 0; i < n; i++)
+    if (qw_step(&m, &d)) break;
+  printf("%ld %.17g\n", (long)d.step, d.body.pos[0]);
+  return 0;
+}
