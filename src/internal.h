@@ -29,6 +29,16 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
   y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
 }
 
+// small dense linear algebra (src/linalg.c), row-major n x n
+void qw_mat_mul_n(int n, const double* a, const double* b, double* c);
+int qw_chol_n(int n, const double* a, double* l);  // clamps non-positive pivots; returns their count
+int qw_lyap_n(int n, const double* a, const double* q, double* p);  // a p + p a^T + q = 0
+// Gauss-Jordan with partial pivoting: a (n x n) x = b (n x k), x left in b, a destroyed;
+// -1 if singular
+int qw_solve_n(int n, int k, double* a, double* b);
+// inv = a^-1 for n <= 8; -1 if singular
+int qw_mat_inverse_n(int n, const double* a, double* inv);
+
 // shear + gust (the mean wind) at time t and height h, earth NED; logs near
 // the step's height from d's cache
 void qw_wind_mean(const qw_model* m, const qw_data* d, double t, double h, double out[3]);

@@ -128,34 +128,6 @@ const char* qw_aero_case_name(const qw_aero* a) {
     return -1;                                             \
   } while (0)
 
-static int invert4(const double a[4][4], double inv[4][4]) {
-  double w[4][8];
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 8; j++) w[i][j] = j < 4 ? a[i][j] : (j - 4 == i);
-  for (int c = 0; c < 4; c++) {
-    int piv = c;
-    for (int r = c + 1; r < 4; r++)
-      if (fabs(w[r][c]) > fabs(w[piv][c])) piv = r;
-    if (fabs(w[piv][c]) < 1e-300) return -1;
-    if (piv != c)
-      for (int j = 0; j < 8; j++) {
-        double t = w[c][j];
-        w[c][j] = w[piv][j];
-        w[piv][j] = t;
-      }
-    double f = 1.0 / w[c][c];
-    for (int j = 0; j < 8; j++) w[c][j] *= f;
-    for (int r = 0; r < 4; r++)
-      if (r != c) {
-        double g = w[r][c];
-        for (int j = 0; j < 8; j++) w[r][j] -= g * w[c][j];
-      }
-  }
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) inv[i][j] = w[i][j + 4];
-  return 0;
-}
-
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz) {
   int n;
   const qw_param* tab = qw_params(&n);
@@ -230,7 +202,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     der->mix[2][i] = der->rotor_pos[i][0] * v->c_thrust;   // pitch: x T
     der->mix[3][i] = der->rotor_spin[i] * v->c_torque;     // yaw: reaction torque
   }
-  if (invert4((const double(*)[4])der->mix, der->unmix)) FAIL("vehicle.layout", "the mixer matrix is singular");
+  if (qw_mat_inverse_n(4, &der->mix[0][0], &der->unmix[0][0])) FAIL("vehicle.layout", "the mixer matrix is singular");
   double dw2 = v->omega_max * v->omega_max - v->omega_min * v->omega_min;
   der->torque_max[0] = der->torque_max[1] = der->torque_max[2] = 0.0;
   for (int i = 0; i < 4; i++) {

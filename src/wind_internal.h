@@ -54,10 +54,6 @@ static inline double qw_turb_normal(qw_rng* r) {
   return qw_turb_normal_slow(r, u, i);
 }
 
-// small dense linear algebra (src/turbulence.c), row-major n x n
-void qw_mat_mul_n(int n, const double* a, const double* b, double* c);
-int qw_chol_n(int n, const double* a, double* l);  // clamps non-positive pivots; returns their count
-int qw_lyap_n(int n, const double* a, const double* q, double* p);  // a p + p a^T + q = 0
 
 // the 1-cosine gust profile at x (time or distance since its start): rise over
 // `rise`, hold at v_peak, optional 1-cosine fall over `decay` (0: none)
