@@ -11,7 +11,8 @@ find_path(FFTW3_INCLUDE_DIR NAMES fftw3.h)
 find_library(FFTW3_LIBRARY NAMES fftw3)
 
 set(QW_CORE_TESTS
-  shear gust turbulence rng rotation dynamics integrator mixer controller params stats study)
+  shear gust turbulence rng rotation dynamics integrator mixer controller params stats study
+  controller_limits motor_lag)
 
 foreach(name IN LISTS QW_CORE_TESTS)
   add_executable(test_${name} test_${name}.c)

@@ -10,7 +10,8 @@ endif()
 find_path(WT_FFTW3_INCLUDE_DIR NAMES fftw3.h)
 find_library(WT_FFTW3_LIBRARY NAMES fftw3)
 
-set(QW_WIND_TESTS turb_discrete turb_params shear_profiles gust_schedule wind_compile)
+set(QW_WIND_TESTS turb_discrete turb_params shear_profiles gust_schedule wind_compile
+  turb_paths)
 if(WT_FFTW3_INCLUDE_DIR AND WT_FFTW3_LIBRARY)
   list(APPEND QW_WIND_TESTS turb_spectra)
 else()
