@@ -27,7 +27,7 @@ static double norm_inf(int n, const double* a) {
 
 void qw_expm(int n, const double* a, double* e) {
   if (n < 1 || n > 8) return;  // the filters are at most 4 states; scratch is 8 x 8
-  double s[64], term[64], tmp[64];
+  double s[64] = {0.0}, term[64] = {0.0}, tmp[64] = {0.0};
   double nrm = norm_inf(n, a);
   int sq = 0;
   double scale = 1.0;
@@ -61,7 +61,7 @@ void qw_van_loan(int n, const double* a, const double* bwb, double dt, double* p
   // M = [[-A, BWB^T], [0, A^T]] dt; exp(M) = [[., F12], [0, F22]]:
   // phi = F22^T, qd = phi F12
   int m = 2 * n;
-  double M[64], E[64];
+  double M[64], E[64] = {0.0};
   memset(M, 0, sizeof M);
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) {
@@ -115,7 +115,7 @@ int qw_solve_n(int n, int k, double* a, double* b) {
 
 int qw_mat_inverse_n(int n, const double* a, double* inv) {
   if (n < 1 || n > 8) return -1;
-  double w[64];
+  double w[64] = {0.0};
   for (int i = 0; i < n * n; i++) {
     w[i] = a[i];
     inv[i] = (i % (n + 1)) == 0 ? 1.0 : 0.0;
@@ -152,7 +152,7 @@ int qw_lyap_n(int n, const double* a, const double* q, double* p) {
   // (I (x) A + A (x) I) vec(P) = -vec(Q)
   if (n < 1 || n > 4) return -1;  // scratch below is sized for n <= 4
   int N = n * n;
-  double M[16 * 16], x[16];
+  double M[16 * 16] = {0.0}, x[16] = {0.0};
   for (int r = 0; r < N; r++) {
     int i = r / n, j = r % n;  // unknown P[i][j] is column r
     for (int c = 0; c < N; c++) M[r * N + c] = 0.0;
