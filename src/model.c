@@ -103,22 +103,6 @@ void qw_scenario_set_track(qw_model* m) {
   s->yaw_cmd = 0.0;
 }
 
-static const char* const case_names[] = {"none", "flapping", "drag", "both"};
-
-int qw_aero_set_case(qw_aero* a, const char* name) {
-  for (int i = 0; i < 4; i++)
-    if (strcmp(name, case_names[i]) == 0) {
-      a->flapping = i & 1;
-      a->drag = (i >> 1) & 1;
-      return 0;
-    }
-  return -1;
-}
-
-const char* qw_aero_case_name(const qw_aero* a) {
-  return case_names[(a->flapping ? 1 : 0) | (a->drag ? 2 : 0)];
-}
-
 // ---------------------------------------------------------------- compile
 
 #define FAIL(k, ...)                                       \
@@ -136,7 +120,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     for (int j = 0; j < p->count; j++) {
       double v = qw_param_get_number(m, p, j);
       if (!isfinite(v)) FAIL(p->key, "%s must be a finite number", p->key);
-      if (p->type == QW_P_ENUM || p->type == QW_P_BOOL) {
+      if (p->type == QW_P_ENUM || p->type == QW_P_BOOL || p->type == QW_P_FLAGS) {
         int k = 0;
         while (p->names[k]) k++;
         if (v < 0 || v >= k) FAIL(p->key, "%s: invalid choice %g", p->key, v);

@@ -27,6 +27,7 @@ static const char* const gust_form_names[] = {"time", "distance", NULL};
 static const char* const turb_speed_names[] = {"relative", "fixed", NULL};
 static const char* const tilt_unit_names[] = {"deg", "rad", "accel", NULL};
 static const char* const drag_moment_names[] = {"paper", "signed", "none", NULL};
+static const char* const aero_case_names[] = {"none", "flapping", "drag", "both", NULL};
 static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
 
 // positive, non-negative, any
@@ -41,6 +42,7 @@ static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
 #define A(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help}
 #define B(k, f, help) {k, QW_P_BOOL, OFF(f), 1, bool_names, "", 0, 1, 0, help}
 #define E(k, f, names, help) {k, QW_P_ENUM, OFF(f), 1, names, "", EXPAND(ANY), help}
+#define F(k, f, names, help) {k, QW_P_FLAGS, OFF(f), 1, names, "", EXPAND(ANY), help}
 #define I(k, f, lo, hi, help) {k, QW_P_INT, OFF(f), 1, NULL, "", lo, hi, 0, help}
 // one gust of the schedule: "wind.gust" (the first) or "wind.gust2" .. "wind.gust8"
 #define GUST(k, g)                                                                        \
@@ -116,6 +118,7 @@ static const qw_param table[] = {
     D("wind.turbulence.span", wind.turb.span, 1, "m", POS, "b, span for p, q, r"),
     D("wind.turbulence.v_tol", wind.turb.v_tol, 1, "", RANGE(0.0, 0.1, 0), "relative change of V dt that recomputes the discrete filters"),
 
+    F("aero.case", aero.flapping, aero_case_names, "the paper's aero cases: sets aero.flapping and aero.drag"),
     B("aero.flapping", aero.flapping, "blade flapping on"),
     B("aero.drag", aero.drag, "aerodynamic drag on"),
     E("aero.drag_moment", aero.drag_moment, drag_moment_names, "drag moment: paper, signed or none"),
@@ -158,6 +161,20 @@ static const qw_param table[] = {
     D("scenario.ground_h", scn.ground_h, 1, "m", ANY, "divergence: the ground, height"),
 };
 
+int qw_aero_set_case(qw_aero* a, const char* name) {
+  for (int i = 0; aero_case_names[i]; i++)
+    if (strcmp(name, aero_case_names[i]) == 0) {
+      a->flapping = i & 1;
+      a->drag = (i >> 1) & 1;
+      return 0;
+    }
+  return -1;
+}
+
+const char* qw_aero_case_name(const qw_aero* a) {
+  return aero_case_names[(a->flapping ? 1 : 0) | (a->drag ? 2 : 0)];
+}
+
 const qw_param* qw_params(int* count) {
   if (count) *count = (int)(sizeof table / sizeof table[0]);
   return table;
@@ -173,6 +190,20 @@ static double* dptr(qw_model* m, const qw_param* p, int idx) {
   return (double*)((char*)m + p->offset) + idx;
 }
 static int* iptr(qw_model* m, const qw_param* p) { return (int*)((char*)m + p->offset); }
+
+static int n_names(const qw_param* p) {
+  int n = 0;
+  if (p->names)
+    while (p->names[n]) n++;
+  return n;
+}
+
+// QW_P_FLAGS: the int fields the bits of a choice index span
+static int flag_fields(const qw_param* p) {
+  int bits = 0;
+  while ((1 << bits) < n_names(p)) bits++;
+  return bits;
+}
 
 int qw_param_set_number(qw_model* m, const qw_param* p, int idx, double value, char* err,
                         size_t err_sz) {
@@ -194,11 +225,16 @@ int qw_param_set_number(qw_model* m, const qw_param* p, int idx, double value, c
       }
       *iptr(m, p) = (int)value;
       return 0;
+    case QW_P_FLAGS:
+      if (value != floor(value) || value < 0 || value >= n_names(p)) {
+        snprintf(err, err_sz, "%s: %g is not a valid choice", p->key, value);
+        return -1;
+      }
+      for (int b = 0; b < flag_fields(p); b++) iptr(m, p)[b] = ((int)value >> b) & 1;
+      return 0;
     case QW_P_INT:
     case QW_P_ENUM: {
-      int n = 0;
-      if (p->names)
-        while (p->names[n]) n++;
+      int n = n_names(p);
       if (value != floor(value) || (p->names && (value < 0 || value >= n))) {
         snprintf(err, err_sz, "%s: %g is not a valid choice", p->key, value);
         return -1;
@@ -219,6 +255,11 @@ double qw_param_get_number(const qw_model* m, const qw_param* p, int idx) {
   switch (p->type) {
     case QW_P_DOUBLE: return ((const double*)base)[idx];
     case QW_P_ANGLE: return ((const double*)base)[idx] / QW_DEG;
+    case QW_P_FLAGS: {
+      int v = 0;
+      for (int b = 0; b < flag_fields(p); b++) v |= (((const int*)base)[b] != 0) << b;
+      return v;
+    }
     default: return *(const int*)base;
   }
 }
@@ -255,7 +296,7 @@ int qw_param_set_text(qw_model* m, const qw_param* p, int idx, const char* text,
     snprintf(err, err_sz, "%s: '%s' is not true or false", p->key, buf);
     return -1;
   }
-  if (p->type == QW_P_ENUM) {
+  if (p->type == QW_P_ENUM || p->type == QW_P_FLAGS) {
     for (int i = 0; p->names[i]; i++)
       if (!strcasecmp(buf, p->names[i])) return qw_param_set_number(m, p, idx, i, err, err_sz);
     char list[256];

@@ -34,8 +34,9 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
 
 // ---------------------------------------------------------------- parameters by name
 
-// parameter value types
-typedef enum qw_ptype { QW_P_DOUBLE, QW_P_ANGLE, QW_P_INT, QW_P_BOOL, QW_P_ENUM } qw_ptype;
+// parameter value types; QW_P_FLAGS: a choice by name whose index i is stored as its
+// bits over consecutive int fields from offset (aero.case: bit 0 aero.flapping, bit 1 aero.drag)
+typedef enum qw_ptype { QW_P_DOUBLE, QW_P_ANGLE, QW_P_INT, QW_P_BOOL, QW_P_ENUM, QW_P_FLAGS } qw_ptype;
 
 // one named parameter of qw_model
 typedef struct qw_param {
@@ -43,7 +44,7 @@ typedef struct qw_param {
   qw_ptype type;
   size_t offset;           // into qw_model
   int count;               // number of values (arrays: 3 or 4)
-  const char* const* names;  // enum names, NULL-terminated (QW_P_ENUM)
+  const char* const* names;  // choice names, NULL-terminated (QW_P_ENUM, QW_P_FLAGS, QW_P_BOOL)
   const char* unit;        // unit at the edges (degrees for angles)
   double lo, hi;           // allowed range, in unit (checked by qw_model_compile)
   int lo_open;             // 1: value must be > lo, 0: >= lo

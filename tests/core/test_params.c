@@ -236,6 +236,33 @@ static void test_aero_cases(void** state) {
   assert_int_not_equal(qw_aero_set_case(&a, "lift"), 0);
 }
 
+// aero.case through the parameter table, as scenario files and --set give it
+static void test_aero_case_key(void** state) {
+  (void)state;
+  const char* names[4] = {"none", "flapping", "drag", "both"};
+  const int fl[4] = {0, 1, 0, 1}, dr[4] = {0, 0, 1, 1};
+  const qw_param* p = qw_param_find("aero.case");
+  assert_non_null(p);
+  for (int i = 0; i < 4; i++) {
+    qw_model m = qw_model_default();
+    char a[64], err[256] = "";
+    snprintf(a, sizeof a, "aero.case=%s", names[i]);
+    assert_int_equal(qw_param_apply(&m, a, err, sizeof err), 0);
+    assert_int_equal(m.aero.flapping, fl[i]);
+    assert_int_equal(m.aero.drag, dr[i]);
+    assert_true(qw_param_get_number(&m, p, 0) == (double)i);
+    assert_int_equal(m.aero.drag_moment, QW_DRAG_MOMENT_PAPER);  // the field after is untouched
+  }
+  qw_model m = qw_model_default();
+  char err[256] = "";
+  assert_int_not_equal(qw_param_apply(&m, "aero.case=lift", err, sizeof err), 0);
+  assert_non_null(strstr(err, "aero.case"));
+  assert_non_null(strstr(err, "both"));
+  assert_int_not_equal(qw_param_set_number(&m, p, 0, 4.0, err, sizeof err), 0);
+  assert_int_equal(m.aero.flapping, 1);  // unchanged by the refused calls
+  assert_int_equal(m.aero.drag, 1);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_param_double),      cmocka_unit_test(test_param_angle_degrees),
@@ -243,6 +270,7 @@ int main(void) {
       cmocka_unit_test(test_param_arrays),      cmocka_unit_test(test_param_rejects),
       cmocka_unit_test(test_param_table_round_trip), cmocka_unit_test(test_compile_default_ok),
       cmocka_unit_test(test_compile_rejects),   cmocka_unit_test(test_aero_cases),
+      cmocka_unit_test(test_aero_case_key),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
