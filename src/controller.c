@@ -41,17 +41,7 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   const double dt = s->dt, alpha = m->der.d_alpha, g = m->env.gravity;
   const double* e = d->euler;
 
-  // reference
-  for (int i = 0; i < 3; i++) {
-    if (s->ref_amp[i] != 0.0) {
-      double ph = s->ref_omega[i] * d->time + s->ref_phase[i];
-      d->ref_pos[i] = s->ref_offset[i] + s->ref_amp[i] * sin(ph);
-      d->ref_vel[i] = s->ref_amp[i] * s->ref_omega[i] * cos(ph);
-    } else {
-      d->ref_pos[i] = s->ref_offset[i];
-      d->ref_vel[i] = 0.0;
-    }
-  }
+  qw_reference(s, d->time, d->ref_pos, d->ref_vel);
 
   // position P -> velocity command
   for (int i = 0; i < 3; i++) {

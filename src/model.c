@@ -113,6 +113,7 @@ void qw_scenario_set_track(qw_model* m) {
   } while (0)
 
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz) {
+  m->der.compiled = 0;  // until every check below has passed
   int n;
   const qw_param* tab = qw_params(&n);
   for (int i = 0; i < n; i++) {
@@ -206,6 +207,6 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   // the wind's checks and derived fields (src/wind.c)
   if (qw_wind_compile(m, key, key_sz, err, err_sz)) return -1;
   der->d_alpha = m->ctrl.d_tau > 0.0 ? 1.0 - exp(-s->dt / m->ctrl.d_tau) : 1.0;
-  der->compiled = 1;
+  der->compiled = QW_COMPILED;
   return 0;
 }

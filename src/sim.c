@@ -13,8 +13,12 @@ static void update_outputs(const qw_model* m, qw_data* d) {
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
 }
 
-void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
+int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   memset(d, 0, sizeof *d);
+  if (m->der.compiled != QW_COMPILED) {
+    d->diverged = QW_ERR_NOT_COMPILED;  // qw_step returns it
+    return QW_ERR_NOT_COMPILED;
+  }
   const qw_scenario* s = &m->scn;
   for (int i = 0; i < 3; i++) {
     d->body.pos[i] = s->init_pos[i];
@@ -35,6 +39,7 @@ void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
   d->u[0] = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->vehicle.mass * m->env.gravity;
   d->att_cmd[2] = s->yaw_cmd;
+  return QW_OK;
 }
 
 static int check(const qw_model* m, const qw_data* d) {
@@ -93,6 +98,7 @@ int qw_step(const qw_model* m, qw_data* d) {
 
 const char* qw_divergence_name(int code) {
   switch (code) {
+    case QW_ERR_NOT_COMPILED: return "model not compiled (qw_model_compile did not succeed)";
     case QW_OK: return "none";
     case QW_DIV_NONFINITE: return "state not finite (NaN or Inf)";
     case QW_DIV_TILT: return "tilt past scenario.max_tilt";

@@ -36,11 +36,10 @@ void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s) {
   s->t1 = t;
   double e2 = 0.0;
   // the command at time t (the controller's ref_pos is one step old)
-  const qw_scenario* sc = &m->scn;
+  double ref[3];
+  qw_reference(&m->scn, t, ref, NULL);
   for (int i = 0; i < 3; i++) {
-    double ref = sc->ref_offset[i];
-    if (sc->ref_amp[i] != 0.0) ref += sc->ref_amp[i] * sin(sc->ref_omega[i] * t + sc->ref_phase[i]);
-    double e = d->body.pos[i] - ref;
+    double e = d->body.pos[i] - ref[i];
     stat_add(&s->pos_err[i], e);
     stat_add(&s->euler[i], d->euler[i]);
     e2 += e * e;

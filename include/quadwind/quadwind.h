@@ -74,10 +74,16 @@ int qw_param_apply(qw_model* m, const char* assignment, char* err, size_t err_sz
 
 // ---------------------------------------------------------------- simulation
 
-// reset d to the scenario's initial state, RNG seeded with seed
-void qw_reset(const qw_model* m, qw_data* d, uint64_t seed);
+// the scenario's reference at time t (s): position (earth NED, m) and, if vel is not
+// NULL, velocity (earth NED, m/s)
+void qw_reference(const qw_scenario* s, double t, double pos[3], double vel[3]);
 
-// advance one step of m->scn.dt; returns QW_OK or a QW_DIV_* code
+// reset d to the scenario's initial state, RNG seeded with seed; QW_OK, or
+// QW_ERR_NOT_COMPILED if m has not been compiled (d is then zeroed and qw_step refuses it)
+int qw_reset(const qw_model* m, qw_data* d, uint64_t seed);
+
+// advance one step of m->scn.dt (d reset by qw_reset on this m); returns QW_OK, a QW_DIV_*
+// code (the run has ended), or QW_ERR_NOT_COMPILED
 int qw_step(const qw_model* m, qw_data* d);
 
 // describe a divergence code

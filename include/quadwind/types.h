@@ -290,7 +290,7 @@ typedef struct qw_derived {
   int turb_axes_identity;   // turb_axes is the identity
   double turb_p_scale;      // 4b/pi, the p channel's scale length, m
   qw_turb_filter turb_filter[4];  // normalised filters at the explicit lengths
-  int compiled;
+  int compiled;             // QW_COMPILED once qw_model_compile has succeeded
 } qw_derived;
 
 // the const description of a run
@@ -393,8 +393,12 @@ typedef struct qw_data {
   int diverged;         // 0, or a QW_DIV_* code
 } qw_data;
 
-// divergence codes
+// qw_derived.compiled of a compiled model (a zeroed or default model has 0)
+#define QW_COMPILED 0x51C0DE
+
+// divergence codes (and QW_ERR_NOT_COMPILED: a usage error, not a flight's)
 enum {
+  QW_ERR_NOT_COMPILED = -1,  // qw_reset or qw_step on a model qw_model_compile did not accept
   QW_OK = 0,
   QW_DIV_NONFINITE = 1,
   QW_DIV_TILT = 2,

@@ -263,6 +263,27 @@ static void test_aero_case_key(void** state) {
   assert_int_equal(m.aero.drag, 1);
 }
 
+// reset and step refuse a model that qw_model_compile has not accepted
+static void test_uncompiled_model_refused(void** state) {
+  (void)state;
+  qw_model m = qw_model_default();  // never compiled
+  qw_data d;
+  assert_int_equal(qw_reset(&m, &d, 1), QW_ERR_NOT_COMPILED);
+  assert_int_equal(qw_step(&m, &d), QW_ERR_NOT_COMPILED);
+  assert_true(d.time == 0.0 && d.step == 0);
+  assert_non_null(strstr(qw_divergence_name(QW_ERR_NOT_COMPILED), "not compiled"));
+  // a compile that fails leaves the model refused, even one compiled before
+  char key[64], err[256];
+  assert_int_equal(qw_model_compile(&m, key, sizeof key, err, sizeof err), 0);
+  assert_int_equal(qw_reset(&m, &d, 1), QW_OK);
+  assert_int_equal(qw_step(&m, &d), QW_OK);
+  qw_model bad = m;
+  bad.vehicle.mass = -1.0;
+  assert_int_not_equal(qw_model_compile(&bad, key, sizeof key, err, sizeof err), 0);
+  assert_int_equal(qw_reset(&bad, &d, 1), QW_ERR_NOT_COMPILED);
+  assert_int_equal(qw_step(&bad, &d), QW_ERR_NOT_COMPILED);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_param_double),      cmocka_unit_test(test_param_angle_degrees),
@@ -271,6 +292,7 @@ int main(void) {
       cmocka_unit_test(test_param_table_round_trip), cmocka_unit_test(test_compile_default_ok),
       cmocka_unit_test(test_compile_rejects),   cmocka_unit_test(test_aero_cases),
       cmocka_unit_test(test_aero_case_key),
+      cmocka_unit_test(test_uncompiled_model_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
