@@ -42,7 +42,7 @@ endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 set(QW_CORE_SOURCES
-  src/rng.c src/rotation.c src/shear.c src/gust.c src/dryden_paper.c src/wind.c
+  src/rng.c src/rotation.c src/shear.c src/gust.c src/dryden_paper.c src/wind.c src/wind_compile.c
   src/turbulence.c src/turb_noise.c src/dryden_mil.c src/von_karman.c src/turb_params.c
   src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c
   src/linalg.c src/model.c src/params.c src/sim.c src/stats.c)

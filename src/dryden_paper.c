@@ -39,22 +39,16 @@ void qw_turb_advance(const qw_model* m, double v, double dt, double x[3], qw_rng
 }
 
 // the same with the run's sigma and length (which the MIL parameters may vary with height);
-// the state is the output, d->turb.uvw
-void qw_dryden_paper_step(const qw_model* m, qw_data* d, double v, double dt) {
-  (void)m;
-  qw_turb_state* ts = &d->turb;
+// the state is the output, ts->uvw
+void qw_dryden_paper_step(qw_turb_state* ts, double v, double dt, qw_rng* r) {
   for (int i = 0; i < 3; i++)
     ts->uvw[i] = axis_step(ts->uvw[i], dryden_paper_var(i, ts->sigma[i]), ts->length[i], i, v,
-                           dt, &d->rng);
+                           dt, r);
 }
 
 // the stationary draw at the onset
-void qw_dryden_paper_start(const qw_model* m, qw_data* d) {
-  (void)m;
-  qw_turb_state* ts = &d->turb;
-  for (int i = 0; i < 3; i++) {
-    ts->uvw[i] = sqrt(dryden_paper_var(i, ts->sigma[i])) * qw_rng_normal(&d->rng);
-  }
+void qw_dryden_paper_start(qw_turb_state* ts, qw_rng* r) {
+  for (int i = 0; i < 3; i++) ts->uvw[i] = sqrt(dryden_paper_var(i, ts->sigma[i])) * qw_rng_normal(r);
 }
 
 // |G_i(j omega)|^2, (m/s)^2 per rad/s

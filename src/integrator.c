@@ -16,9 +16,7 @@ typedef union state {
 static inline void deriv(const qw_model* m, const qw_data* d, double t, const state* x,
                          const double U[4], state* dx) {
   double w[3];
-  qw_wind_mean(m, d, t, -x->b.pos[2], w);
-  if (d->turb_started)
-    for (int i = 0; i < 3; i++) w[i] += d->turb_state[i];
+  qw_wind_stage(m, d, t, -x->b.pos[2], w);  // src/wind.c
   qw_body_deriv_u(m, &x->b, U, w, &dx->b);
 }
 

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "quadwind/quadwind.h"
+#include "quadwind/wind.h"  // the wind pipeline (src/wind.c)
 
 #define QW_PI 3.14159265358979323846
 #define QW_DEG (QW_PI / 180.0)
@@ -38,13 +39,6 @@ int qw_lyap_n(int n, const double* a, const double* q, double* p);  // a p + p a
 int qw_solve_n(int n, int k, double* a, double* b);
 // inv = a^-1 for n <= 8; -1 if singular
 int qw_mat_inverse_n(int n, const double* a, double* inv);
-
-// shear + gust (the mean wind) at time t and height h, earth NED; logs near
-// the step's height from d's cache
-void qw_wind_mean(const qw_model* m, const qw_data* d, double t, double h, double out[3]);
-
-// set d's log cache for the shear at height h
-void qw_wind_log_cache(qw_data* d, double h);
 
 // rotor thrust U1 and moments U2..U4 for rotor speeds omega
 void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]);

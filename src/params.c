@@ -16,8 +16,6 @@
 static const char* const bool_names[] = {"false", "true", NULL};
 static const char* const layout_names[] = {"plus", "x", NULL};
 static const char* const integrator_names[] = {"rk4", "euler", "rk4-richardson", NULL};
-static const char* const turb_model_names[] = {"dryden-paper", "dryden-mil-f-8785c",
-                                               "dryden-mil-hdbk-1797", "von-karman", NULL};
 static const char* const turb_params_names[] = {"explicit", "mil", NULL};
 static const char* const turb_severity_names[] = {"custom", "light", "moderate", "severe",
                                                   "shear", NULL};
@@ -99,7 +97,7 @@ static const qw_param table[] = {
     GUST("wind.gust8", wind.gusts[7]),
 
     B("wind.turbulence.enabled", wind.turb.enabled, "turbulence on"),
-    E("wind.turbulence.model", wind.turb.model, turb_model_names, "turbulence model"),
+    E("wind.turbulence.model", wind.turb.model, qw_turb_model_names, "turbulence model"),
     D("wind.turbulence.t_start", wind.turb.t_start, 1, "s", NNEG, "turbulence onset"),
     D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", RANGE(0.0, 100.0, 0), "sigma_u, sigma_v, sigma_w (params explicit)"),
     D("wind.turbulence.length", wind.turb.length, 3, "m", RANGE(0.0, 1e5, 1), "L_u, L_v, L_w, the model's convention (params explicit)"),

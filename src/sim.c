@@ -29,8 +29,7 @@ void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   }
   d->seed = seed;
   qw_rng_seed(&d->rng, seed);
-  qw_turb_start_if_due(m, d);  // drawn from the stationary distribution
-  qw_wind_log_cache(d, -d->body.pos[2]);
+  qw_wind_reset(m, d);  // turbulence due at once: a stationary draw (src/wind.c)
   update_outputs(m, d);
   for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
   d->u[0] = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->vehicle.mass * m->env.gravity;

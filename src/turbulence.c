@@ -1,5 +1,7 @@
-// Turbulence: the models' normalised filters, their exact discretisation, the per-run
-// cache of the discrete matrices, start-up and stepping (docs/wind.md, "Discretisation").
+// Turbulence: the models' names, their normalised filters and the derived fields, their
+// exact discretisation, the per-run cache of the discrete matrices, start-up and stepping
+// (docs/wind.md, "Discretisation"). Called by the wind pipeline (src/wind.c), which owns
+// the step order; nothing here calls back into it.
 //
 // Every standard channel is a filter H(s) = sigma sqrt(T) k N(z)/D(z), z = T s, T = L/V,
 // driven by white noise of one-sided PSD 1. In the distance flown through the air,
@@ -15,11 +17,11 @@
 
 #define NX QW_TURB_NX
 
-static const char* const model_names[] = {"dryden-paper", "dryden-mil-f-8785c",
-                                          "dryden-mil-hdbk-1797", "von-karman"};
+const char* const qw_turb_model_names[QW_TURB_COUNT + 1] = {
+    "dryden-paper", "dryden-mil-f-8785c", "dryden-mil-hdbk-1797", "von-karman", NULL};
 
 const char* qw_turb_model_name(qw_turb_model model) {
-  return model >= 0 && model < QW_TURB_COUNT ? model_names[model] : "unknown";
+  return model >= 0 && model < QW_TURB_COUNT ? qw_turb_model_names[model] : "unknown";
 }
 
 // ---------------------------------------------------------------- filters
@@ -92,19 +94,42 @@ double qw_turb_psd(qw_turb_model model, int i, double sigma, double L, double V,
   }
 }
 
+void qw_turb_rate_betas(double b, const double length[3], double beta[3]) {
+  beta[0] = 0.0;
+  beta[1] = 3.0 * b / (QW_PI * length[1]);
+  beta[2] = 4.0 * b / (QW_PI * length[2]);
+}
+
+// the filters of channels ch0..ch1 at span ratios beta (p: none)
+static void build_filters(qw_turb_model model, const double beta[3], int ch0, int ch1,
+                          qw_turb_filter f[4]) {
+  for (int ch = ch0; ch <= ch1; ch++) qw_turb_filter_build(model, ch, ch == 3 ? 0.0 : beta[ch], &f[ch]);
+}
+
+void qw_turb_compile(qw_model* m) {
+  const qw_turbulence* tb = &m->wind.turb;
+  qw_derived* der = &m->der;
+  qw_turb_variance(tb, der->turb_var);
+  double az = tb->axes == QW_TURB_AXES_EARTH ? 0.0 : m->wind.shear.azimuth;
+  double ca = cos(az), sa = sin(az);
+  double R[3][3] = {{ca, -sa, 0.0}, {sa, ca, 0.0}, {0.0, 0.0, 1.0}};
+  memcpy(der->turb_axes, R, sizeof R);
+  der->turb_axes_identity = ca == 1.0 && sa == 0.0;
+  der->turb_p_scale = 4.0 * tb->span / QW_PI;
+  memset(der->turb_filter, 0, sizeof der->turb_filter);
+  if (tb->model == QW_TURB_DRYDEN_PAPER) return;
+  double lf[3], beta[3] = {0.0, 0.0, 0.0};
+  qw_turb_filter_lengths(tb->model, tb->length, lf);
+  if (tb->rates) qw_turb_rate_betas(tb->span, lf, beta);
+  build_filters(tb->model, beta, 0, 3, der->turb_filter);
+  for (int i = 0; i < 3; i++) der->turb_var[i] = der->turb_filter[i].var[0] * tb->sigma[i] * tb->sigma[i];
+}
+
 // ---------------------------------------------------------------- the run's turbulence
 
 // scale length of channel ch, m
 static double channel_scale(const qw_model* m, const qw_turb_state* ts, int ch) {
   return ch < 3 ? ts->length[ch] : m->der.turb_p_scale;
-}
-
-// the rate filters' span ratios at the lengths in use
-static void rate_betas(const qw_model* m, const qw_turb_state* ts, double beta[3]) {
-  double b = m->wind.turb.span;
-  beta[0] = 0.0;
-  beta[1] = 3.0 * b / (QW_PI * ts->length[1]);
-  beta[2] = 4.0 * b / (QW_PI * ts->length[2]);
 }
 
 // parameters at height h; returns 1 if the filter lengths changed
@@ -126,8 +151,8 @@ static int set_params(const qw_model* m, qw_turb_state* ts, double h) {
   if (changed && !paper && m->wind.turb.rates && m->wind.turb.params == QW_TURB_PARAMS_MIL) {
     // the rate filters depend on span / length: rebuild them (the state carries over)
     double beta[3];
-    rate_betas(m, ts, beta);
-    for (int ch = 1; ch < 3; ch++) qw_turb_filter_build(m->wind.turb.model, ch, beta[ch], &ts->f[ch]);
+    qw_turb_rate_betas(m->wind.turb.span, ts->length, beta);
+    build_filters(m->wind.turb.model, beta, 1, 2, ts->f);
   }
   if (changed) ts->ds = 0.0;
   return changed;
@@ -209,28 +234,25 @@ static void outputs(const qw_model* m, qw_turb_state* ts) {
   rotate(m, ts);
 }
 
-void qw_turb_start_if_due(const qw_model* m, qw_data* d) {
+void qw_turb_start(const qw_model* m, qw_turb_state* ts, double h, qw_rng* r) {
   const qw_turbulence* tb = &m->wind.turb;
-  qw_turb_state* ts = &d->turb;
-  if (!tb->enabled || ts->started || d->time < tb->t_start - 1e-12) return;
   memset(ts->length, 0, sizeof ts->length);
-  set_params(m, ts, -d->body.pos[2]);
+  set_params(m, ts, h);
   if (tb->model == QW_TURB_DRYDEN_PAPER) {
-    qw_dryden_paper_start(m, d);
+    qw_dryden_paper_start(ts, r);
   } else {
     if (!(tb->rates && tb->params == QW_TURB_PARAMS_MIL)) {
       memcpy(ts->f, m->der.turb_filter, sizeof ts->f);
     } else {
       double beta[3];
-      rate_betas(m, ts, beta);
-      for (int ch = 0; ch < 4; ch++)
-        qw_turb_filter_build(tb->model, ch, ch == 3 || ch == 0 ? 0.0 : beta[ch], &ts->f[ch]);
+      qw_turb_rate_betas(tb->span, ts->length, beta);
+      build_filters(tb->model, beta, 0, 3, ts->f);
     }
     if (!tb->rates) ts->f[3].n = 0;
     for (int ch = 0; ch < 4; ch++) {
       const qw_turb_filter* f = &ts->f[ch];
       double eta[NX];
-      for (int j = 0; j < f->n; j++) eta[j] = qw_turb_normal(&d->rng);
+      for (int j = 0; j < f->n; j++) eta[j] = qw_turb_normal(r);
       for (int i = 0; i < f->n; i++) {
         double s = 0.0;
         for (int j = 0; j <= i; j++) s += f->p_chol[i][j] * eta[j];
@@ -241,7 +263,6 @@ void qw_turb_start_if_due(const qw_model* m, qw_data* d) {
   }
   ts->started = 1;
   outputs(m, ts);
-  qw_wind_hold(m, d);
 }
 
 // one exact step of a channel of n states: x <- phi x + G eta (G in the filter's order);
@@ -269,15 +290,15 @@ static inline void channel_step(const int n, const int nout, const qw_turb_filte
   for (int i = 0; i < n; i++) x[i] = xn[i];
 }
 
-void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt) {
+void qw_turb_step(const qw_model* m, qw_turb_state* ts, double h, double v, double dt,
+                  qw_rng* r) {
   const qw_turbulence* tb = &m->wind.turb;
-  qw_turb_state* ts = &d->turb;
-  update_params(m, ts, d->turb_h);
+  update_params(m, ts, h);
   if (tb->model == QW_TURB_DRYDEN_PAPER) {
     if (tb->params == QW_TURB_PARAMS_EXPLICIT) {
-      qw_turb_advance(m, v, dt, ts->uvw, &d->rng);  // the core's step, bit for bit
+      qw_turb_advance(m, v, dt, ts->uvw, r);  // the core's step, bit for bit
     } else {
-      qw_dryden_paper_step(m, d, v, dt);
+      qw_dryden_paper_step(ts, v, dt, r);
     }
     rotate(m, ts);
     return;
@@ -288,11 +309,11 @@ void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt) {
   for (int ch = 0; ch < 4; ch++) {
     const qw_turb_filter* f = &ts->f[ch];
     switch (f->n * 2 + f->nout - 1) {  // (states, outputs)
-      case 2: channel_step(1, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
-      case 4: channel_step(2, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
-      case 6: channel_step(3, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
-      case 7: channel_step(3, 2, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
-      case 9: channel_step(4, 2, f, ts->phi[ch], ts->g[ch], ts->x[ch], &d->rng, y[ch]); break;
+      case 2: channel_step(1, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], r, y[ch]); break;
+      case 4: channel_step(2, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], r, y[ch]); break;
+      case 6: channel_step(3, 1, f, ts->phi[ch], ts->g[ch], ts->x[ch], r, y[ch]); break;
+      case 7: channel_step(3, 2, f, ts->phi[ch], ts->g[ch], ts->x[ch], r, y[ch]); break;
+      case 9: channel_step(4, 2, f, ts->phi[ch], ts->g[ch], ts->x[ch], r, y[ch]); break;
       default: break;  // unused channel
     }
   }

@@ -1,11 +1,55 @@
-// Shared by the wind sources (shear, gusts, turbulence); not installed.
+// The wind's internals: shared by the wind sources (src/wind.c, shear.c, gust.c,
+// turbulence.c and the models) and included by the wind tests; not installed.
 #ifndef QUADWIND_WIND_INTERNAL_H
 #define QUADWIND_WIND_INTERNAL_H
 
 #include "internal.h"
+#include "quadwind/mil.h"
+#include "quadwind/wind.h"
 
 #define QW_FT 0.3048   // m per ft
 #define QW_KT 0.514444 // m/s per knot (1852 m / 3600 s)
+
+// ---------------------------------------------------------------- shear and gusts
+
+// the log a shear profile takes at height h (m): ln(h/Z0) for the log law (power 0),
+// ln(h/h') for the power law (power 1); ctx is the caller's (the logs' source)
+typedef double (*qw_shear_log_fn)(const void* ctx, const qw_shear* s, double h, int power);
+
+// the shear profile's horizontal speed (m/s) at height h (m), docs/wind.md "Wind shear":
+// the one evaluator, for qw_shear_speed (logs taken on the spot) and the pipeline's stages
+// (logs from the compiled model and the step's cache). ln_h_ref_z0 = ln(h'/Z0). The log
+// is taken only above the profile's floor; ln is inlined where the caller passes a constant.
+static inline double qw_shear_eval(const qw_shear* s, double h, double ln_h_ref_z0,
+                                   qw_shear_log_fn ln, const void* ctx) {
+  if (s->profile == QW_SHEAR_POWER) {
+    if (h <= 0.0) return 0.0;
+    return s->v_ref * exp(s->alpha * ln(ctx, s, h, 1));
+  }
+  if (h <= s->z0) return 0.0;
+  return s->v_ref * ln(ctx, s, h, 0) / ln_h_ref_z0;
+}
+
+// the 1-cosine gust profile at x (time or distance since its start): rise over
+// `rise`, hold at v_peak, optional 1-cosine fall over `decay` (0: none); the one
+// evaluator of docs/wind.md "Gusts" (qw_gust_shape and the pipeline's packed gusts)
+static inline double qw_one_cosine(double v_peak, double rise, double hold, double decay,
+                                   double x) {
+  if (x < 0.0) return 0.0;
+  if (x <= rise) return 0.5 * v_peak * (1.0 - cos(QW_PI * x / rise));
+  if (decay <= 0.0) return v_peak;
+  double y = x - rise - hold;
+  if (y <= 0.0) return v_peak;
+  if (y >= decay) return 0.0;
+  return 0.5 * v_peak * (1.0 + cos(QW_PI * y / decay));
+}
+
+// a packed gust at x since its start
+static inline double qw_gust_packed_at(const qw_gust_packed* g, double x) {
+  return qw_one_cosine(g->v_peak, g->rise, g->hold, g->decay, x);
+}
+
+// ---------------------------------------------------------------- turbulence
 
 // normalised transfer function of channel ch of a standard model: H(z) = k N(z) / D(z)
 // with z = (L/V) s, ascending coefficients, D[0] = 1; returns the order (deg D)
@@ -24,23 +68,48 @@ double qw_dryden_mil_psd(int i, double sigma, double L, double V, double omega);
 qw_tf qw_von_karman_tf(int ch);
 double qw_von_karman_psd_rational(int i, double sigma, double L, double V, double omega);
 
-// the paper's filters with the run's sigma and length (src/dryden_paper.c)
-void qw_dryden_paper_start(const qw_model* m, qw_data* d);
-void qw_dryden_paper_step(const qw_model* m, qw_data* d, double v, double dt);
+// the paper's filters with the run's sigma and length (src/dryden_paper.c): the
+// stationary draw at the onset, and one exact step of dt at speed v (ts->uvw are the states)
+void qw_dryden_paper_start(qw_turb_state* ts, qw_rng* r);
+void qw_dryden_paper_step(qw_turb_state* ts, double v, double dt, qw_rng* r);
 double qw_dryden_paper_psd(int i, double sigma, double L, double V, double omega);
 
+// one exact step of the paper's filters of length dt at speed v with the compiled
+// (explicit) sigma and length: the core's step, bit for bit (src/dryden_paper.c)
+void qw_turb_advance(const qw_model* m, double v, double dt, double state[3], qw_rng* r);
+
+// stationary variance of each axis of the paper's Dryden filters, (m/s)^2
+void qw_turb_variance(const qw_turbulence* tb, double var[3]);
+
+// turbulence filter V (m/s) for airspeed v_rel relative to the mean wind (m/s)
+double qw_turb_speed_of(const qw_turbulence* tb, double v_rel);
+
 // the filter lengths of a standard model from lengths given in its own convention
-// (MIL-HDBK-1797: v and w doubled); the paper's lengths unchanged
+// (MIL-HDBK-1797: v and w doubled); the paper's lengths unchanged (src/turb_params.c)
 void qw_turb_filter_lengths(qw_turb_model model, const double given[3], double out[3]);
 
 // the p intensity (rad/s) for sigma_w (m/s), filter length L_w (m), span b (m)
 double qw_turb_sigma_p(double sigma_w, double L_w, double b);
 
-// set d->turb_state from the turbulence and the distance-domain gusts (src/wind.c)
-void qw_wind_hold(const qw_model* m, qw_data* d);
+// the rate filters' span ratios for span b (m) at filter lengths length (m):
+// beta_u = 0, beta_v = 3b/(pi L_v), beta_w = 4b/(pi L_w) (src/turbulence.c)
+void qw_turb_rate_betas(double b, const double length[3], double beta[3]);
 
-// advance the started turbulence over one step of dt at speed v (src/turbulence.c)
-void qw_turb_step(const qw_model* m, qw_data* d, double v, double dt);
+// build the normalised filter of channel ch (0 u, 1 v, 2 w, 3 p) of a standard model;
+// beta: the rate filter's span ratio (qw_turb_rate_betas), 0 for none
+void qw_turb_filter_build(qw_turb_model model, int ch, double beta, qw_turb_filter* f);
+
+// the turbulence's derived fields of m->der (called by qw_wind_compile)
+void qw_turb_compile(qw_model* m);
+
+// start the turbulence at height h (m) with a stationary draw from r; the caller (the
+// wind pipeline) decides when it is due
+void qw_turb_start(const qw_model* m, qw_turb_state* ts, double h, qw_rng* r);
+
+// advance the started turbulence over one step of dt (s) at speed v (m/s), parameters
+// at height h (m)
+void qw_turb_step(const qw_model* m, qw_turb_state* ts, double h, double v, double dt,
+                  qw_rng* r);
 
 // a standard normal deviate from the run's stream, ziggurat method (src/turb_noise.c):
 // the rectangle test inline (about 99 % of the draws), the wedges and the tail out of line
@@ -54,17 +123,13 @@ static inline double qw_turb_normal(qw_rng* r) {
   return qw_turb_normal_slow(r, u, i);
 }
 
+// E = exp(A) for an n x n row-major matrix (n <= 8): Taylor series with scaling and
+// squaring (src/linalg.c)
+void qw_expm(int n, const double* a, double* e);
 
-// the 1-cosine gust profile at x (time or distance since its start): rise over
-// `rise`, hold at v_peak, optional 1-cosine fall over `decay` (0: none)
-static inline double qw_one_cosine(double v_peak, double rise, double hold, double decay, double x) {
-  if (x < 0.0) return 0.0;
-  if (x <= rise) return 0.5 * v_peak * (1.0 - cos(QW_PI * x / rise));
-  if (decay <= 0.0) return v_peak;
-  double y = x - rise - hold;
-  if (y <= 0.0) return v_peak;
-  if (y >= decay) return 0.0;
-  return 0.5 * v_peak * (1.0 + cos(QW_PI * y / decay));
-}
+// Van Loan: for dx = A x dt + B dW with E[dW dW^T] = W dt, the step dt's transition
+// phi = exp(A dt) and noise covariance qd = int_0^dt exp(A s) B W B^T exp(A^T s) ds;
+// bwb = B W B^T (n x n, n <= 4) (src/linalg.c)
+void qw_van_loan(int n, const double* a, const double* bwb, double dt, double* phi, double* qd);
 
 #endif

@@ -254,10 +254,15 @@ typedef struct qw_turb_filter {
                                       // noise reaches first (largest step covariance) first
 } qw_turb_filter;
 
-// a time-domain gust as the RK stages read it (qw_wind_compile packs the enabled ones)
+// an enabled gust as the wind pipeline reads it (qw_wind_compile packs them)
 typedef struct qw_gust_packed {
-  double t_start, t_peak, v_peak, hold, decay;  // as in qw_gust
-  double dir[3];                                // unit vector, earth NED
+  double t_start;    // s
+  double rise;       // t_m (s, form time) or d_m (m, form distance)
+  double v_peak;     // m/s
+  double hold;       // s or m, as rise
+  double decay;      // s or m, as rise (0: no fall)
+  double dir[3];     // unit vector, earth NED
+  int index;         // its place in the schedule, qw_wind.gusts
 } qw_gust_packed;
 
 // derived quantities filled by qw_model_compile (do not set by hand)
@@ -278,13 +283,12 @@ typedef struct qw_derived {
   double inv_dt;            // 1/dt, 1/s
   double cos_max_tilt;      // cos(scenario.max_tilt)
   double shear_dir[3];      // unit vector, earth NED
-  double gust_dirs[QW_GUST_MAX][3];  // unit vector of each gust of the schedule, earth NED
   // wind (src/wind.c, qw_wind_compile)
   double ln_h_ref;          // ln(h'), power-law shear
-  int n_gust_time;          // enabled time-domain gusts, packed for the stages
-  qw_gust_packed gust_time_packed[QW_GUST_MAX];
-  int n_gust_dist;          // enabled distance-domain gusts, and their indices
-  int gust_dist[QW_GUST_MAX];
+  int n_gust_time;          // enabled time-domain gusts
+  qw_gust_packed gust_time[QW_GUST_MAX];  // them, in schedule order
+  int n_gust_dist;          // enabled distance-domain gusts
+  qw_gust_packed gust_dist[QW_GUST_MAX];  // them, in schedule order
   double gust_dist_t0;      // earliest start of a distance-domain gust, s
   double turb_axes[3][3];   // turbulence axes (columns u, v, w) in earth NED
   int turb_axes_identity;   // turb_axes is the identity
@@ -359,6 +363,20 @@ typedef struct qw_turb_state {
   double earth[3];      // uvw in earth NED, m/s
 } qw_turb_state;
 
+// the wind pipeline's per-run state (src/wind.c): what a step keeps between its start,
+// its integrator stages and its end
+typedef struct qw_wind_state {
+  double held[3];       // the wind held over a step, earth NED, m/s: turbulence V_wd plus
+                        // the distance-domain gusts (each stage adds it to the mean wind)
+  int held_live;        // held is live (turbulence started or a distance gust begun)
+  double speed;         // V of the turbulence filters and distance gusts this step, m/s
+  double h;             // height (earth -z) at the start of this step, m
+  double log_h[3];      // shear log cache: height h0 (m), 1/h0 (1/m), ln(h0 / 1 m)
+  double gust_dist[QW_GUST_MAX];  // distance flown through the air since each gust of the
+                                  // schedule began, m (distance-domain gusts only)
+  qw_turb_state turb;   // the turbulence (src/turbulence.c)
+} qw_wind_state;
+
 // per-run state
 typedef struct qw_data {
   double time;          // s
@@ -375,15 +393,7 @@ typedef struct qw_data {
   double att_cmd[3];    // roll, pitch, yaw command, rad
   double rate_cmd[3];   // p, q, r command, rad/s
   double u[4];          // U1 thrust N, U2..U4 moments N m (as commanded)
-  // wind state (src/wind.c, src/turbulence.c)
-  double turb_state[3]; // the wind held over a step, earth NED, m/s: turbulence V_wd plus
-                        // the distance-domain gusts (the integrator adds it to the mean wind)
-  double turb_v;        // V of the turbulence filters and distance gusts this step, m/s
-  int turb_started;     // turb_state is live (turbulence started or a distance gust begun)
-  double turb_h;        // height at the start of this step, m
-  double log_h[3];      // log cache for the shear: height h0 (m), 1/h0, ln(h0)
-  double gust_dist[QW_GUST_MAX];  // distance flown through the air since each gust began, m
-  qw_turb_state turb;
+  qw_wind_state wind_state;  // the wind pipeline's state (src/wind.c)
   qw_rng rng;
   uint64_t seed;
   // outputs of the last step

@@ -22,6 +22,9 @@ foreach(name IN LISTS QW_CORE_TESTS)
   set_tests_properties(core_${name} PROPERTIES TIMEOUT ${QW_T120} LABELS core)
 endforeach()
 
+# the wind internals (qw_turb_advance, qw_turb_variance) for the turbulence test
+target_include_directories(test_turbulence PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
 # the Welch PSD check needs FFTW3 (test only; the library stays libm-only)
 if(FFTW3_INCLUDE_DIR AND FFTW3_LIBRARY)
   target_include_directories(test_turbulence PRIVATE ${FFTW3_INCLUDE_DIR})

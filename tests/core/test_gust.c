@@ -1,6 +1,7 @@
 // 1-cosine discrete gust in the time domain (paper: x = V0 t, d_m = V0 t_m):
 // 0 before the start, (Vm/2)(1 - cos(pi tau / t_m)) while rising, Vm after.
 #include "test_util.h"
+#include "quadwind/wind.h"
 
 static const qw_gust G = {.enabled = 1, .t_start = 10.0, .t_peak = 3.0, .v_peak = 5.0, .azimuth = 0.0, .elevation = 0.0};  // the study's gust
 
@@ -13,37 +14,37 @@ static double closed_form(double vm, double tm, double tau) {
 static void test_gust_zero_before_start(void** state) {
   (void)state;
   const double ts[] = {-100.0, 0.0, 5.0, 9.0, 9.999999};
-  for (size_t i = 0; i < sizeof ts / sizeof ts[0]; i++) assert_true(qw_gust_speed(&G, ts[i]) == 0.0);
-  assert_near(qw_gust_speed(&G, 10.0), 0.0, 1e-15);  // starts from 0
+  for (size_t i = 0; i < sizeof ts / sizeof ts[0]; i++) assert_true(qw_gust_shape(&G, ts[i] - G.t_start) == 0.0);
+  assert_near(qw_gust_shape(&G, 10.0 - G.t_start), 0.0, 1e-15);  // starts from 0
 }
 
 static void test_gust_rise_matches_one_minus_cosine(void** state) {
   (void)state;
   for (int i = 0; i <= 300; i++) {
     double tau = 3.0 * i / 300.0;
-    assert_near(qw_gust_speed(&G, 10.0 + tau), closed_form(5.0, 3.0, tau), 1e-12);
+    assert_near(qw_gust_shape(&G, 10.0 + tau - G.t_start), closed_form(5.0, 3.0, tau), 1e-12);
   }
   // another scale and a negative peak
   qw_gust g = {.enabled = 1, .t_start = 0.5, .t_peak = 0.7, .v_peak = -2.5, .azimuth = 0.0, .elevation = 0.0};
   for (int i = 0; i <= 70; i++) {
     double tau = 0.7 * i / 70.0;
-    assert_near(qw_gust_speed(&g, 0.5 + tau), closed_form(-2.5, 0.7, tau), 1e-12);
+    assert_near(qw_gust_shape(&g, 0.5 + tau - g.t_start), closed_form(-2.5, 0.7, tau), 1e-12);
   }
 }
 
 static void test_gust_half_value_at_half_time(void** state) {
   (void)state;
-  assert_near(qw_gust_speed(&G, 10.0 + 1.5), 2.5, 1e-12);
+  assert_near(qw_gust_shape(&G, 10.0 + 1.5 - G.t_start), 2.5, 1e-12);
   // and the quarter points: (1 -+ cos(pi/4)) / 2
-  assert_near(qw_gust_speed(&G, 10.75), 2.5 * (1.0 - sqrt(0.5)), 1e-12);
-  assert_near(qw_gust_speed(&G, 12.25), 2.5 * (1.0 + sqrt(0.5)), 1e-12);
+  assert_near(qw_gust_shape(&G, 10.75 - G.t_start), 2.5 * (1.0 - sqrt(0.5)), 1e-12);
+  assert_near(qw_gust_shape(&G, 12.25 - G.t_start), 2.5 * (1.0 + sqrt(0.5)), 1e-12);
 }
 
 static void test_gust_peak_and_after(void** state) {
   (void)state;
-  assert_near(qw_gust_speed(&G, 13.0), 5.0, 1e-12);
+  assert_near(qw_gust_shape(&G, 13.0 - G.t_start), 5.0, 1e-12);
   const double ts[] = {13.000001, 14.0, 60.0, 1e6};
-  for (size_t i = 0; i < sizeof ts / sizeof ts[0]; i++) assert_true(qw_gust_speed(&G, ts[i]) == 5.0);
+  for (size_t i = 0; i < sizeof ts / sizeof ts[0]; i++) assert_true(qw_gust_shape(&G, ts[i] - G.t_start) == 5.0);
 }
 
 // continuous everywhere (in particular at the start and at the peak), monotone rise
@@ -54,13 +55,13 @@ static void test_gust_continuity_and_monotone(void** state) {
   const double slope = QWT_PI * 5.0 / (2.0 * 3.0);
   const double knots[2] = {10.0, 13.0};
   for (int k = 0; k < 2; k++) {
-    double a = qw_gust_speed(&G, knots[k] - eps), b = qw_gust_speed(&G, knots[k] + eps);
+    double a = qw_gust_shape(&G, knots[k] - eps - G.t_start), b = qw_gust_shape(&G, knots[k] + eps - G.t_start);
     assert_true(fabs(b - a) <= 2.0 * eps * slope + 1e-12);
   }
   double prev = -1.0;
   for (int i = 0; i <= 20000; i++) {
     double t = 9.0 + 5.0 * i / 20000.0;
-    double v = qw_gust_speed(&G, t);
+    double v = qw_gust_shape(&G, t - G.t_start);
     assert_true(v >= prev);
     if (i > 0) assert_true(v - prev <= slope * (5.0 / 20000.0) + 1e-12);
     prev = v;

@@ -1,5 +1,6 @@
 // Log-law wind shear V_wq = V' ln(h/Z0) / ln(h'/Z0) (paper, "wind shear").
 #include "test_util.h"
+#include "quadwind/wind.h"
 
 // (designated initialisers: the remaining fields zero, i.e. the paper's log law)
 

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 
 #include "test_util.h"
+#include "wind_internal.h"  // qw_turb_advance, qw_turb_variance (src/)
 #ifdef QW_TEST_HAVE_FFTW
 #include <fftw3.h>
 #endif
@@ -169,7 +170,7 @@ static void test_turb_onset_and_speed(void** state) {
       vr2 += e * e;
     }
     assert_int_equal(qw_step(&m, &d), QW_OK);
-    if (k > 0) assert_near(d.turb_v, fmax(sqrt(vr2), m.wind.turb.v_floor), 1e-12);
+    if (k > 0) assert_near(d.wind_state.speed, fmax(sqrt(vr2), m.wind.turb.v_floor), 1e-12);
   }
   for (int i = 0; i < 3; i++) {
     assert_true(d.wind.turb[i] != 0.0);

@@ -32,7 +32,8 @@ if(WT_FFTW3_INCLUDE_DIR AND WT_FFTW3_LIBRARY)
   target_compile_definitions(wind_test_turb_spectra PRIVATE QW_TEST_HAVE_FFTW=1)
   # the measured-against-analytic table of docs/wind.md
   add_executable(wind_spectrum wind_spectrum.c)
-  target_include_directories(wind_spectrum PRIVATE ${WT_FFTW3_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(wind_spectrum PRIVATE ${WT_FFTW3_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(wind_spectrum PRIVATE quadwind_static ${WT_FFTW3_LIBRARY} m)
   target_compile_definitions(wind_spectrum PRIVATE QW_TEST_HAVE_FFTW=1)
 endif()

@@ -70,20 +70,20 @@ static void test_gust_timing(void** st) {
   (void)st;
   qw_model m = wt_model(schedule);
   const qw_gust* g2 = &m.wind.gusts[1];
-  assert_true(qw_gust_speed(g2, 19.9999) == 0.0);
-  wt_near(qw_gust_speed(g2, 20.75), -1.0, 1e-12);  // half the peak at half the rise
-  wt_near(qw_gust_speed(g2, 21.5), -2.0, 1e-12);
-  assert_true(qw_gust_speed(g2, 22.7) == -2.0);      // hold
-  assert_true(qw_gust_speed(g2, 23.5) == -2.0);
-  wt_near(qw_gust_speed(g2, 23.5 + 1.25), -1.0, 1e-12);
-  assert_true(qw_gust_speed(g2, 26.0) == 0.0);       // ended
-  assert_true(qw_gust_speed(g2, 100.0) == 0.0);
+  assert_true(qw_gust_shape(g2, 19.9999 - g2->t_start) == 0.0);
+  wt_near(qw_gust_shape(g2, 20.75 - g2->t_start), -1.0, 1e-12);  // half the peak at half the rise
+  wt_near(qw_gust_shape(g2, 21.5 - g2->t_start), -2.0, 1e-12);
+  assert_true(qw_gust_shape(g2, 22.7 - g2->t_start) == -2.0);      // hold
+  assert_true(qw_gust_shape(g2, 23.5 - g2->t_start) == -2.0);
+  wt_near(qw_gust_shape(g2, 23.5 + 1.25 - g2->t_start), -1.0, 1e-12);
+  assert_true(qw_gust_shape(g2, 26.0 - g2->t_start) == 0.0);       // ended
+  assert_true(qw_gust_shape(g2, 100.0 - g2->t_start) == 0.0);
   // continuous at the corners
   const double knots[4] = {20.0, 21.5, 23.5, 26.0};
   for (int k = 0; k < 4; k++)
-    wt_near(qw_gust_speed(g2, knots[k] - 1e-9), qw_gust_speed(g2, knots[k] + 1e-9), 1e-8);
+    wt_near(qw_gust_shape(g2, knots[k] - 1e-9 - g2->t_start), qw_gust_shape(g2, knots[k] + 1e-9 - g2->t_start), 1e-8);
   // the paper's gust has no end
-  assert_true(qw_gust_speed(&m.wind.gust, 1e6) == 5.0);
+  assert_true(qw_gust_shape(&m.wind.gust, 1e6 - m.wind.gust.t_start) == 5.0);
   // the distance form: the shape in metres
   const qw_gust* g3 = &m.wind.gusts[2];
   wt_near(qw_gust_shape(g3, 15.0), 1.5, 1e-12);
@@ -112,7 +112,7 @@ static void test_distance_from_relative_speed(void** st) {
     double v = sqrt(15.0 * 15.0 + g * g);
     wt_wind_step(&m, d, pos, vel);
     if (d->time > 1.0 + 1e-12) x += v * m.scn.dt;
-    wt_near(d->gust_dist[1], x, 1e-9 * (1.0 + x));
+    wt_near(d->wind_state.gust_dist[1], x, 1e-9 * (1.0 + x));
     wt_near(d->wind.gust[1], shape(8.0, 40.0, 0.0, 0.0, x), 1e-9);
     wt_near(d->wind.gust[0], 0.0, 1e-15);
   }

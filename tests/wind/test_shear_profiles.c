@@ -3,7 +3,6 @@
 // component and the onset; the RK-stage mean (qw_wind_mean's users) equal to the sample.
 #include "wind_test.h"
 
-#include "internal.h"  // qw_wind_mean: the mean wind the integrator takes at each stage
 
 // u_w / W20 = ln(h/z0) / ln(20/z0), h in ft (units cancel)
 static void test_log_law_mil_ratios(void** st) {
@@ -43,7 +42,7 @@ static void test_power_law(void** st) {
 }
 
 // in the wind field: along the azimuth, a vertical component (air moving up: earth -z),
-// from t_start; qw_wind_mean (the RK stages) equals the sample's shear + gust
+// from t_start; qw_wind_stage (the RK stages) equals the sample's shear + gust
 static void test_direction_vertical_onset(void** st) {
   (void)st;
   for (int prof = 0; prof < 2; prof++) {
@@ -66,7 +65,7 @@ static void test_direction_vertical_onset(void** st) {
       wt_near(w.shear[1], sp * sin(135.0 * WT_DEG), 1e-12);
       wt_near(w.shear[2], -0.8, 1e-15);
       double mean[3];
-      qw_wind_mean(&m, d, 2.0, hs[j], mean);
+      qw_wind_stage(&m, d, 2.0, hs[j], mean);
       for (int i = 0; i < 3; i++) wt_near(mean[i], w.shear[i] + w.gust[i], 1e-12);
     }
     free(d);

@@ -195,7 +195,7 @@ static void test_every_step_keeps_the_covariance(void** st) {
       qw_reset(&m, d, 3);
       wt_wind_step(&m, d, pos, vel);
       for (int ch = 0; ch < 4; ch++) {
-        const qw_turb_filter* f = &d->turb.f[ch];
+        const qw_turb_filter* f = &d->wind_state.turb.f[ch];
         int n = f->n;
         assert_true(n > 0);
         double pmax = 0.0;
@@ -207,13 +207,13 @@ static void test_every_step_keeps_the_covariance(void** st) {
           for (int j = 0; j < n; j++) {
             double s = 0.0;
             for (int a = 0; a < n; a++)
-              for (int b = 0; b < n; b++) s += d->turb.phi[ch][i][a] * f->p[a][b] * d->turb.phi[ch][j][b];
+              for (int b = 0; b < n; b++) s += d->wind_state.turb.phi[ch][i][a] * f->p[a][b] * d->wind_state.turb.phi[ch][j][b];
             cov[i][j] = s;
           }
         for (int i = 0; i < n; i++)  // G in the filter's order: row i is state order[i]
           for (int j = 0; j < n; j++) {
             double s = 0.0;
-            for (int c = 0; c < n; c++) s += d->turb.g[ch][i][c] * d->turb.g[ch][j][c];
+            for (int c = 0; c < n; c++) s += d->wind_state.turb.g[ch][i][c] * d->wind_state.turb.g[ch][j][c];
             cov[f->order[i]][f->order[j]] += s;
           }
         for (int i = 0; i < n; i++)
@@ -273,14 +273,14 @@ static void test_speed_changing_every_step(void** st) {
       qw_rng r;
       qw_rng_seed(&r, 99);
       const int N = 2000000;
-      double s2[3] = {0, 0, 0}, lag = 0.0, want_lag = 0.0, prev = d->turb.uvw[0];
+      double s2[3] = {0, 0, 0}, lag = 0.0, want_lag = 0.0, prev = d->wind_state.turb.uvw[0];
       for (int k = 0; k < N; k++) {
         double v = 1.0 + 39.0 * qw_rng_uniform(&r), vel[3] = {v, 0.0, 0.0};
         wt_wind_step(&m, d, pos, vel);
-        const double* u = d->turb.uvw;
+        const double* u = d->wind_state.turb.uvw;
         for (int i = 0; i < 3; i++) s2[i] += u[i] * u[i];
         lag += u[0] * prev;
-        want_lag += exp(-d->turb_v * 0.01 / 5.0);
+        want_lag += exp(-d->wind_state.speed * 0.01 / 5.0);
         prev = u[0];
       }
       double var0 = m.der.turb_var[0];
@@ -318,16 +318,16 @@ static void test_cache_tolerance(void** st) {
       wt_wind_step(&m, d, pos, vel);
     }
     printf("  %s: %llu discretisations in 1000 steps\n", tols[ti],
-           (unsigned long long)d->turb.n_discretise);
-    assert_in_range(d->turb.n_discretise, expect_lo[ti], expect_hi[ti]);
+           (unsigned long long)d->wind_state.turb.n_discretise);
+    assert_in_range(d->wind_state.turb.n_discretise, expect_lo[ti], expect_hi[ti]);
     // at the cached V the step uses V dt within the tolerance
-    double rel = fabs(d->turb.ds - d->turb_v * m.scn.dt) / d->turb.ds;
+    double rel = fabs(d->wind_state.turb.ds - d->wind_state.speed * m.scn.dt) / d->wind_state.turb.ds;
     assert_true(rel <= m.wind.turb.v_tol + 1e-15);
     // a constant V: no more discretisations
-    uint64_t n0 = d->turb.n_discretise;
+    uint64_t n0 = d->wind_state.turb.n_discretise;
     double vel[3] = {d->body.vel[0], 0.0, 0.0};
     for (int k = 0; k < 500; k++) wt_wind_step(&m, d, pos, vel);
-    assert_true(d->turb.n_discretise <= n0 + 1);
+    assert_true(d->wind_state.turb.n_discretise <= n0 + 1);
     free(d);
   }
 }
@@ -343,13 +343,13 @@ static void test_paper_model_is_the_core_step(void** st) {
   qw_rng_seed(&r, 42);
   double x[3];
   for (int i = 0; i < 3; i++) x[i] = sqrt(m.der.turb_var[i]) * qw_rng_normal(&r);
-  for (int i = 0; i < 3; i++) assert_true(d->turb_state[i] == x[i]);
+  for (int i = 0; i < 3; i++) assert_true(d->wind_state.held[i] == x[i]);
   double pos[3] = {0, 0, -5};
   for (int k = 0; k < 20000; k++) {
     double vel[3] = {3.0 + sin(1e-3 * k), 0.5, -0.2};
     wt_wind_step(&m, d, pos, vel);
-    qw_turb_advance(&m, d->turb_v, m.scn.dt, x, &r);
-    for (int i = 0; i < 3; i++) assert_true(d->turb_state[i] == x[i]);
+    qw_turb_advance(&m, d->wind_state.speed, m.scn.dt, x, &r);
+    for (int i = 0; i < 3; i++) assert_true(d->wind_state.held[i] == x[i]);
   }
   free(d);
 }

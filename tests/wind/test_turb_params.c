@@ -195,10 +195,10 @@ static void test_parameters_follow_height(void** st) {
       double s[3], L[3];
       qw_turb_params_at(&m, -pos[2], s, L, NULL);
       printf("  h = %6.1f m: sigma_w %.3f m/s (expected %.3f), L_w %.2f m (expected %.2f)\n",
-             -pos[2], d->turb.sigma[2], s[2], d->turb.length[2], L[2]);
+             -pos[2], d->wind_state.turb.sigma[2], s[2], d->wind_state.turb.length[2], L[2]);
       for (int i = 0; i < 3; i++) {
-        wt_rel(d->turb.sigma[i], s[i], 2e-3);
-        wt_rel(d->turb.length[i], L[i], 2e-3);
+        wt_rel(d->wind_state.turb.sigma[i], s[i], 2e-3);
+        wt_rel(d->wind_state.turb.length[i], L[i], 2e-3);
       }
     }
   }

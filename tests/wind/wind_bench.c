@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
       for (uint64_t i = 0; i < n; i++)
         if (qw_step(&m[k], d)) break;
       rate[k][r] = (double)d->step / (now_s() - t0);
-      disc[k] = (double)d->turb.n_discretise;
+      disc[k] = (double)d->wind_state.turb.n_discretise;
       sink += d->body.pos[0];
     }
   double med[NM];

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "quadwind/quadwind.h"
+#include "wind_internal.h"  // qw_turb_filter_build (src/)
 #include "spectra.h"
 
 #define NSAMP (1u << 21)
@@ -51,8 +52,8 @@ static int generate(int k, double dt, int rates, double* x[6], sp_turb* an) {
     d->time = (double)d->step * dt;
     qw_wind_advance(&m, d);
     for (int c = 0; c < 3; c++) {
-      x[c][n] = d->turb.uvw[c];
-      x[3 + c][n] = d->turb.pqr[c];
+      x[c][n] = d->wind_state.turb.uvw[c];
+      x[3 + c][n] = d->wind_state.turb.pqr[c];
     }
   }
   free(d);

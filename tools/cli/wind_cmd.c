@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "config.h"
+#include "quadwind/wind.h"
 #include "runner.h"
 
 static const char* const usage =
@@ -208,7 +209,7 @@ static void write_row(FILE* f, const qw_data* d, const double pos[3]) {
   v[k++] = d->time;
   for (int i = 0; i < 3; i++) v[k++] = pos[i];
   v[k++] = -pos[2];
-  v[k++] = d->turb_v;
+  v[k++] = d->wind_state.speed;
   for (int i = 0; i < 3; i++) v[k++] = w->shear[i];
   for (int i = 0; i < 3; i++) v[k++] = w->gust[i];
   for (int i = 0; i < 3; i++) v[k++] = w->turb[i];
@@ -216,8 +217,8 @@ static void write_row(FILE* f, const qw_data* d, const double pos[3]) {
   v[k++] = sqrt(w->total[0] * w->total[0] + w->total[1] * w->total[1] + w->total[2] * w->total[2]);
   for (int i = 0; i < 3; i++) v[k++] = w->turb_uvw[i];
   for (int i = 0; i < 3; i++) v[k++] = w->turb_pqr[i];
-  for (int i = 0; i < 3; i++) v[k++] = d->turb.started ? d->turb.sigma[i] : 0.0;
-  for (int i = 0; i < 3; i++) v[k++] = d->turb.started ? d->turb.length[i] : 0.0;
+  for (int i = 0; i < 3; i++) v[k++] = d->wind_state.turb.started ? d->wind_state.turb.sigma[i] : 0.0;
+  for (int i = 0; i < 3; i++) v[k++] = d->wind_state.turb.started ? d->wind_state.turb.length[i] : 0.0;
   for (int i = 0; i < k; i++) fprintf(f, i ? ",%.9g" : "%.9g", v[i] + 0.0);
   fputc('\n', f);
 }
