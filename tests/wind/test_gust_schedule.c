@@ -145,12 +145,42 @@ static void test_gust_bad_input(void** st) {
   printf("  e.g. %s\n", err);
 }
 
+// the pipeline's two views agree: the wind an integrator stage takes at the step's end
+// (qw_wind_stage: mean wind + the held turbulence and distance gust) equals the sample
+// (qw_wind_eval) at the same time and point, once turbulence and the distance gust run
+static void test_stage_equals_sample(void** st) {
+  (void)st;
+  const char* sets[] = {"wind.shear.t_start=0", "wind.gust.t_start=0.5",
+                        "wind.turbulence.model=von-karman", "wind.turbulence.t_start=1",
+                        "wind.gust2.enabled=true", "wind.gust2.form=distance",
+                        "wind.gust2.t_start=1.5", "wind.gust2.d_m=8", "wind.gust2.v_peak=2",
+                        "wind.gust2.azimuth=60", NULL};
+  qw_model m = wt_model(sets);
+  qw_data* d = wt_data();
+  qw_reset(&m, d, 3);
+  double pos[3] = {0.0, 0.0, -7.0}, vel[3] = {2.0, -1.0, 0.0};
+  double turb_max = 0.0, dist_max = 0.0;
+  for (int k = 0; k < 4000; k++) {
+    wt_wind_step(&m, d, pos, vel);
+    double w[3];
+    qw_wind_stage(&m, d, d->time, -pos[2], w);
+    for (int i = 0; i < 3; i++) wt_near(w[i], d->wind.total[i], 1e-12);
+    if (fabs(d->wind.turb[0]) > turb_max) turb_max = fabs(d->wind.turb[0]);
+    if (d->wind_state.gust_dist[1] > dist_max) dist_max = d->wind_state.gust_dist[1];
+  }
+  assert_true(d->wind_state.held_live);
+  assert_true(turb_max > 0.05);  // the turbulence took part
+  assert_true(dist_max > 8.0);  // and the distance gust reached its peak
+  free(d);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_three_gusts_against_closed_forms),
       cmocka_unit_test(test_gust_timing),
       cmocka_unit_test(test_distance_from_relative_speed),
       cmocka_unit_test(test_gust_bad_input),
+      cmocka_unit_test(test_stage_equals_sample),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

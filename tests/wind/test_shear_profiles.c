@@ -1,8 +1,7 @@
 // Mean wind over height: the log law against the MIL-F-8785C worked ratios (both
 // roughness values), the power law, and in the wind field the direction, the vertical
-// component and the onset; the RK-stage mean (qw_wind_mean's users) equal to the sample.
+// component and the onset; the RK-stage wind (qw_wind_stage) equal to the sample.
 #include "wind_test.h"
-
 
 // u_w / W20 = ln(h/z0) / ln(20/z0), h in ft (units cancel)
 static void test_log_law_mil_ratios(void** st) {
