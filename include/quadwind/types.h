@@ -344,9 +344,9 @@ typedef struct qw_wind_sample {
                        // (generated, not applied to the dynamics)
 } qw_wind_sample;
 
-// turbulence state of one run (src/turbulence.c)
+// the turbulence's state in one run (src/turbulence.c; part of qw_wind_state)
 typedef struct qw_turb_state {
-  int started;
+  int started;          // the turbulence has begun (its onset drawn)
   double h;             // height the parameters are for, m (-1: none yet)
   double sigma[3];      // sigma_u, sigma_v, sigma_w in use, m/s
   double length[3];     // filter lengths L_u, L_v, L_w in use (MIL-F-8785C form), m
@@ -354,10 +354,10 @@ typedef struct qw_turb_state {
   double ds;            // V dt the discrete matrices are for, m (0: none yet)
   uint64_t n_discretise;  // how often the discrete matrices were computed
   qw_turb_filter f[4];  // the filters in use
-  double phi[4][QW_TURB_NX][QW_TURB_NX];  // state transition of each channel
-  double g[4][QW_TURB_NX][QW_TURB_NX];    // lower factor of its noise covariance, in the
-                                          // filter's order (state f.order[i] gets row i)
-  double x[4][QW_TURB_NX];  // filter states of the standard models
+  double phi[4][QW_TURB_NX][QW_TURB_NX];  // state transition of each channel over ds, 1
+  double g[4][QW_TURB_NX][QW_TURB_NX];    // lower factor of its noise covariance, per sigma,
+                                          // in the filter's order (state f.order[i]: row i)
+  double x[4][QW_TURB_NX];  // filter states of the standard models, per sigma (normalised)
   double uvw[3];        // output, turbulence axes, m/s (dryden-paper: its filter states)
   double pqr[3];        // angular rates, turbulence axes, rad/s
   double earth[3];      // uvw in earth NED, m/s
