@@ -4,7 +4,7 @@
 //
 // Stand-alone use, per step of m->scn.dt (the order qw_step keeps, docs/wind.md "Step order"):
 //   qw_model m = qw_model_default();  ... set m.wind ...;  qw_model_compile(&m, ...);
-//   qw_reset(&m, d, seed);                  // or qw_wind_reset(&m, d) on a zeroed d
+//   qw_reset(&m, d, seed);                  // seeds d->rng, calls qw_wind_reset
 //   loop: set d->body.pos, d->body.vel      // the point the wind is wanted at
 //         qw_wind_prepare(&m, d);
 //         d->step++; d->time = d->step * m.scn.dt;
