@@ -41,7 +41,7 @@ static void normalize_quat(double* q) {
   for (int i = 0; i < 4; i++) q[i] *= n;
 }
 
-void qw_integrate(const qw_model* m, const qw_data* d, const double omega[4], qw_body* b) {
+void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b) {
   double U[4];
   qw_rotor_wrench(m, omega, U);
   double h = m->scn.dt, t = d->time;

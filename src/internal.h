@@ -46,14 +46,14 @@ void qw_wind_mean(const qw_model* m, const qw_data* d, double t, double h, doubl
 // set d's log cache for the shear at height h
 void qw_wind_log_cache(qw_data* d, double h);
 
-// rotor thrust U1 and moments U2..U4 for rotor speeds omega
-void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]);
+// rotor thrust U1 and moments U2..U4 for the der.n_rotor rotor speeds omega
+void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);
 
 // qw_body_deriv with the rotor wrench U given
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db);
 
-// integrate the rigid body over one step of m->scn.dt with rotor speeds omega
-void qw_integrate(const qw_model* m, const qw_data* d, const double omega[4], qw_body* b);
+// integrate the rigid body over one step of m->scn.dt with the der.n_rotor rotor speeds omega
+void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b);
 
 #endif

@@ -1,10 +1,14 @@
 // The paper's defaults (Tables 1 and 2, the study's wind and scenarios), and
-// qw_model_compile: validation and the derived quantities.
+// qw_model_compile: validation and the derived quantities, among them the rotors of the
+// layout, the effectiveness matrix B and its allocation (docs/model.md, "Rotors and mixer").
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "internal.h"
+
+static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, char* key,
+                          size_t key_sz, char* err, size_t err_sz);
 
 static qw_pid pid(double kp, double ki, double kd, double i_limit, double out_limit) {
   qw_pid p = {kp, ki, kd, i_limit, out_limit};
@@ -34,6 +38,7 @@ qw_model qw_model_default(void) {
   v->omega_max = 914.0;  // thrust/weight 2.0 with Table 1's m and c_T
   v->motor_tau = 0.0;
   v->layout = QW_LAYOUT_PLUS;
+  v->rotors = 4;  // the custom layout's count; the presets set their own
 
   m.env.rho = 1.29;
   m.env.gravity = 9.81;
@@ -77,8 +82,10 @@ qw_model qw_model_default(void) {
   s->ref_offset[2] = -5.0;
   for (int i = 0; i < 3; i++) s->ref_omega[i] = 0.2094;
   s->init_pos[2] = -5.0;
-  double w_hover = sqrt(v->mass * m.env.gravity / (4.0 * v->c_thrust));
-  for (int i = 0; i < 4; i++) s->open_loop_omega[i] = w_hover;
+  // open loop: every rotor at its hover speed (the one computation, rotors_compile)
+  qw_derived rot;
+  if (rotors_compile(v, m.env.gravity, &rot, NULL, 0, NULL, 0) == 0)
+    for (int i = 0; i < QW_ROTOR_MAX; i++) s->open_loop_omega[i] = rot.omega_hover[i < rot.n_rotor ? i : 0];
   s->stats_t0 = 20.0;
   s->stats_t1 = 0.0;
   s->log_rate = 100.0;
@@ -128,6 +135,199 @@ const char* qw_aero_case_name(const qw_aero* a) {
     return -1;                                             \
   } while (0)
 
+// preset unit positions (x, y) (times vehicle.arm) and spins (+1 CCW seen from above)
+static const double plus_xy[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+static const double plus_spin[4] = {1, -1, 1, -1};
+static const double x_xy[4][2] = {{1, 1}, {-1, -1}, {1, -1}, {-1, 1}};  // times 1/sqrt(2)
+static const double x_spin[4] = {1, 1, -1, -1};
+
+// rotor i of a ring of n rotors, the first at az0 from the nose toward the right,
+// numbered clockwise seen from above, spins alternating from CCW
+static void ring(int n, double az0, double d, qw_derived* der) {
+  for (int i = 0; i < n; i++) {
+    double az = az0 + 2.0 * QW_PI * i / n;
+    der->rotor_pos[i][0] = d * cos(az);
+    der->rotor_pos[i][1] = d * sin(az);
+    der->rotor_spin[i] = (i % 2 == 0) ? 1.0 : -1.0;
+  }
+}
+
+// positions and spins of the layout; every rotor gets the vehicle-wide coefficients
+static void place_preset(const qw_vehicle* v, qw_derived* der) {
+  double d = v->arm, a = d / sqrt(2.0);
+  switch (v->layout) {
+    case QW_LAYOUT_X:
+    case QW_LAYOUT_X8:
+      der->n_rotor = v->layout == QW_LAYOUT_X ? 4 : 8;
+      for (int i = 0; i < der->n_rotor; i++) {
+        // X8: rotors 5..8 under 1..4, turning the other way
+        int k = i % 4;
+        der->rotor_pos[i][0] = a * x_xy[k][0];
+        der->rotor_pos[i][1] = a * x_xy[k][1];
+        der->rotor_spin[i] = i < 4 ? x_spin[k] : -x_spin[k];
+      }
+      break;
+    case QW_LAYOUT_HEX:
+      der->n_rotor = 6;
+      ring(6, QW_PI / 6.0, d, der);
+      break;
+    case QW_LAYOUT_OCTO:
+      der->n_rotor = 8;
+      ring(8, QW_PI / 8.0, d, der);
+      break;
+    case QW_LAYOUT_PLUS:
+    default:
+      der->n_rotor = 4;
+      for (int i = 0; i < 4; i++) {
+        der->rotor_pos[i][0] = d * plus_xy[i][0];
+        der->rotor_pos[i][1] = d * plus_xy[i][1];
+        der->rotor_spin[i] = plus_spin[i];
+      }
+      break;
+  }
+  for (int i = 0; i < der->n_rotor; i++) {
+    der->rotor_pos[i][2] = 0.0;
+    der->rotor_c_thrust[i] = v->c_thrust;
+    der->rotor_c_torque[i] = v->c_torque;
+    der->rotor_w2_lo[i] = v->omega_min * v->omega_min;
+    der->rotor_w2_hi[i] = v->omega_max * v->omega_max;
+  }
+}
+
+static double or_default(double x, double dflt) { return x > 0.0 ? x : dflt; }
+
+// the custom layout's rotors, checked
+static int place_custom(const qw_vehicle* v, qw_derived* der, char* key, size_t key_sz, char* err,
+                        size_t err_sz) {
+  char k[48];
+  if (v->rotors < 4)
+    FAIL("vehicle.rotors", "vehicle.rotors = %d: thrust, roll, pitch and yaw need at least 4 rotors",
+         v->rotors);
+  if (v->rotors > QW_ROTOR_MAX)
+    FAIL("vehicle.rotors", "vehicle.rotors = %d: at most %d", v->rotors, QW_ROTOR_MAX);
+  der->n_rotor = v->rotors;
+  for (int i = 0; i < der->n_rotor; i++) {
+    const qw_rotor* r = &v->rotor[i];
+    for (int j = 0; j < 3; j++) der->rotor_pos[i][j] = r->pos[j];
+    der->rotor_spin[i] = r->spin == QW_SPIN_CW ? -1.0 : 1.0;
+    der->rotor_c_thrust[i] = or_default(r->c_thrust, v->c_thrust);
+    der->rotor_c_torque[i] = or_default(r->c_torque, v->c_torque);
+    double lo = or_default(r->omega_min, v->omega_min), hi = or_default(r->omega_max, v->omega_max);
+    if (!(lo < hi)) {
+      snprintf(k, sizeof k, "vehicle.rotor%d.omega_min", i + 1);
+      FAIL(k, "%s: rotor %d's omega_min (%g rad/s) must be below its omega_max (%g rad/s)", k,
+           i + 1, lo, hi);
+    }
+    der->rotor_w2_lo[i] = lo * lo;
+    der->rotor_w2_hi[i] = hi * hi;
+  }
+  return 0;
+}
+
+// allocation A of B (4 x n): the inverse for n = 4, B^T (B B^T)^-1 for n > 4; -1 if B is
+// rank-deficient or nearly (condition number of the row-scaled B over 1e6; the presets: 1 to 3)
+static int allocate(int n, double B[4][QW_ROTOR_MAX], double A[QW_ROTOR_MAX][4]) {
+  if (n == 4) {
+    double b[16];
+    for (int k = 0; k < 4; k++)
+      for (int i = 0; i < 4; i++) b[k * 4 + i] = B[k][i];
+    if (qw_mat_inverse_n(4, b, &A[0][0])) return -1;
+  } else {
+    double g[16], gi[16];
+    for (int k = 0; k < 4; k++)
+      for (int l = 0; l < 4; l++) {
+        double s = 0.0;
+        for (int i = 0; i < n; i++) s += B[k][i] * B[l][i];
+        g[k * 4 + l] = s;
+      }
+    if (qw_mat_inverse_n(4, g, gi)) return -1;
+    for (int i = 0; i < n; i++)
+      for (int l = 0; l < 4; l++) {
+        double s = 0.0;
+        for (int k = 0; k < 4; k++) s += B[k][i] * gi[k * 4 + l];
+        A[i][l] = s;
+      }
+  }
+  // B' = D B with unit row sums has the allocation A D^-1: its condition number (max row
+  // sums) is |A D^-1|
+  double rs[4], cond = 0.0;
+  for (int k = 0; k < 4; k++) {
+    rs[k] = 0.0;
+    for (int i = 0; i < n; i++) rs[k] += fabs(B[k][i]);
+    if (!(rs[k] > 0.0)) return -1;
+  }
+  for (int i = 0; i < n; i++) {
+    double s = 0.0;
+    for (int l = 0; l < 4; l++) s += fabs(A[i][l]) * rs[l];
+    if (s > cond) cond = s;
+  }
+  return isfinite(cond) && cond < 1e6 ? 0 : -1;
+}
+
+// the largest moments (rate loop scaling), the largest thrust and the hover speeds
+static void limits(const qw_vehicle* v, double gravity, qw_derived* der) {
+  const int n = der->n_rotor;
+  der->torque_max[0] = der->torque_max[1] = der->torque_max[2] = 0.0;
+  double tmax = 0.0;
+  for (int i = 0; i < n; i++) {
+    double dw2 = der->rotor_w2_hi[i] - der->rotor_w2_lo[i], ct = der->rotor_c_thrust[i];
+    der->torque_max[0] += 0.5 * fabs(der->rotor_pos[i][1]) * ct * dw2;
+    der->torque_max[1] += 0.5 * fabs(der->rotor_pos[i][0]) * ct * dw2;
+    der->torque_max[2] += 0.5 * der->rotor_c_torque[i] * dw2;
+    tmax += ct * der->rotor_w2_hi[i];
+  }
+  // a preset's identical rotors: n c_T omega_max^2 as one product (the sum may round
+  // differently)
+  der->thrust_max = v->layout != QW_LAYOUT_CUSTOM ? n * v->c_thrust * v->omega_max * v->omega_max
+                                                 : tmax;
+  // level hover: the allocation of (m g, 0, 0, 0); identical rotors of a symmetric layout
+  // share it, sqrt(m g / (n c_T))
+  double weight = v->mass * gravity;
+  for (int i = 0; i < QW_ROTOR_MAX; i++) der->omega_hover[i] = 0.0;
+  for (int i = 0; i < n; i++) {
+    double w2 = der->unmix[i][0] * weight;
+    der->omega_hover[i] = sqrt(qw_clamp(w2, der->rotor_w2_lo[i], der->rotor_w2_hi[i]));
+  }
+}
+
+static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, char* key,
+                      size_t key_sz, char* err, size_t err_sz) {
+  for (int i = 0; i < QW_ROTOR_MAX; i++) {
+    der->rotor_pos[i][0] = der->rotor_pos[i][1] = der->rotor_pos[i][2] = 0.0;
+    der->rotor_spin[i] = der->rotor_c_thrust[i] = der->rotor_c_torque[i] = 0.0;
+    der->rotor_w2_lo[i] = der->rotor_w2_hi[i] = 0.0;
+    for (int k = 0; k < 4; k++) der->mix[k][i] = der->unmix[i][k] = 0.0;
+  }
+  if (v->layout == QW_LAYOUT_CUSTOM) {
+    if (place_custom(v, der, key, key_sz, err, err_sz)) return -1;
+  } else {
+    place_preset(v, der);
+  }
+  const int n = der->n_rotor;
+  int spin_sum = 0;
+  for (int i = 0; i < n; i++) {
+    double ct = der->rotor_c_thrust[i];
+    der->mix[0][i] = ct;
+    der->mix[1][i] = -der->rotor_pos[i][1] * ct;  // roll: -y T
+    der->mix[2][i] = der->rotor_pos[i][0] * ct;   // pitch: x T
+    der->mix[3][i] = der->rotor_spin[i] * der->rotor_c_torque[i];  // yaw: reaction torque
+    spin_sum += der->rotor_spin[i] > 0.0 ? 1 : -1;
+  }
+  // all one way: yaw only from unequal c_Q/c_T ratios, ill-conditioned however B's rank falls
+  if (spin_sum == n || spin_sum == -n)
+    FAIL("vehicle.rotor1.spin", "vehicle.rotor1.spin .. vehicle.rotor%d.spin: every rotor turns "
+         "the same way, so there is no yaw control", n);
+  if (allocate(n, der->mix, der->unmix)) {
+    if (v->layout != QW_LAYOUT_CUSTOM)
+      FAIL("vehicle.layout", "vehicle.layout: the rotors cannot give independent thrust, roll, "
+           "pitch and yaw");
+    FAIL("vehicle.rotor1.pos", "vehicle.rotor1.pos .. vehicle.rotor%d.pos and their spins cannot "
+         "give independent thrust, roll, pitch and yaw (the effectiveness matrix has rank < 4)", n);
+  }
+  limits(v, gravity, der);
+  return 0;
+}
+
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz) {
   int n;
   const qw_param* tab = qw_params(&n);
@@ -176,49 +376,20 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   if (s->kind != QW_SCN_OPEN_LOOP && -s->init_pos[2] <= s->ground_h)
     FAIL("scenario.init_pos", "scenario.init_pos: the start (h = %g m) is at or below the ground "
          "(scenario.ground_h = %g m)", -s->init_pos[2], s->ground_h);
-  for (int i = 0; i < 4 && s->kind == QW_SCN_OPEN_LOOP; i++)
-    if (s->open_loop_omega[i] > v->omega_max)
-      FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above "
-           "vehicle.omega_max (%g)", i, s->open_loop_omega[i], v->omega_max);
 
-  // rotors: (x, y) in body FRD and spin (+1: counter-clockwise seen from above)
-  double d = v->arm, a = d / sqrt(2.0);
-  static const double plus_xy[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
-  static const double plus_spin[4] = {1, -1, 1, -1};
-  static const double x_xy[4][2] = {{1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
-  static const double x_spin[4] = {1, 1, -1, -1};
-  for (int i = 0; i < 4; i++) {
-    if (v->layout == QW_LAYOUT_X) {
-      der->rotor_pos[i][0] = a * x_xy[i][0];
-      der->rotor_pos[i][1] = a * x_xy[i][1];
-      der->rotor_spin[i] = x_spin[i];
-    } else {
-      der->rotor_pos[i][0] = d * plus_xy[i][0];
-      der->rotor_pos[i][1] = d * plus_xy[i][1];
-      der->rotor_spin[i] = plus_spin[i];
-    }
-    der->mix[0][i] = v->c_thrust;
-    der->mix[1][i] = -der->rotor_pos[i][1] * v->c_thrust;  // roll: -y T
-    der->mix[2][i] = der->rotor_pos[i][0] * v->c_thrust;   // pitch: x T
-    der->mix[3][i] = der->rotor_spin[i] * v->c_torque;     // yaw: reaction torque
-  }
-  if (qw_mat_inverse_n(4, &der->mix[0][0], &der->unmix[0][0])) FAIL("vehicle.layout", "the mixer matrix is singular");
-  double dw2 = v->omega_max * v->omega_max - v->omega_min * v->omega_min;
-  der->torque_max[0] = der->torque_max[1] = der->torque_max[2] = 0.0;
-  for (int i = 0; i < 4; i++) {
-    der->torque_max[0] += 0.5 * fabs(der->rotor_pos[i][1]) * v->c_thrust * dw2;
-    der->torque_max[1] += 0.5 * fabs(der->rotor_pos[i][0]) * v->c_thrust * dw2;
-    der->torque_max[2] += 0.5 * v->c_torque * dw2;
-  }
-  der->thrust_max = 4.0 * v->c_thrust * v->omega_max * v->omega_max;
+  if (rotors_compile(v, m->env.gravity, der, key, key_sz, err, err_sz)) return -1;
   der->inv_mass = 1.0 / v->mass;
   for (int i = 0; i < 3; i++) der->inv_inertia[i] = 1.0 / v->inertia[i];
+  for (int i = 0; i < der->n_rotor && s->kind == QW_SCN_OPEN_LOOP; i++)
+    if (s->open_loop_omega[i] > sqrt(der->rotor_w2_hi[i]))
+      FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above rotor %d's "
+           "omega_max (%g)", i, s->open_loop_omega[i], i + 1, sqrt(der->rotor_w2_hi[i]));
   der->inv_dt = 1.0 / s->dt;
   der->cos_max_tilt = cos(s->max_tilt);
-  der->omega_hover = sqrt(v->mass * m->env.gravity / (4.0 * v->c_thrust));
   if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
-    FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (hover needs "
-         "%g rad/s)", v->omega_max, der->omega_hover);
+    FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (the rotors "
+         "give at most %g N, the weight is %g N)", v->omega_max, der->thrust_max,
+         v->mass * m->env.gravity);
   // the wind's checks and derived fields (src/wind.c)
   if (qw_wind_compile(m, key, key_sz, err, err_sz)) return -1;
   der->d_alpha = m->ctrl.d_tau > 0.0 ? 1.0 - exp(-s->dt / m->ctrl.d_tau) : 1.0;

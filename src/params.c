@@ -14,7 +14,8 @@
 #define INF HUGE_VAL
 
 static const char* const bool_names[] = {"false", "true", NULL};
-static const char* const layout_names[] = {"plus", "x", NULL};
+static const char* const layout_names[] = {"plus", "x", "hex", "octo", "x8", "custom", NULL};
+static const char* const spin_names[] = {"ccw", "cw", NULL};
 static const char* const integrator_names[] = {"rk4", "euler", "rk4-richardson", NULL};
 static const char* const turb_model_names[] = {"dryden-paper", "dryden-mil-f-8785c",
                                                "dryden-mil-hdbk-1797", "von-karman", NULL};
@@ -61,6 +62,15 @@ static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
   D(k ".i_limit", f.i_limit, 1, "", NNEG, "largest integral term, output units"),     \
   D(k ".out_limit", f.out_limit, 1, "", POS, "largest output, output units")
 
+// one rotor of the custom layout: "vehicle.rotor1" .. "vehicle.rotor8"
+#define ROTOR(k, r)                                                                               \
+  D(k ".pos", r.pos, 3, "m", RANGE(-100.0, 100.0, 0), "custom layout: hub x, y, z, body FRD"),   \
+  E(k ".spin", r.spin, spin_names, "custom layout: turning direction seen from above, ccw or cw"), \
+  D(k ".c_thrust", r.c_thrust, 1, "N/(rad/s)^2", RANGE(0.0, 1.0, 0), "custom layout: c_T (0: vehicle.c_thrust)"), \
+  D(k ".c_torque", r.c_torque, 1, "N m/(rad/s)^2", RANGE(0.0, 1.0, 0), "custom layout: c_Q (0: vehicle.c_torque)"), \
+  D(k ".omega_min", r.omega_min, 1, "rad/s", RANGE(0.0, 1e5, 0), "custom layout: lowest speed (0: vehicle.omega_min)"), \
+  D(k ".omega_max", r.omega_max, 1, "rad/s", RANGE(0.0, 1e5, 0), "custom layout: highest speed (0: vehicle.omega_max)")
+
 static const qw_param table[] = {
     D("vehicle.mass", vehicle.mass, 1, "kg", RANGE(1e-3, 1e4, 0), "m"),
     D("vehicle.arm", vehicle.arm, 1, "m", RANGE(1e-3, 100.0, 0), "d, arm length, centre to rotor"),
@@ -74,7 +84,16 @@ static const qw_param table[] = {
     D("vehicle.omega_min", vehicle.omega_min, 1, "rad/s", RANGE(0.0, 1e5, 0), "lowest rotor speed"),
     D("vehicle.omega_max", vehicle.omega_max, 1, "rad/s", RANGE(0.0, 1e5, 1), "highest rotor speed"),
     D("vehicle.motor_tau", vehicle.motor_tau, 1, "s", RANGE(0.0, 10.0, 0), "rotor speed lag (0: none)"),
-    E("vehicle.layout", vehicle.layout, layout_names, "rotor layout: plus or x"),
+    E("vehicle.layout", vehicle.layout, layout_names, "rotor layout: plus, x (quads), hex, octo, x8 (coaxial) from arm; custom: vehicle.rotors and rotor1..8"),
+    I("vehicle.rotors", vehicle.rotors, 1.0, 8.0, "custom layout: rotor count (at least 4 to fly)"),
+    ROTOR("vehicle.rotor1", vehicle.rotor[0]),
+    ROTOR("vehicle.rotor2", vehicle.rotor[1]),
+    ROTOR("vehicle.rotor3", vehicle.rotor[2]),
+    ROTOR("vehicle.rotor4", vehicle.rotor[3]),
+    ROTOR("vehicle.rotor5", vehicle.rotor[4]),
+    ROTOR("vehicle.rotor6", vehicle.rotor[5]),
+    ROTOR("vehicle.rotor7", vehicle.rotor[6]),
+    ROTOR("vehicle.rotor8", vehicle.rotor[7]),
 
     D("env.rho", env.rho, 1, "kg/m^3", RANGE(0.0, 100.0, 1), "air density"),
     D("env.gravity", env.gravity, 1, "m/s^2", RANGE(0.0, 1000.0, 1), "g"),
@@ -148,7 +167,7 @@ static const qw_param table[] = {
     D("scenario.init_vel", scn.init_vel, 3, "m/s", RANGE(-1e3, 1e3, 0), "initial velocity, earth NED"),
     A("scenario.init_euler", scn.init_euler, 3, "deg", RANGE(-180.0, 180.0, 0), "initial roll, pitch, yaw"),
     A("scenario.init_rates", scn.init_rates, 3, "deg/s", RANGE(-1e5, 1e5, 0), "initial p, q, r"),
-    D("scenario.open_loop_omega", scn.open_loop_omega, 4, "rad/s", RANGE(0.0, 1e5, 0), "rotor speeds in open-loop mode"),
+    D("scenario.open_loop_omega", scn.open_loop_omega, QW_ROTOR_MAX, "rad/s", RANGE(0.0, 1e5, 0), "rotor speeds in open-loop mode (a shorter list: rotors 1..len)"),
     D("scenario.stats_t0", scn.stats_t0, 1, "s", NNEG, "statistics window start"),
     D("scenario.stats_t1", scn.stats_t1, 1, "s", NNEG, "statistics window end (0: end of run)"),
     D("scenario.log_rate", scn.log_rate, 1, "Hz", NNEG, "time series rate (0: none)"),
@@ -333,7 +352,8 @@ int qw_param_apply(qw_model* m, const char* assignment, char* err, size_t err_sz
     snprintf(err, err_sz, "%s: empty value", key);
     return -1;
   }
-  if (idx != p->count && idx != 1) {
+  // per-rotor lists (QW_ROTOR_MAX values) may stop early: rotors 1..idx
+  if (idx != p->count && idx != 1 && p->count != QW_ROTOR_MAX) {
     snprintf(err, err_sz, "%s takes %d values, got %d", key, p->count, idx);
     return -1;
   }

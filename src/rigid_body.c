@@ -1,16 +1,26 @@
 // Newton-Euler rigid body (docs/model.md, "Dynamics").
 #include "internal.h"
 
-void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]) {
+void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]) {
   const qw_derived* der = &m->der;
-  double w2[4];
-  for (int i = 0; i < 4; i++) w2[i] = omega[i] * omega[i];
-  for (int k = 0; k < 4; k++)
-    U[k] = der->mix[k][0] * w2[0] + der->mix[k][1] * w2[1] + der->mix[k][2] * w2[2] +
-           der->mix[k][3] * w2[3];
+  const int n = der->n_rotor;
+  double w2[QW_ROTOR_MAX];
+  if (n == 4) {  // fixed trip counts: the quad's loops unrolled
+    for (int i = 0; i < 4; i++) w2[i] = omega[i] * omega[i];
+    for (int k = 0; k < 4; k++)
+      U[k] = der->mix[k][0] * w2[0] + der->mix[k][1] * w2[1] + der->mix[k][2] * w2[2] +
+             der->mix[k][3] * w2[3];
+    return;
+  }
+  for (int i = 0; i < n; i++) w2[i] = omega[i] * omega[i];
+  for (int k = 0; k < 4; k++) {
+    double s = der->mix[k][0] * w2[0];
+    for (int i = 1; i < n; i++) s += der->mix[k][i] * w2[i];
+    U[k] = s;
+  }
 }
 
-void qw_body_deriv(const qw_model* m, const qw_body* b, const double omega[4],
+void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
                    const double wind[3], qw_body* db) {
   double U[4];
   qw_rotor_wrench(m, omega, U);

@@ -22,9 +22,8 @@ void qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
     d->body.rate[i] = s->init_rates[i];
   }
   qw_quat_from_euler(s->init_euler[0], s->init_euler[1], s->init_euler[2], d->body.quat);
-  double w0 = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->der.omega_hover;
-  for (int i = 0; i < 4; i++) {
-    d->omega[i] = s->kind == QW_SCN_OPEN_LOOP ? s->open_loop_omega[i] : w0;
+  for (int i = 0; i < m->der.n_rotor; i++) {
+    d->omega[i] = s->kind == QW_SCN_OPEN_LOOP ? s->open_loop_omega[i] : m->der.omega_hover[i];
     d->omega_cmd[i] = d->omega[i];
   }
   d->seed = seed;
@@ -58,23 +57,26 @@ static int check(const qw_model* m, const qw_data* d) {
 int qw_step(const qw_model* m, qw_data* d) {
   const qw_scenario* s = &m->scn;
   if (d->diverged) return d->diverged;
+  const int n = m->der.n_rotor;
   if (s->kind == QW_SCN_OPEN_LOOP) {
-    for (int i = 0; i < 4; i++) d->omega_cmd[i] = s->open_loop_omega[i];
+    for (int i = 0; i < n; i++) d->omega_cmd[i] = s->open_loop_omega[i];
   } else {
     qw_controller_update(m, d);
   }
   // rotors: with a lag, the step is flown on the mean of the exact first-order
   // response over the step, and omega ends the step at the response's end value
-  double w_step[4];
+  double w_step[QW_ROTOR_MAX];
   if (m->vehicle.motor_tau > 0.0) {
     double r = s->dt / m->vehicle.motor_tau, a = exp(-r), mean = (1.0 - a) / r;
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < n; i++) {
       double e = d->omega[i] - d->omega_cmd[i];
       w_step[i] = d->omega_cmd[i] + e * mean;
       d->omega[i] = d->omega_cmd[i] + e * a;
     }
-  } else {
+  } else if (n == 4) {  // fixed trip count: the quad's copy unrolled
     for (int i = 0; i < 4; i++) w_step[i] = d->omega[i] = d->omega_cmd[i];
+  } else {
+    for (int i = 0; i < n; i++) w_step[i] = d->omega[i] = d->omega_cmd[i];
   }
 
   // the wind's V (speed relative to the mean wind) at the start of the step (src/wind.c)

@@ -188,16 +188,17 @@ void qw_quat_from_euler(double roll, double pitch, double yaw, double q[4]);
 void qw_quat_to_euler(const double q[4], double euler[3]);
 void qw_quat_to_dcm(const double q[4], double R[3][3]);  // body to earth
 
-// state derivative of the rigid body for rotor speeds omega and wind w
-void qw_body_deriv(const qw_model* m, const qw_body* b, const double omega[4],
+// state derivative of the rigid body for the der.n_rotor rotor speeds omega and wind w
+void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
                    const double wind[3], qw_body* db);
 
 // forces (earth NED, N) and moments (body FRD, N m) of flapping and drag
 void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
                     double force_e[3], double moment_b[3]);
 
-// rotor speeds for thrust U1 and moments U2..U4, clamped to the limits
-void qw_mixer_solve(const qw_model* m, const double u[4], double omega[4]);
+// der.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
+// (saturation: yaw given up first, then roll/pitch; docs/model.md, "Rotors and mixer")
+void qw_mixer_solve(const qw_model* m, const double u[4], double* omega);
 
 // controller: from state and reference to rotor speed commands
 void qw_controller_update(const qw_model* m, qw_data* d);

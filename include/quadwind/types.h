@@ -12,8 +12,22 @@ extern "C" {
 
 // ---------------------------------------------------------------- enums
 
-// rotor layout of the mixer
-typedef enum qw_layout { QW_LAYOUT_PLUS = 0, QW_LAYOUT_X = 1 } qw_layout;
+// rotor layout (docs/model.md, "Rotors and mixer"): a preset places the rotors from
+// vehicle.arm; custom takes them from vehicle.rotor[]
+typedef enum qw_layout {
+  QW_LAYOUT_PLUS = 0,    // quad, rotor 1 on the nose (the paper's)
+  QW_LAYOUT_X = 1,       // quad, rotors at +-45 deg from the nose (PX4 numbering)
+  QW_LAYOUT_HEX = 2,     // hexacopter, flat, rotors at 30 + 60 k deg, alternating spin
+  QW_LAYOUT_OCTO = 3,    // octocopter, flat, rotors at 22.5 + 45 k deg, alternating spin
+  QW_LAYOUT_X8 = 4,      // coaxial octocopter: an X quad with two rotors per arm
+  QW_LAYOUT_CUSTOM = 5   // vehicle.rotors rotors as given in vehicle.rotor[]
+} qw_layout;
+
+// most rotors of a vehicle
+#define QW_ROTOR_MAX 8
+
+// rotor spin seen from above (from body -z)
+typedef enum qw_spin { QW_SPIN_CCW = 0, QW_SPIN_CW = 1 } qw_spin;
 
 // fixed-step integrator
 typedef enum qw_integrator {
@@ -99,6 +113,16 @@ typedef enum qw_scenario_kind {
 
 // ---------------------------------------------------------------- model
 
+// one rotor of a custom layout (0 in a coefficient or limit: the vehicle-wide value)
+typedef struct qw_rotor {
+  double pos[3];      // hub position, body FRD, m (z does not enter the moments)
+  qw_spin spin;       // turning direction seen from above
+  double c_thrust;    // c_T, N/(rad/s)^2 (0: vehicle.c_thrust)
+  double c_torque;    // c_Q, N m/(rad/s)^2 (0: vehicle.c_torque)
+  double omega_min;   // rad/s (0: vehicle.omega_min)
+  double omega_max;   // rad/s (0: vehicle.omega_max)
+} qw_rotor;
+
 // vehicle: Table 1 of the paper
 typedef struct qw_vehicle {
   double mass;          // m, kg
@@ -114,6 +138,8 @@ typedef struct qw_vehicle {
   double omega_max;
   double motor_tau;     // rotor speed first-order lag, s (0: instantaneous)
   qw_layout layout;     // rotor layout
+  int rotors;           // rotor count of the custom layout, 1..QW_ROTOR_MAX
+  qw_rotor rotor[QW_ROTOR_MAX];  // the custom layout's rotors (presets ignore them)
 } qw_vehicle;
 
 // environment
@@ -227,7 +253,7 @@ typedef struct qw_scenario {
   double init_vel[3];    // earth NED, m/s
   double init_euler[3];  // roll, pitch, yaw, rad
   double init_rates[3];  // p, q, r, rad/s
-  double open_loop_omega[4];  // rotor speeds in open-loop mode, rad/s
+  double open_loop_omega[QW_ROTOR_MAX];  // rotor speeds in open-loop mode, rad/s
   double stats_t0;       // statistics window start, s
   double stats_t1;       // window end, s (<= 0: to the end of the run)
   double log_rate;       // time series samples per second (0: no time series)
@@ -262,17 +288,22 @@ typedef struct qw_gust_packed {
 
 // derived quantities filled by qw_model_compile (do not set by hand)
 typedef struct qw_derived {
-  double rotor_pos[4][2];   // rotor (x, y) in body FRD, m
-  double rotor_spin[4];     // +1: turns counter-clockwise seen from above
-  double mix[4][4];         // [U1 U2 U3 U4] = mix * [w1^2 .. w4^2]
-  double unmix[4][4];       // inverse of mix
+  int n_rotor;              // rotors in use, 4..QW_ROTOR_MAX
+  double rotor_pos[QW_ROTOR_MAX][3];  // rotor hub, body FRD, m
+  double rotor_spin[QW_ROTOR_MAX];    // +1: turns counter-clockwise seen from above, -1: clockwise
+  double rotor_c_thrust[QW_ROTOR_MAX];  // c_T of each rotor, N/(rad/s)^2
+  double rotor_c_torque[QW_ROTOR_MAX];  // c_Q of each rotor, N m/(rad/s)^2
+  double rotor_w2_lo[QW_ROTOR_MAX];     // omega_min^2 of each rotor, (rad/s)^2
+  double rotor_w2_hi[QW_ROTOR_MAX];     // omega_max^2 of each rotor, (rad/s)^2
+  double mix[4][QW_ROTOR_MAX];    // effectiveness B: [U1 U2 U3 U4] = B [w1^2 .. wn^2]
+  double unmix[QW_ROTOR_MAX][4];  // allocation: B^-1 (n = 4), B^T (B B^T)^-1 (n > 4)
   double torque_max[3];     // largest roll, pitch, yaw moment, N m
-  double omega_hover;       // rad/s
+  double omega_hover[QW_ROTOR_MAX];  // each rotor's speed in a level hover, rad/s
   double ln_h_ref_z0;       // ln(h'/Z0)
   double ln_z0;             // ln(Z0)
   double turb_var[3];       // stationary variance of each turbulence axis (explicit sigma), (m/s)^2
   double d_alpha;           // derivative low-pass gain per step, 1 - exp(-dt/d_tau)
-  double thrust_max;        // 4 c_T omega_max^2, N
+  double thrust_max;        // sum of c_T omega_max^2 over the rotors, N
   double inv_mass;          // 1/m, 1/kg
   double inv_inertia[3];    // 1/J_x, 1/J_y, 1/J_z
   double inv_dt;            // 1/dt, 1/s
@@ -364,8 +395,8 @@ typedef struct qw_data {
   double time;          // s
   uint64_t step;        // steps taken
   qw_body body;
-  double omega[4];      // rotor speeds applied, rad/s
-  double omega_cmd[4];  // rotor speeds commanded, rad/s
+  double omega[QW_ROTOR_MAX];      // rotor speeds applied (the first n_rotor), rad/s
+  double omega_cmd[QW_ROTOR_MAX];  // rotor speeds commanded, rad/s
   // controller
   qw_pid_state vel_pid[3];
   qw_pid_state rate_pid[3];

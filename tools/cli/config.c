@@ -97,7 +97,9 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
     }
     if (t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST) {
       int len = config_setting_length(s);
-      if (p->count == 1 || len != p->count) {
+      // per-rotor lists (QW_ROTOR_MAX values) may stop early: rotors 1..len
+      if (p->count == 1 || len > p->count || (len != p->count && p->count != QW_ROTOR_MAX) ||
+          len < 1) {
         snprintf(err, err_sz, "%s:%d: %s%s: expected %d value%s, got a list of %d", file, line, label, key,
                  p->count, p->count > 1 ? "s" : "", len);
         return -1;
