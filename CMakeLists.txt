@@ -107,6 +107,9 @@ install(TARGETS quadwind quadwind-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BIND
 find_package(Threads REQUIRED)
 add_executable(embed_hover examples/embed_hover.c)
 target_link_libraries(embed_hover PRIVATE quadwind_shared Threads::Threads)
+# the hexacopter preset through the library API
+add_executable(hexacopter examples/hexacopter.c)
+target_link_libraries(hexacopter PRIVATE quadwind_shared)
 
 # campaigns (quadwind sweep), MPI option
 include(cmake/campaign.cmake OPTIONAL)
@@ -122,7 +125,7 @@ foreach(t 60 120 180 300)
   math(EXPR QW_T${t} "${t} * ${QW_TSCALE}")
 endforeach()
 if(QUADWIND_TESTS)
-  foreach(dir tests/core tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism)
+  foreach(dir tests/core tests/vehicles tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

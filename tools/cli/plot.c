@@ -50,6 +50,9 @@ const qwc_figure* qwc_plot_study_figures(int* count) {
   return k_study_figures;
 }
 
+// most rotor speed columns (QW_ROTOR_MAX of quadwind/types.h)
+#define QWC_ROTOR_MAX 8
+
 // the timeseries.csv columns the scripts use (docs/output.md)
 static const char* const k_cols[] = {
     "t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg",
@@ -70,6 +73,8 @@ typedef struct qwc_run_info {
   int diverged;
   double div_t;
   char div_reason[160];
+  int n_rotor;            // rotor speed columns omega1_radps .. omegaN_radps
+  int rotor_col[QWC_ROTOR_MAX];  // their column numbers
   long rows;              // data rows
   double dt_log;          // time between rows, s
   int step;               // draw every step-th row
@@ -307,12 +312,17 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
     rc = -1;
   }
   for (int i = 0; i < QWC_NCOLS; i++) ri->col[i] = 0;
+  ri->n_rotor = 0;
   if (rc == 0) {
     int c = 1;
     char* save = NULL;
     for (char* tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), c++) {
-      int k = col_index(tok);
+      int k = col_index(tok), r = 0;
       if (k >= 0 && ri->col[k] == 0) ri->col[k] = c;
+      if (sscanf(tok, "omega%d_radps", &r) == 1 && r >= 1 && r <= QWC_ROTOR_MAX) {
+        ri->rotor_col[r - 1] = c;
+        if (r > ri->n_rotor) ri->n_rotor = r;
+      }
     }
     for (int i = 0; i < QWC_NCOLS && rc == 0; i++)
       if (ri->col[i] == 0) {
@@ -518,6 +528,7 @@ static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
   fprintf(f, "c_cmd = '#000000'; c_cmd_att = '#999999'\n");
   fprintf(f, "c_shear = '#0072B2'; c_gust = '#E69F00'; c_turb = '#009E73'; c_total = '#000000'\n");
   fprintf(f, "c_rotor1 = '#0072B2'; c_rotor2 = '#D55E00'; c_rotor3 = '#009E73'; c_rotor4 = '#CC79A7'\n");
+  fprintf(f, "c_rotor5 = '#E69F00'; c_rotor6 = '#56B4E9'; c_rotor7 = '#000000'; c_rotor8 = '#F0E442'\n");
   fprintf(f, "c_none = '#888888'; c_flapping = '#0072B2'; c_drag = '#009E73'; c_both = '#D55E00'\n");
   fprintf(f, "c_onset = '#777777'; c_window = '#f0f0f0'; c_grid = '#dddddd'\n");
   fprintf(f, "ttl = ");
@@ -530,6 +541,8 @@ static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
   fprintf(f, "# columns of timeseries.csv, numbered from its header\n");
   for (int i = 0; i < QWC_NCOLS; i++)
     fprintf(f, "%s = %d%s", k_cols[i], ri->col[i], (i % 6 == 5 || i + 1 == QWC_NCOLS) ? "\n" : "; ");
+  for (int i = 4; i < ri->n_rotor; i++)  // rotors past the fourth
+    fprintf(f, "omega%d_radps = %d%s", i + 1, ri->rotor_col[i], i + 1 == ri->n_rotor ? "\n" : "; ");
   fprintf(f, "# ---- the figure\n");
   fprintf(f, "set grid lc rgb c_grid\n");
   fprintf(f, "set key at screen key_x, graph 1 left top Left reverse samplen 2 spacing 1.1\n");
@@ -679,13 +692,17 @@ static void fig_wind(FILE* f, const qwc_run_info* ri) {
 }
 
 static void fig_rotors(FILE* f, const qwc_run_info* ri) {
-  gp_table(f, "$qw_rot", "1 t, 2-5 rotor speeds 1-4", "data",
-           "t_s:omega1_radps:omega2_radps:omega3_radps:omega4_radps");
+  int n = ri->n_rotor >= 4 ? ri->n_rotor : 4;
+  char cols[32 + 16 * QWC_ROTOR_MAX], what[48];
+  int k = snprintf(cols, sizeof cols, "t_s");
+  for (int i = 1; i <= n; i++) k += snprintf(cols + k, sizeof cols - (size_t)k, ":omega%d_radps", i);
+  snprintf(what, sizeof what, "1 t, 2-%d rotor speeds 1-%d", n + 1, n);
+  gp_table(f, "$qw_rot", what, "data", cols);
   gp_tables_done(f);
   gp_single(f);
   fprintf(f, "set xlabel 'time [s]'\nset ylabel 'rotor speed ω [rad/s]'\n");
   fprintf(f, "plot ");
-  for (int i = 1; i <= 4; i++)
+  for (int i = 1; i <= n; i++)
     fprintf(f, "%s$qw_rot using 1:%d with lines lc rgb c_rotor%d lw 1 title 'rotor %d'",
             i > 1 ? ", \\\n     " : "", i + 1, i, i);
   gp_marks(f, ri);

@@ -61,16 +61,24 @@ double qwc_wind_onset(const qw_model* m) {
   return isfinite(t) ? t : 0.0;
 }
 
-static const char* const header =
-    "t_s,x_m,y_m,z_m,h_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,p_dps,q_dps,r_dps,"
-    "omega1_radps,omega2_radps,omega3_radps,omega4_radps,x_cmd_m,y_cmd_m,z_cmd_m,"
+// the columns before and after the rotor speeds omega1_radps .. omegaN_radps (N rotors)
+static const char* const header_head =
+    "t_s,x_m,y_m,z_m,h_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,p_dps,q_dps,r_dps,";
+static const char* const header_tail =
+    "x_cmd_m,y_cmd_m,z_cmd_m,"
     "roll_cmd_deg,pitch_cmd_deg,yaw_cmd_deg,thrust_cmd_N,"
     "shear_x_mps,shear_y_mps,shear_z_mps,gust_x_mps,gust_y_mps,gust_z_mps,"
     "turb_x_mps,turb_y_mps,turb_z_mps,wind_x_mps,wind_y_mps,wind_z_mps,"
     "airspeed_x_mps,airspeed_y_mps,airspeed_z_mps\n";
 
-static void write_row(FILE* f, const qw_data* d) {
-  double v[40];
+static void write_header(FILE* f, const qw_model* m) {
+  fputs(header_head, f);
+  for (int i = 0; i < m->der.n_rotor; i++) fprintf(f, "omega%d_radps,", i + 1);
+  fputs(header_tail, f);
+}
+
+static void write_row(FILE* f, const qw_model* m, const qw_data* d) {
+  double v[36 + QW_ROTOR_MAX];
   int k = 0;
   v[k++] = d->time;
   for (int i = 0; i < 3; i++) v[k++] = d->body.pos[i];
@@ -78,7 +86,7 @@ static void write_row(FILE* f, const qw_data* d) {
   for (int i = 0; i < 3; i++) v[k++] = d->body.vel[i];
   for (int i = 0; i < 3; i++) v[k++] = d->euler[i] * QWC_DEG;
   for (int i = 0; i < 3; i++) v[k++] = d->body.rate[i] * QWC_DEG;
-  for (int i = 0; i < 4; i++) v[k++] = d->omega[i];
+  for (int i = 0; i < m->der.n_rotor; i++) v[k++] = d->omega[i];
   for (int i = 0; i < 3; i++) v[k++] = d->ref_pos[i];
   for (int i = 0; i < 3; i++) v[k++] = d->att_cmd[i] * QWC_DEG;
   v[k++] = d->u[0];
@@ -87,7 +95,7 @@ static void write_row(FILE* f, const qw_data* d) {
   for (int i = 0; i < 3; i++) v[k++] = d->wind.turb[i];
   for (int i = 0; i < 3; i++) v[k++] = d->wind.total[i];
   for (int i = 0; i < 3; i++) v[k++] = d->airspeed[i];
-  char line[40 * 24];
+  char line[(36 + QW_ROTOR_MAX) * 24];
   size_t n = 0;
   for (int i = 0; i < k; i++) {
     int w = snprintf(line + n, sizeof line - n, i ? ",%.9g" : "%.9g", v[i] + 0.0);  // no -0
@@ -125,7 +133,7 @@ int qwc_run(const qw_model* m, uint64_t seed, const char* out_dir, qwc_result* r
       }
       buf = malloc(1 << 16);
       if (buf) setvbuf(ts, buf, _IOFBF, 1 << 16);
-      fputs(header, ts);
+      write_header(ts, m);
     }
   }
   qw_data d;
@@ -136,13 +144,13 @@ int qwc_run(const qw_model* m, uint64_t seed, const char* out_dir, qwc_result* r
   if (ts) {
     double ev = 1.0 / (m->scn.log_rate * m->scn.dt);
     every = ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
-    write_row(ts, &d);
+    write_row(ts, m, &d);
   }
   double t0 = now_s();
   int rc = QW_OK;
   for (uint64_t i = 1; i <= n; i++) {
     rc = qw_step(m, &d);
-    if (ts && (i % every == 0 || rc)) write_row(ts, &d);
+    if (ts && (i % every == 0 || rc)) write_row(ts, m, &d);
     if (rc) break;
     qw_stats_add(m, &d, &r->stats);
   }
