@@ -26,10 +26,10 @@ static int inside(int n, const double* w2, const double* lo, const double* hi) {
 // a command some rotor cannot follow: keep thrust and roll/pitch, give up yaw first by the
 // largest feasible fraction; if that is not enough, no yaw and the largest fraction of
 // roll/pitch; a thrust no rotor set can give is clamped rotor by rotor
-static void saturate(const qw_derived* der, const double u[4], double* w2) {
+static void saturate(const qw_derived* der, const double u[4], double* omega) {
   const int n = der->n_rotor;
   const double *lo = der->rotor_w2_lo, *hi = der->rotor_w2_hi;
-  double t[QW_ROTOR_MAX], rp[QW_ROTOR_MAX], y[QW_ROTOR_MAX], base[QW_ROTOR_MAX];
+  double t[QW_ROTOR_MAX], rp[QW_ROTOR_MAX], y[QW_ROTOR_MAX], base[QW_ROTOR_MAX], w2[QW_ROTOR_MAX];
   for (int i = 0; i < n; i++) {
     t[i] = der->unmix[i][0] * u[0];
     rp[i] = der->unmix[i][1] * u[1] + der->unmix[i][2] * u[2];
@@ -44,26 +44,36 @@ static void saturate(const qw_derived* der, const double u[4], double* w2) {
     double s = fraction(n, t, rp, lo, hi);
     for (int i = 0; i < n; i++) w2[i] = t[i] + s * rp[i];
   }
-  for (int i = 0; i < n; i++) w2[i] = qw_clamp(w2[i], lo[i], hi[i]);  // rounding
+  for (int i = 0; i < n; i++) omega[i] = sqrt(qw_clamp(w2[i], lo[i], hi[i]));  // clamp: rounding
 }
 
 void qw_mixer_solve(const qw_model* m, const double u[4], double* omega) {
   const qw_derived* der = &m->der;
   const double(*A)[4] = (const double(*)[4])der->unmix;
-  const double *lo = der->rotor_w2_lo, *hi = der->rotor_w2_hi;
-  double w2[QW_ROTOR_MAX];
-  int ok = 1;
-  if (der->n_rotor == 4) {  // fixed trip count: the quad's loop unrolled
+  const double u0 = u[0], u1 = u[1], u2 = u[2], u3 = u[3];  // omega may not alias u
+  if (der->mixer_quad) {
+    // four rotors with shared limits: the smallest and largest w^2 against them, the
+    // loop unrolled
+    double mn = HUGE_VAL, mx = -HUGE_VAL;
     for (int i = 0; i < 4; i++) {
-      w2[i] = A[i][0] * u[0] + A[i][1] * u[1] + A[i][2] * u[2] + A[i][3] * u[3];
+      double w2 = A[i][0] * u0 + A[i][1] * u1 + A[i][2] * u2 + A[i][3] * u3;
+      mn = w2 < mn ? w2 : mn;
+      mx = w2 > mx ? w2 : mx;
+      omega[i] = sqrt(w2);
+    }
+    if (mn >= der->rotor_w2_lo[0] && mx <= der->rotor_w2_hi[0]) return;
+  } else {
+    const double *lo = der->rotor_w2_lo, *hi = der->rotor_w2_hi;
+    double w2[QW_ROTOR_MAX];
+    int ok = 1;
+    for (int i = 0; i < der->n_rotor; i++) {
+      w2[i] = A[i][0] * u0 + A[i][1] * u1 + A[i][2] * u2 + A[i][3] * u3;
       ok &= (w2[i] >= lo[i]) & (w2[i] <= hi[i]);
     }
-  } else {
-    for (int i = 0; i < der->n_rotor; i++) {
-      w2[i] = A[i][0] * u[0] + A[i][1] * u[1] + A[i][2] * u[2] + A[i][3] * u[3];
-      ok &= (w2[i] >= lo[i]) & (w2[i] <= hi[i]);
+    if (ok) {
+      for (int i = 0; i < der->n_rotor; i++) omega[i] = sqrt(w2[i]);
+      return;
     }
   }
-  if (!ok) saturate(der, u, w2);
-  for (int i = 0; i < der->n_rotor; i++) omega[i] = sqrt(w2[i]);
+  saturate(der, u, omega);
 }

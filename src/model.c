@@ -325,6 +325,10 @@ static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, 
          "give independent thrust, roll, pitch and yaw (the effectiveness matrix has rank < 4)", n);
   }
   limits(v, gravity, der);
+  der->mixer_quad = n == 4;
+  for (int i = 1; i < n; i++)
+    der->mixer_quad &= der->rotor_w2_lo[i] == der->rotor_w2_lo[0] &&
+                       der->rotor_w2_hi[i] == der->rotor_w2_hi[0];
   return 0;
 }
 

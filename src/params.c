@@ -73,7 +73,7 @@ static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
 
 static const qw_param table[] = {
     D("vehicle.mass", vehicle.mass, 1, "kg", RANGE(1e-3, 1e4, 0), "m"),
-    D("vehicle.arm", vehicle.arm, 1, "m", RANGE(1e-3, 100.0, 0), "d, arm length, centre to rotor"),
+    D("vehicle.arm", vehicle.arm, 1, "m", RANGE(1e-3, 100.0, 0), "d, arm length, centre to rotor: places the preset layouts; the drag moment's lever"),
     D("vehicle.inertia", vehicle.inertia, 3, "kg m^2", RANGE(1e-7, 1e4, 0), "J_x, J_y, J_z"),
     D("vehicle.k_flap", vehicle.k_flap, 1, "N/(m/s)", RANGE(0.0, 1e3, 0), "k, blade-flapping coefficient"),
     D("vehicle.l_flap", vehicle.l_flap, 1, "m", RANGE(-100.0, 100.0, 0), "l, rotor plane to centre of mass along Z_b"),

@@ -289,6 +289,7 @@ typedef struct qw_gust_packed {
 // derived quantities filled by qw_model_compile (do not set by hand)
 typedef struct qw_derived {
   int n_rotor;              // rotors in use, 4..QW_ROTOR_MAX
+  int mixer_quad;           // 4 rotors with the same limits (the mixer's fast path)
   double rotor_pos[QW_ROTOR_MAX][3];  // rotor hub, body FRD, m
   double rotor_spin[QW_ROTOR_MAX];    // +1: turns counter-clockwise seen from above, -1: clockwise
   double rotor_c_thrust[QW_ROTOR_MAX];  // c_T of each rotor, N/(rad/s)^2
