@@ -52,16 +52,16 @@ void qw_mixer_solve(const qw_model* m, const double u[4], double* omega) {
   const double(*A)[4] = (const double(*)[4])der->unmix;
   const double u0 = u[0], u1 = u[1], u2 = u[2], u3 = u[3];  // omega may not alias u
   if (der->mixer_quad) {
-    // four rotors with shared limits: the smallest and largest w^2 against them, the
-    // loop unrolled
-    double mn = HUGE_VAL, mx = -HUGE_VAL;
-    for (int i = 0; i < 4; i++) {
-      double w2 = A[i][0] * u0 + A[i][1] * u1 + A[i][2] * u2 + A[i][3] * u3;
-      mn = w2 < mn ? w2 : mn;
-      mx = w2 > mx ? w2 : mx;
-      omega[i] = sqrt(w2);
+    // four rotors with shared limits: the smallest and largest w^2 (a pairwise tree)
+    // against them, the loops unrolled
+    double w2[4];
+    for (int i = 0; i < 4; i++) w2[i] = A[i][0] * u0 + A[i][1] * u1 + A[i][2] * u2 + A[i][3] * u3;
+    double mn = w2[0] < w2[1] ? w2[0] : w2[1], mx = w2[0] < w2[1] ? w2[1] : w2[0];
+    double mn2 = w2[2] < w2[3] ? w2[2] : w2[3], mx2 = w2[2] < w2[3] ? w2[3] : w2[2];
+    if ((mn < mn2 ? mn : mn2) >= der->rotor_w2_lo[0] && (mx > mx2 ? mx : mx2) <= der->rotor_w2_hi[0]) {
+      for (int i = 0; i < 4; i++) omega[i] = sqrt(w2[i]);
+      return;
     }
-    if (mn >= der->rotor_w2_lo[0] && mx <= der->rotor_w2_hi[0]) return;
   } else {
     const double *lo = der->rotor_w2_lo, *hi = der->rotor_w2_hi;
     double w2[QW_ROTOR_MAX];

@@ -4,14 +4,15 @@
 void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]) {
   const qw_derived* der = &m->der;
   const int n = der->n_rotor;
-  double w2[QW_ROTOR_MAX];
   if (n == 4) {  // fixed trip counts: the quad's loops unrolled
-    for (int i = 0; i < 4; i++) w2[i] = omega[i] * omega[i];
+    double q[4];
+    for (int i = 0; i < 4; i++) q[i] = omega[i] * omega[i];
     for (int k = 0; k < 4; k++)
-      U[k] = der->mix[k][0] * w2[0] + der->mix[k][1] * w2[1] + der->mix[k][2] * w2[2] +
-             der->mix[k][3] * w2[3];
+      U[k] = der->mix[k][0] * q[0] + der->mix[k][1] * q[1] + der->mix[k][2] * q[2] +
+             der->mix[k][3] * q[3];
     return;
   }
+  double w2[QW_ROTOR_MAX];
   for (int i = 0; i < n; i++) w2[i] = omega[i] * omega[i];
   for (int k = 0; k < 4; k++) {
     double s = der->mix[k][0] * w2[0];

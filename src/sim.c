@@ -66,6 +66,7 @@ int qw_step(const qw_model* m, qw_data* d) {
   // rotors: with a lag, the step is flown on the mean of the exact first-order
   // response over the step, and omega ends the step at the response's end value
   double w_step[QW_ROTOR_MAX];
+  const double* w_fly = d->omega;  // the speeds the step is flown on
   if (m->vehicle.motor_tau > 0.0) {
     double r = s->dt / m->vehicle.motor_tau, a = exp(-r), mean = (1.0 - a) / r;
     for (int i = 0; i < n; i++) {
@@ -73,16 +74,17 @@ int qw_step(const qw_model* m, qw_data* d) {
       w_step[i] = d->omega_cmd[i] + e * mean;
       d->omega[i] = d->omega_cmd[i] + e * a;
     }
+    w_fly = w_step;
   } else if (n == 4) {  // fixed trip count: the quad's copy unrolled
-    for (int i = 0; i < 4; i++) w_step[i] = d->omega[i] = d->omega_cmd[i];
+    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i];
   } else {
-    for (int i = 0; i < n; i++) w_step[i] = d->omega[i] = d->omega_cmd[i];
+    for (int i = 0; i < n; i++) d->omega[i] = d->omega_cmd[i];
   }
 
   // the wind's V (speed relative to the mean wind) at the start of the step (src/wind.c)
   qw_wind_prepare(m, d);
 
-  qw_integrate(m, d, w_step, &d->body);
+  qw_integrate(m, d, w_fly, &d->body);
   d->step++;
   d->time = (double)d->step * s->dt;
 
