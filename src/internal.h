@@ -40,14 +40,14 @@ int qw_solve_n(int n, int k, double* a, double* b);
 // inv = a^-1 for n <= 8; -1 if singular
 int qw_mat_inverse_n(int n, const double* a, double* inv);
 
-// rotor thrust U1 and moments U2..U4 for rotor speeds omega
-void qw_rotor_wrench(const qw_model* m, const double omega[4], double U[4]);
+// rotor thrust U1 and moments U2..U4 for the der.n_rotor rotor speeds omega
+void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);
 
 // qw_body_deriv with the rotor wrench U given
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db);
 
-// integrate the rigid body over one step of m->scn.dt with rotor speeds omega
-void qw_integrate(const qw_model* m, const qw_data* d, const double omega[4], qw_body* b);
+// integrate the rigid body over one step of m->scn.dt with the der.n_rotor rotor speeds omega
+void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b);
 
 #endif

@@ -33,32 +33,32 @@ static void test_dryden_paper_with_mil_parameters(void** st) {
   const double dt = m.scn.dt;
   qw_data* d = wt_data();
   qw_reset(&m, d, 7);
-  assert_true(d->turb.started);
+  assert_true(d->wind_state.turb.started);
   double sigma[3], len[3];
   mil_low(h / WT_FT, w20, sigma, len);
   for (int i = 0; i < 3; i++) {
-    wt_rel(d->turb.sigma[i], sigma[i], 1e-12);
-    wt_rel(d->turb.length[i], len[i], 1e-12);
+    wt_rel(d->wind_state.turb.sigma[i], sigma[i], 1e-12);
+    wt_rel(d->wind_state.turb.length[i], len[i], 1e-12);
   }
   // not the explicit defaults the paper's model otherwise uses
-  assert_true(fabs(d->turb.sigma[0] - m.wind.turb.sigma[0]) > 0.1);
+  assert_true(fabs(d->wind_state.turb.sigma[0] - m.wind.turb.sigma[0]) > 0.1);
 
   const long n = 200000;
   const double nd = (double)n;
   const double p[3] = {0.0, 0.0, -h}, v0[3] = {0.0, 0.0, 0.0};
   double s1[3] = {0}, s2[3] = {0}, s11[3] = {0}, prev[3];
-  for (int i = 0; i < 3; i++) prev[i] = d->turb.uvw[i];
+  for (int i = 0; i < 3; i++) prev[i] = d->wind_state.turb.uvw[i];
   for (long k = 0; k < n; k++) {
     wt_wind_step(&m, d, p, v0);
     for (int i = 0; i < 3; i++) {
-      double x = d->turb.uvw[i];
+      double x = d->wind_state.turb.uvw[i];
       s1[i] += x;
       s2[i] += x * x;
       s11[i] += x * prev[i];
       prev[i] = x;
     }
   }
-  for (int i = 0; i < 3; i++) wt_rel(d->turb.sigma[i], sigma[i], 1e-12);  // height held
+  for (int i = 0; i < 3; i++) wt_rel(d->wind_state.turb.sigma[i], sigma[i], 1e-12);  // height held
   for (int i = 0; i < 3; i++) {
     double var_exp = (i == 0 ? 0.5 : 0.75) * sigma[i] * sigma[i];
     double a = exp(-V * dt / ((i == 0 ? 1.0 : 2.0 / 3.0) * len[i]));
@@ -104,11 +104,11 @@ static void test_axes_turned_to_the_mean_wind(void** st) {
     double max_h = 0.0;
     for (int step = 0; step < 2000; step++) {
       wt_wind_step(&m, d, p, v0);
-      const double* t = d->turb.uvw;
+      const double* t = d->wind_state.turb.uvw;
       double e[3] = {c * t[0] - s * t[1], s * t[0] + c * t[1], t[2]};
       double tol = 1e-15 * (fabs(t[0]) + fabs(t[1]) + fabs(t[2]));
       for (int i = 0; i < 3; i++) {
-        wt_near(d->turb.earth[i], e[i], tol);
+        wt_near(d->wind_state.turb.earth[i], e[i], tol);
         wt_near(d->wind.turb[i], e[i], tol);
         wt_near(d->wind.turb_uvw[i], t[i], 0.0);
       }
@@ -128,7 +128,7 @@ static void test_axes_turned_to_the_mean_wind(void** st) {
   const double p[3] = {0.0, 0.0, -5.0}, v0[3] = {1.0, -0.5, 0.0};
   for (int step = 0; step < 100; step++) {
     wt_wind_step(&m, d, p, v0);
-    for (int i = 0; i < 3; i++) wt_near(d->turb.earth[i], d->turb.uvw[i], 0.0);
+    for (int i = 0; i < 3; i++) wt_near(d->wind_state.turb.earth[i], d->wind_state.turb.uvw[i], 0.0);
   }
   free(d);
 }
