@@ -12,8 +12,9 @@ void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]) {
              der->mix[k][3] * q[3];
     return;
   }
-  double w2[QW_ROTOR_MAX] = {0.0};
-  for (int i = 0; i < n; i++) w2[i] = omega[i] * omega[i];
+  double w2[QW_ROTOR_MAX];
+  w2[0] = omega[0] * omega[0];  // n >= 4 (qw_model_compile)
+  for (int i = 1; i < n; i++) w2[i] = omega[i] * omega[i];
   for (int k = 0; k < 4; k++) {
     double s = der->mix[k][0] * w2[0];
     for (int i = 1; i < n; i++) s += der->mix[k][i] * w2[i];
