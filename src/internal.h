@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "quadwind/quadwind.h"
+#include "quadwind/util.h"
 #include "quadwind/wind.h"  // the wind pipeline (src/wind.c)
 
 #define QW_PI 3.14159265358979323846
@@ -30,15 +31,23 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
   y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
 }
 
-// small dense linear algebra (src/linalg.c), row-major n x n
-void qw_mat_mul_n(int n, const double* a, const double* b, double* c);
-int qw_chol_n(int n, const double* a, double* l);  // clamps non-positive pivots; returns their count
-int qw_lyap_n(int n, const double* a, const double* q, double* p);  // a p + p a^T + q = 0
-// Gauss-Jordan with partial pivoting: a (n x n) x = b (n x k), x left in b, a destroyed;
-// -1 if singular
-int qw_solve_n(int n, int k, double* a, double* b);
-// inv = a^-1 for n <= 8; -1 if singular
-int qw_mat_inverse_n(int n, const double* a, double* inv);
+// ---------------------------------------------------------------- engine stages
+// (called in the order of qw_step, src/sim.c; tests call them one by one)
+
+// state derivative of the rigid body for the der.n_rotor rotor speeds omega and wind w
+void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
+                   const double wind[3], qw_body* db);
+
+// forces (earth NED, N) and moments (body FRD, N m) of flapping and drag
+void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
+                    double force_e[3], double moment_b[3]);
+
+// der.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
+// (saturation: yaw given up first, then roll/pitch; docs/model.md, "Rotors and mixer")
+void qw_mixer_solve(const qw_model* m, const double u[4], double* omega);
+
+// controller: from state and reference to rotor speed commands
+void qw_controller_update(const qw_model* m, qw_data* d);
 
 // rotor thrust U1 and moments U2..U4 for the der.n_rotor rotor speeds omega
 void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);

@@ -123,13 +123,4 @@ static inline double qw_turb_normal(qw_rng* r) {
   return qw_turb_normal_slow(r, u, i);
 }
 
-// E = exp(A) for an n x n row-major matrix (n <= 8): Taylor series with scaling and
-// squaring (src/linalg.c)
-void qw_expm(int n, const double* a, double* e);
-
-// Van Loan: for dx = A x dt + B dW with E[dW dW^T] = W dt, the step dt's transition
-// phi = exp(A dt) and noise covariance qd = int_0^dt exp(A s) B W B^T exp(A^T s) ds;
-// bwb = B W B^T (n x n, n <= 4) (src/linalg.c)
-void qw_van_loan(int n, const double* a, const double* bwb, double dt, double* phi, double* qd);
-
 #endif

@@ -98,37 +98,10 @@ void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s);
 
 double qw_stat_std(const qw_stat* s);  // sample standard deviation
 
-// ---------------------------------------------------------------- building blocks
-// (exposed for tests and for users who embed single models)
-
-// the wind field: quadwind/wind.h; the MIL turbulence tables: quadwind/mil.h
-
-// random numbers
-void qw_rng_seed(qw_rng* r, uint64_t seed);
-uint64_t qw_rng_next(qw_rng* r);
-double qw_rng_uniform(qw_rng* r);   // [0, 1)
-double qw_rng_normal(qw_rng* r);    // N(0, 1)
-
-// rotation: paper's R_b^e (earth to body) from roll, pitch, yaw
-void qw_dcm_earth_to_body(double roll, double pitch, double yaw, double R[3][3]);
-void qw_quat_from_euler(double roll, double pitch, double yaw, double q[4]);
-void qw_quat_to_euler(const double q[4], double euler[3]);
-void qw_quat_to_dcm(const double q[4], double R[3][3]);  // body to earth
-
-// state derivative of the rigid body for the der.n_rotor rotor speeds omega and wind w
-void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
-                   const double wind[3], qw_body* db);
-
-// forces (earth NED, N) and moments (body FRD, N m) of flapping and drag
-void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
-                    double force_e[3], double moment_b[3]);
-
-// der.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
-// (saturation: yaw given up first, then roll/pitch; docs/model.md, "Rotors and mixer")
-void qw_mixer_solve(const qw_model* m, const double u[4], double* omega);
-
-// controller: from state and reference to rotor speed commands
-void qw_controller_update(const qw_model* m, qw_data* d);
+// ---------------------------------------------------------------- more headers
+// quadwind/wind.h   the wind field on its own (shear, gusts, turbulence, spectra)
+// quadwind/mil.h    the MIL turbulence tables and formulas
+// quadwind/util.h   random numbers, rotations, small dense linear algebra
 
 #ifdef __cplusplus
 }

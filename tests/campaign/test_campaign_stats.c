@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "quadwind/quadwind.h"
+#include "quadwind/util.h"
 #include "sweep.h"
 
 #define NEAR(a, b, tol)                                                                    \

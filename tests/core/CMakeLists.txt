@@ -16,7 +16,7 @@ set(QW_CORE_TESTS
 
 foreach(name IN LISTS QW_CORE_TESTS)
   add_executable(test_${name} test_${name}.c)
-  target_include_directories(test_${name} PRIVATE ${CMOCKA_INCLUDE_DIR}
+  target_include_directories(test_${name} PRIVATE ${CMOCKA_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/src
                              ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(test_${name} PRIVATE quadwind_static ${CMOCKA_LIBRARY} m)
   add_test(NAME core_${name} COMMAND test_${name})

@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "quadwind/quadwind.h"
+#include "internal.h"  // the engine stages and utilities (src/)
 
 #define QWT_PI 3.14159265358979323846
 #define QWT_DEG (QWT_PI / 180.0)
