@@ -76,40 +76,34 @@ install(DIRECTORY include/quadwind DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_file(quadwind.pc.in quadwind.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadwind.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-# ---------------------------------------------------------------- the tool
-find_path(LIBCONFIG_INCLUDE_DIR libconfig.h)
-find_library(LIBCONFIG_LIBRARY NAMES config)
-if(NOT LIBCONFIG_INCLUDE_DIR OR NOT LIBCONFIG_LIBRARY)
-  message(FATAL_ERROR "libconfig not found: apt-get install libconfig-dev")
+# ---------------------------------------------------------------- the tool side
+# Layers, each its own folder, library and header (docs/architecture.md); every
+# arrow points down:
+#   tools/quadwind (the quadwind program) -> campaign/, plot/ -> io/ -> the core
+option(QUADWIND_MPI "quadwind sweep across MPI ranks (mpirun -np K quadwind sweep FILE)" OFF)
+find_package(Threads REQUIRED)
+if(QUADWIND_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
 endif()
+add_subdirectory(io)        # quadwind_io: scenario files, run output, shared helpers
+add_subdirectory(campaign)  # quadwind_campaign: sweeps and Monte Carlo on threads and MPI
+add_subdirectory(plot)      # quadwind_plot: gnuplot figures and the report
+add_subdirectory(tools/quadwind)
 
-add_library(quadwind_cli STATIC tools/cli/config.c tools/cli/runner.c tools/cli/paper.c tools/cli/wind_cmd.c)
-target_include_directories(quadwind_cli PUBLIC tools/cli ${LIBCONFIG_INCLUDE_DIR})
-target_link_libraries(quadwind_cli PUBLIC quadwind_static ${LIBCONFIG_LIBRARY})
-
-# figures (gnuplot, run as a program) and the report
-add_library(quadwind_plot STATIC tools/cli/plot.c tools/cli/report.c)
-target_include_directories(quadwind_plot PUBLIC tools/cli)
-target_link_libraries(quadwind_plot PUBLIC m)
-target_link_libraries(quadwind_cli PUBLIC quadwind_plot)
-
-add_executable(quadwind tools/cli/main.c)
-target_link_libraries(quadwind PRIVATE quadwind_cli)
-
-add_executable(quadwind-bench bench/bench.c)
-target_link_libraries(quadwind-bench PRIVATE quadwind_static)
+add_executable(quadwind-bench bench/bench.c bench/bench_campaign.c)
+# quadwind-bench --campaign: campaign throughput on 1 and on all cores
+target_link_libraries(quadwind-bench PRIVATE quadwind_campaign quadwind_static)
 # instructions per step under callgrind (scripts/instr-per-step.sh)
 add_executable(instr_step bench/instr_step.c)
 target_link_libraries(instr_step PRIVATE quadwind_static)
-install(TARGETS quadwind quadwind-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS quadwind-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# the embedding example, linked against the shared library as a user would
-find_package(Threads REQUIRED)
+# the embedding examples: the core alone, linked against the shared library as
+# a user would; and a scenario file through the io library
 add_executable(embed_hover examples/embed_hover.c)
 target_link_libraries(embed_hover PRIVATE quadwind_shared Threads::Threads)
-
-# campaigns (quadwind sweep), MPI option
-include(cmake/campaign.cmake OPTIONAL)
+add_executable(load_scenario examples/load_scenario.c)
+target_link_libraries(load_scenario PRIVATE quadwind_io)
 
 enable_testing()
 # test time limits: sanitizer builds run several times slower

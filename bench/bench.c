@@ -3,16 +3,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "quadwind/quadwind.h"
+#include "qwio_util.h"
 int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out);  // bench_campaign.c
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int cmp(const void* a, const void* b) {
   double x = *(const double*)a, y = *(const double*)b;
@@ -24,10 +18,10 @@ static double one_flight(const qw_model* m, uint64_t seed, double* checksum) {
   uint64_t n = (uint64_t)(m->scn.duration / m->scn.dt + 0.5);
   qw_data d;
   qw_reset(m, &d, seed);
-  double t0 = now_s();
+  double t0 = qwio_now_s();
   for (uint64_t i = 0; i < n; i++)
     if (qw_step(m, &d)) break;
-  double t1 = now_s();
+  double t1 = qwio_now_s();
   *checksum += d.body.pos[0];
   return (double)d.step / (t1 - t0);
 }

@@ -6,17 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
-#include "sweep.h"
+#include "campaign.h"
+#include "qwio_util.h"
 
 int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out);
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct keep {
   qwc_rec* recs;
@@ -76,9 +70,9 @@ static double run_once(const qwc_campaign* c, int jobs, qwc_rec* recs, double* w
   e.on_rec = keep_rec;
   e.ctx = &k;
   char err[512];
-  double c0 = cpu_s(), t0 = now_s();
+  double c0 = cpu_s(), t0 = qwio_now_s();
   int rc = qwc_campaign_execute(&e, err, sizeof err);
-  *wall = now_s() - t0;
+  *wall = qwio_now_s() - t0;
   *cpu = cpu_s() - c0;
   if (rc) {
     fprintf(stderr, "quadwind-bench: %s\n", err);

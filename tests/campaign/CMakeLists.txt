@@ -9,7 +9,7 @@ endif()
 
 add_executable(test_campaign_stats test_campaign_stats.c)
 target_include_directories(test_campaign_stats PRIVATE ${CMOCKA_INCLUDE_DIR})
-target_link_libraries(test_campaign_stats PRIVATE quadwind_cli ${CMOCKA_LIBRARY} m)
+target_link_libraries(test_campaign_stats PRIVATE quadwind_campaign ${CMOCKA_LIBRARY} m)
 add_test(NAME campaign_stats COMMAND test_campaign_stats)
 set_tests_properties(campaign_stats PROPERTIES TIMEOUT ${QW_T60} LABELS campaign)
 

@@ -14,7 +14,7 @@
 #include <cmocka.h>
 
 #include "quadwind/quadwind.h"
-#include "sweep.h"
+#include "campaign.h"
 
 #define NEAR(a, b, tol)                                                                    \
   do {                                                                                     \

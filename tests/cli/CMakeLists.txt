@@ -12,3 +12,9 @@ add_test(NAME example_embed_hover COMMAND embed_hover)
 set_tests_properties(example_embed_hover PROPERTIES
   PASS_REGULAR_EXPRESSION "both     seed 2: ok"
   FAIL_REGULAR_EXPRESSION "diverged")
+
+# the scenario-file example: scenarios/paper_hover.cfg through the io library
+add_test(NAME example_load_scenario COMMAND load_scenario WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(example_load_scenario PROPERTIES
+  PASS_REGULAR_EXPRESSION "^scenarios/paper_hover.cfg: hover, case both, 60 s: position std x 0\\.0[0-9]+ "
+  FAIL_REGULAR_EXPRESSION "diverged")

@@ -2,7 +2,7 @@
 # inputs through the harness (under the sanitizers when QUADWIND_SANITIZE=ON).
 # With clang and -DQUADWIND_FUZZ=ON: the libFuzzer binary fuzz_scenario.
 add_executable(fuzz_replay replay.c fuzz_scenario.c)
-target_link_libraries(fuzz_replay PRIVATE quadwind_cli)
+target_link_libraries(fuzz_replay PRIVATE quadwind_io)
 file(GLOB QW_FUZZ_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/* ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*)
 add_test(NAME fuzz_replay COMMAND fuzz_replay ${QW_FUZZ_INPUTS})
 
@@ -13,5 +13,5 @@ if(QUADWIND_FUZZ)
   add_executable(fuzz_scenario fuzz_scenario.c)
   target_compile_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_scenario PRIVATE quadwind_cli)
+  target_link_libraries(fuzz_scenario PRIVATE quadwind_io)
 endif()

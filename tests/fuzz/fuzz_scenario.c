@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "config.h"
+#include "quadwind/io.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   char* text = malloc(size + 1);
@@ -15,9 +15,9 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   char err[1024];
 
   qw_model m = qw_model_default();
-  qwc_origin* o = calloc(1, sizeof *o);
-  if (o && qwc_load_string(text, "fuzz.cfg", &m, o, err, sizeof err) == 0) {
-    if (qwc_compile(&m, o, err, sizeof err) == 0) {
+  qwio_origin* o = calloc(1, sizeof *o);
+  if (o && qwio_load_string(text, "fuzz.cfg", &m, o, err, sizeof err) == 0) {
+    if (qwio_compile(&m, o, err, sizeof err) == 0) {
       // a compiled model must fly a few steps without crashing
       qw_data d;
       qw_reset(&m, &d, 1);
@@ -30,7 +30,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   qw_model m2 = qw_model_default();
   char* save = NULL;
   for (char* line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save))
-    qwc_apply_set(line, &m2, o, err, sizeof err);
+    qwio_apply_set(line, &m2, o, err, sizeof err);
   char key[96];
   qw_model_compile(&m2, key, sizeof key, err, sizeof err);
   free(o);

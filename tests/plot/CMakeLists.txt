@@ -1,11 +1,10 @@
-# quadwind_plot: the figures and report module of the command-line tool
-# (tools/cli/plot.c, report.c), and its tests. Added from the top level with
+# The tests of quadwind_plot, the figures and report library (plot/figures.c,
+# plot/report.c, defined in plot/CMakeLists.txt). Added from the top level with
 # add_subdirectory(tests/plot); paths are relative to this folder.
-# (the library quadwind_plot itself is defined in the top-level CMakeLists.txt)
 
-# sample run folders, simulated with the library (stands in for the runner)
+# sample run folders, flown and written by the io library
 add_library(qwc_sample STATIC sample.c)
-target_link_libraries(qwc_sample PUBLIC quadwind_static)
+target_link_libraries(qwc_sample PUBLIC quadwind_io)
 
 # qwc_mkrun: sample folders and the plot/report calls by hand
 add_executable(qwc_mkrun mkrun.c)

@@ -1,6 +1,6 @@
 // Sample run and study folders for the plot/report tests: a real simulation
-// with the library, written in the shapes of docs/output.md (the CLI's runner
-// writes the real ones; this stands in for it in the tests).
+// with the library, written by the io library's run output (qwio_run), as the
+// tool writes them.
 #ifndef QWC_SAMPLE_H
 #define QWC_SAMPLE_H
 
@@ -16,8 +16,5 @@ int qwc_sample_run(const char* dir, const char* scenario, const char* aero_case,
 // the eight runs dir/{hover,track}/{none,flapping,drag,both}/ plus
 // dir/paper_table.csv and dir/paper_table.md; 0 on success
 int qwc_sample_study(const char* dir, double duration, uint64_t seed, char* err, size_t err_sz);
-
-// mkdir -p; 0 on success
-int qwc_sample_mkdirs(const char* path);
 
 #endif

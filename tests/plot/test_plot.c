@@ -1,4 +1,4 @@
-// Tests of the figures and the report (tools/cli/plot.c, report.c) on sample
+// Tests of the figures and the report (plot/figures.c, plot/report.c) on sample
 // run folders simulated with the library (sample.c). Needs gnuplot on the PATH
 // except where a test takes it away. QWC_KEEP_TEST_DIR=1 keeps the folders.
 #define _XOPEN_SOURCE 700  // nftw
@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "plot.h"
+#include "qwio_util.h"
 #include "png_check.h"
 #include "sample.h"
 
@@ -536,22 +537,22 @@ static void test_json_lookup(void** state) {
                    " \"n\": null, \"w\": [20, 60], \"last\": true}";
   double v;
   char t[64];
-  assert_int_equal(qwc_json_number(js, "a", &v), 0);
+  assert_int_equal(qwio_json_number(js, "a", &v), 0);
   assert_true(v == 1.0);
-  assert_int_equal(qwc_json_number(js, "o.x", &v), 0);
+  assert_int_equal(qwio_json_number(js, "o.x", &v), 0);
   assert_true(v == -2.5e-3);
-  assert_int_equal(qwc_json_token(js, "o.x", t, sizeof t), 0);
+  assert_int_equal(qwio_json_token(js, "o.x", t, sizeof t), 0);
   assert_string_equal(t, "-2.5e-3");
-  assert_int_equal(qwc_json_string(js, "s", t, sizeof t), 0);
+  assert_int_equal(qwio_json_string(js, "s", t, sizeof t), 0);
   assert_string_equal(t, "x\"y");
-  assert_int_equal(qwc_json_token(js, "w", t, sizeof t), 0);
+  assert_int_equal(qwio_json_token(js, "w", t, sizeof t), 0);
   assert_string_equal(t, "[20, 60]");
-  assert_int_equal(qwc_json_token(js, "last", t, sizeof t), 0);
+  assert_int_equal(qwio_json_token(js, "last", t, sizeof t), 0);
   assert_string_equal(t, "true");
-  assert_int_equal(qwc_json_number(js, "n", &v), -1);
-  assert_int_equal(qwc_json_number(js, "missing", &v), -1);
-  assert_int_equal(qwc_json_number(js, "o.arr", &v), -1);
-  assert_int_equal(qwc_json_number("{\"a\": ", "a", &v), -1);
+  assert_int_equal(qwio_json_number(js, "n", &v), -1);
+  assert_int_equal(qwio_json_number(js, "missing", &v), -1);
+  assert_int_equal(qwio_json_number(js, "o.arr", &v), -1);
+  assert_int_equal(qwio_json_number("{\"a\": ", "a", &v), -1);
 }
 
 int main(void) {

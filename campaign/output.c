@@ -1,4 +1,4 @@
-// Campaigns: the text of runs.csv, aggregate.csv, aggregate.json and
+// quadwind campaign: the text of runs.csv, aggregate.csv, aggregate.json and
 // campaign.json. Every number goes through one formatter, so identical results
 // always give identical bytes.
 #include <errno.h>
@@ -7,9 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define QWC_CAMPAIGN_INTERNAL
-#include "config.h"
-#include "sweep.h"
+#include "internal.h"
 
 // runs.csv: %.17g (reads back bit for bit on --resume); empty for NaN
 static int fmt17(char* buf, size_t sz, double v) {
@@ -20,15 +18,19 @@ static int fmt17(char* buf, size_t sz, double v) {
   return snprintf(buf, sz, "%.17g", v + 0.0);
 }
 
-// aggregates: %.9g; empty (CSV) or null (JSON) for NaN
-static void csv9(FILE* f, double v) {
-  if (isfinite(v)) fprintf(f, "%.9g", v + 0.0);
+// aggregates: %.9g; empty (CSV) or null (JSON) for NaN. Each value of vals
+// preceded by a comma (CSV), or after the first by sep (JSON)
+static void csv9(FILE* f, const double* vals, int n) {
+  for (int i = 0; i < n; i++) {
+    fputc(',', f);
+    if (isfinite(vals[i])) fprintf(f, "%.9g", vals[i] + 0.0);
+  }
 }
-static void json9(FILE* f, double v) {
-  if (isfinite(v))
-    fprintf(f, "%.9g", v + 0.0);
-  else
-    fputs("null", f);
+static void json9(FILE* f, const double* vals, int n, const char* sep) {
+  for (int i = 0; i < n; i++) {
+    if (i) fputs(sep, f);
+    qwio_json_num(f, vals[i] + 0.0);
+  }
 }
 
 int qwc_campaign_runs_header(const qwc_campaign* c, FILE* f) {
@@ -155,13 +157,7 @@ static void aggregate_point(const qwc_campaign* c, const qwc_rec* recs, int64_t 
   }
 }
 
-int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
-                                 FILE* json) {
-  double* buf = malloc((size_t)c->seeds * sizeof *buf);
-  if (!buf) return -1;
-  double tq = NAN;
-  int64_t tq_df = -1;
-  // CSV header
+static void agg_csv_header(const qwc_campaign* c, FILE* csv) {
   fputs("point", csv);
   for (int k = 0; k < c->naxes; k++) fprintf(csv, ",%s", c->ax[k].key);
   fputs(",runs,diverged,diverged_share,diverged_share_ci95_lo,diverged_share_ci95_hi,"
@@ -172,7 +168,25 @@ int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FIL
     fprintf(csv, ",%s_mean,%s_std,%s_ci95_lo,%s_ci95_hi", col, col, col, col);
   }
   fputc('\n', csv);
-  // JSON head
+}
+
+static void agg_csv_row(const qwc_campaign* c, int64_t p, const point_agg* a, FILE* csv) {
+  fprintf(csv, "%lld", (long long)p);
+  for (int k = 0; k < c->naxes; k++)
+    fprintf(csv, ",%s", c->ax[k].vals[qwc_axis_index(c, p, k)].csv);
+  fprintf(csv, ",%lld,%lld", (long long)a->runs, (long long)a->diverged);
+  const double share[5] = {a->share, a->share_lo, a->share_hi, a->tdiv_mean, a->tdiv_min};
+  csv9(csv, share, 5);
+  fprintf(csv, ",%lld", (long long)(a->runs - a->diverged));
+  for (int k = 0; k < c->nsel; k++) {
+    const qwc_agg* g = &a->st[c->sel[k]];
+    const double v[4] = {g->mean, g->std, g->ci_lo, g->ci_hi};
+    csv9(csv, v, 4);
+  }
+  fputc('\n', csv);
+}
+
+static void agg_json_head(const qwc_campaign* c, FILE* json) {
   fprintf(json, "{\n  \"quadwind_version\": \"%s\",\n  \"campaign\": \"%s\",\n", QW_VERSION_STRING,
           c->name);
   fprintf(json, "  \"fingerprint\": \"%016llx\",\n", (unsigned long long)c->fingerprint);
@@ -182,68 +196,50 @@ int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FIL
         "diverge; Wilson interval for the diverged share\",\n",
         json);
   fputs("  \"results\": [\n", json);
+}
+
+static void agg_json_entry(const qwc_campaign* c, int64_t p, const point_agg* a, FILE* json) {
+  fprintf(json, "    {\"point\": %lld, \"parameters\": {", (long long)p);
+  for (int k = 0; k < c->naxes; k++)
+    fprintf(json, "%s\"%s\": %s", k ? ", " : "", c->ax[k].key,
+            c->ax[k].vals[qwc_axis_index(c, p, k)].json);
+  fprintf(json, "},\n     \"runs\": %lld, \"diverged\": %lld, \"diverged_share\": ",
+          (long long)a->runs, (long long)a->diverged);
+  json9(json, &a->share, 1, "");
+  fputs(", \"diverged_share_ci95\": [", json);
+  const double ci[2] = {a->share_lo, a->share_hi};
+  json9(json, ci, 2, ", ");
+  fputs("],\n     \"divergence_time_s\": {\"mean\": ", json);
+  const double td[2] = {a->tdiv_mean, a->tdiv_min};
+  json9(json, td, 2, ", \"min\": ");
+  fprintf(json, "}, \"n\": %lld,\n     \"statistics\": {", (long long)(a->runs - a->diverged));
+  for (int k = 0; k < c->nsel; k++) {
+    const qwc_agg* g = &a->st[c->sel[k]];
+    fprintf(json, "%s\n       \"%s\": {\"n\": %lld, \"mean\": ", k ? "," : "",
+            qwc_stat_column(c->sel[k]), (long long)g->n);
+    const double ms[2] = {g->mean, g->std};
+    json9(json, ms, 2, ", \"std\": ");
+    fputs(", \"ci95\": [", json);
+    const double gci[2] = {g->ci_lo, g->ci_hi};
+    json9(json, gci, 2, ", ");
+    fputs("]}", json);
+  }
+  fprintf(json, "}}%s\n", p + 1 < c->points ? "," : "");
+}
+
+int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
+                                 FILE* json) {
+  double* buf = malloc((size_t)c->seeds * sizeof *buf);
+  if (!buf) return -1;
+  double tq = NAN;
+  int64_t tq_df = -1;
+  agg_csv_header(c, csv);
+  agg_json_head(c, json);
   for (int64_t p = 0; p < c->points; p++) {
     point_agg a;
     aggregate_point(c, recs, p, buf, &tq, &tq_df, &a);
-    int64_t nok = a.runs - a.diverged;
-    // CSV row
-    fprintf(csv, "%lld", (long long)p);
-    for (int k = 0; k < c->naxes; k++)
-      fprintf(csv, ",%s", c->ax[k].vals[qwc_axis_index(c, p, k)].csv);
-    fprintf(csv, ",%lld,%lld,", (long long)a.runs, (long long)a.diverged);
-    csv9(csv, a.share);
-    fputc(',', csv);
-    csv9(csv, a.share_lo);
-    fputc(',', csv);
-    csv9(csv, a.share_hi);
-    fputc(',', csv);
-    csv9(csv, a.tdiv_mean);
-    fputc(',', csv);
-    csv9(csv, a.tdiv_min);
-    fprintf(csv, ",%lld", (long long)nok);
-    for (int k = 0; k < c->nsel; k++) {
-      const qwc_agg* g = &a.st[c->sel[k]];
-      fputc(',', csv);
-      csv9(csv, g->mean);
-      fputc(',', csv);
-      csv9(csv, g->std);
-      fputc(',', csv);
-      csv9(csv, g->ci_lo);
-      fputc(',', csv);
-      csv9(csv, g->ci_hi);
-    }
-    fputc('\n', csv);
-    // JSON entry
-    fprintf(json, "    {\"point\": %lld, \"parameters\": {", (long long)p);
-    for (int k = 0; k < c->naxes; k++)
-      fprintf(json, "%s\"%s\": %s", k ? ", " : "", c->ax[k].key,
-              c->ax[k].vals[qwc_axis_index(c, p, k)].json);
-    fprintf(json, "},\n     \"runs\": %lld, \"diverged\": %lld, \"diverged_share\": ",
-            (long long)a.runs, (long long)a.diverged);
-    json9(json, a.share);
-    fputs(", \"diverged_share_ci95\": [", json);
-    json9(json, a.share_lo);
-    fputs(", ", json);
-    json9(json, a.share_hi);
-    fputs("],\n     \"divergence_time_s\": {\"mean\": ", json);
-    json9(json, a.tdiv_mean);
-    fputs(", \"min\": ", json);
-    json9(json, a.tdiv_min);
-    fprintf(json, "}, \"n\": %lld,\n     \"statistics\": {", (long long)nok);
-    for (int k = 0; k < c->nsel; k++) {
-      const qwc_agg* g = &a.st[c->sel[k]];
-      fprintf(json, "%s\n       \"%s\": {\"n\": %lld, \"mean\": ", k ? "," : "",
-              qwc_stat_column(c->sel[k]), (long long)g->n);
-      json9(json, g->mean);
-      fputs(", \"std\": ", json);
-      json9(json, g->std);
-      fputs(", \"ci95\": [", json);
-      json9(json, g->ci_lo);
-      fputs(", ", json);
-      json9(json, g->ci_hi);
-      fputs("]}", json);
-    }
-    fprintf(json, "}}%s\n", p + 1 < c->points ? "," : "");
+    agg_csv_row(c, p, &a, csv);
+    agg_json_entry(c, p, &a, json);
   }
   fputs("  ]\n}\n", json);
   free(buf);
@@ -271,4 +267,4 @@ int qwc_campaign_write_manifest(const qwc_campaign* c, FILE* f) {
   return ferror(f) ? -1 : 0;
 }
 
-int qwc_campaign_write_base(const qwc_campaign* c, FILE* f) { return qwc_write_scenario(f, &c->base); }
+int qwc_campaign_write_base(const qwc_campaign* c, FILE* f) { return qwio_write_scenario(f, &c->base); }

@@ -1,8 +1,9 @@
-// Campaigns: Monte Carlo runs and parameter sweeps over many flights
-// (`quadwind sweep`), on worker threads and, in an MPI build, over ranks.
-// File format and semantics: docs/campaigns.md.
-#ifndef QUADWIND_CLI_SWEEP_H
-#define QUADWIND_CLI_SWEEP_H
+// quadwind campaign: Monte Carlo runs and parameter sweeps over many flights
+// (the engine of `quadwind sweep`), on worker threads and, in an MPI build, over
+// ranks. The library quadwind_campaign, on top of quadwind_io and the core.
+// File format and semantics: docs/campaigns.md; the layers: docs/architecture.md.
+#ifndef QUADWIND_CAMPAIGN_H
+#define QUADWIND_CAMPAIGN_H
 
 #include <signal.h>
 #include <stdatomic.h>
@@ -11,10 +12,6 @@
 #include <stdio.h>
 
 #include "quadwind/quadwind.h"
-
-// `quadwind sweep FILE [--jobs N] [--out DIR] [--resume] [--force] [--dry-run]`;
-// argv[1] is "sweep". Returns the process exit code.
-int qwc_cmd_sweep(int argc, char** argv);
 
 // ---------------------------------------------------------------- limits
 
@@ -171,55 +168,45 @@ void qwc_mpi_bcast_bytes(const qwc_mpi* mp, void* buf, size_t n);
 // number of online processors
 int qwc_ncores(void);
 
-// ---------------------------------------------------------------- internals
-// (shared by tools/cli/sweep.c and tools/cli/campaign_*.c)
-#ifdef QWC_CAMPAIGN_INTERNAL
+// ---------------------------------------------------------------- the results folder
+// runs.csv written as runs finish (one row each, flushed), resumed from after
+// an interruption, and at the end rewritten in run order beside aggregate.csv
+// and aggregate.json; campaign.json and base.cfg say what the campaign was.
 
-// one value of a sweep
-typedef struct qwc_value {
-  char* text;     // as applied (the value part of --set KEY=VALUE)
-  char* json;     // as written in aggregate.json
-  char* csv;      // as written in the CSV files (quoted if needed)
-  int is_string;
-  int line;       // where it was written
-} qwc_value;
+typedef struct qwc_results {
+  const qwc_campaign* c;
+  char dir[1024];
+  char runs_path[1200];
+  qwc_rec* recs;      // one per run, indexed by run
+  uint8_t* done;      // bitmap of the runs with a record
+  int64_t ndone;      // runs with a record (earlier invocations + this one)
+  int64_t nresumed;   // from runs.csv at the start
+  int64_t ndiverged;
+  int64_t session;    // finished in this invocation
+  uint64_t steps;     // flown in this invocation
+  FILE* runs;         // runs.csv, appending
+  char* line;
+  size_t line_sz;
+  int io_failed;      // appending a row failed: io_err says why
+  char io_err[512];
+} qwc_results;
 
-// one sweep: a parameter key and its values
-typedef struct qwc_axis {
-  char key[96];          // as written: KEY, KEY[INDEX] or aero.case
-  const qw_param* p;     // NULL for aero.case
-  int elem;              // -1: the whole parameter, else the element swept
-  int line;
-  int n, cap;
-  qwc_value* vals;
-} qwc_axis;
-
-struct qwc_campaign {
-  char file[1024];
-  char name[128];
-  uint64_t seed;
-  int64_t seeds;
-  int common_seeds;
-  int zip;               // combine = "zip"
-  int naxes;
-  qwc_axis ax[QWC_SWEEP_MAX_AXES];
-  int64_t stride[QWC_SWEEP_MAX_AXES];
-  int64_t points, runs;
-  int sweep_line;
-  int nsel;              // statistics collected, in column order
-  int sel[QWC_NSTAT];
-  qw_model base;         // defaults + preset + base + set (compiled)
-  uint64_t fingerprint;
-};
-
-// apply value vi of sweep a to m; 0 or -1 with a message
-int qwc_axis_apply(const qwc_axis* a, int vi, qw_model* m, char* msg, size_t msz);
-// the value index of sweep k at parameter point `point`
-int qwc_axis_index(const qwc_campaign* c, int64_t point, int k);
-// qwc_aggregate with the t quantile of the last df kept in *tq, *tq_df (start: -1)
-void qwc_aggregate_cached(const double* x, int64_t n, size_t stride, qwc_agg* out, double* tq,
-                          int64_t* tq_df);
-
-#endif
+// memory for the records of every run of c, results in dir; 0, or -1 with
+// "out of memory for N run records"
+int qwc_results_init(qwc_results* k, const qwc_campaign* c, const char* dir, char* err,
+                     size_t err_sz);
+// open the folder for this invocation: resume (the same campaign's runs.csv
+// read back; a half-written last row dropped) or start (campaign.json, base.cfg
+// and a runs.csv with its header; where a campaign is already, only with
+// force). 0; 2 bad input; 1 cannot write. Message in err.
+int qwc_results_open(qwc_results* k, int resume, int force, char* err, size_t err_sz);
+// keep a finished run (an on_rec of qwc_exec; ctx is the qwc_results): its
+// record, and its row appended to runs.csv. 0, or -1 with io_failed set.
+int qwc_results_add(void* ctx, const qwc_rec* r);
+// close runs.csv; 0, or -1 with the message (io_err if a row failed)
+int qwc_results_close(qwc_results* k, char* err, size_t err_sz);
+// every run has a record: runs.csv in run order, aggregate.csv, aggregate.json
+int qwc_results_finish(qwc_results* k, char* err, size_t err_sz);
+void qwc_results_free(qwc_results* k);
 
 #endif

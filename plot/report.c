@@ -1,4 +1,4 @@
-// The study report: report.html (static, relative links, no network) and
+// quadwind plot: the study report: report.html (static, relative links, no network) and
 // report.md, from paper_table.csv, each run's summary.json and scenario.cfg,
 // and the figures that exist (docs/figures.md).
 #include <errno.h>
@@ -8,8 +8,9 @@
 #include <string.h>
 
 #include "plot.h"
+#include "qwio_util.h"
 
-#define QWC_PATH 4096
+#define QWC_PATH QWIO_PATH
 #define QWC_TABLE_ROWS 64
 #define QWC_TABLE_COLS 32
 
@@ -22,14 +23,6 @@ typedef struct qwc_rep {
   FILE* m;           // report.md
   const char* base;  // the folder the report is in; links are relative to it
 } qwc_rep;
-
-static void set_err(char* err, size_t err_sz, const char* fmt, ...) {
-  if (!err || err_sz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, err_sz, fmt, ap);
-  va_end(ap);
-}
 
 // ---------------------------------------------------------------- escaping
 
@@ -54,6 +47,39 @@ static void m_esc(FILE* f, const char* s) {
   }
 }
 
+// fmt into f with each %s replaced by its argument through esc, each %S by its
+// argument as it is, each %d by an int and %% by %
+static void esc_vprintf(FILE* f, void (*esc)(FILE*, const char*), const char* fmt, va_list ap) {
+  for (const char* p = fmt; *p; p++) {
+    if (*p != '%' || !p[1]) {
+      fputc(*p, f);
+      continue;
+    }
+    switch (*++p) {
+      case 's': esc(f, va_arg(ap, const char*)); break;
+      case 'S': fputs(va_arg(ap, const char*), f); break;
+      case 'd': fprintf(f, "%d", va_arg(ap, int)); break;
+      default: fputc(*p, f);
+    }
+  }
+}
+
+// the HTML side (%s escaped for HTML)
+static void h_out(const qwc_rep* r, const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  esc_vprintf(r->h, h_esc, fmt, ap);
+  va_end(ap);
+}
+
+// the markdown side (%s escaped for markdown)
+static void m_out(const qwc_rep* r, const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  esc_vprintf(r->m, m_esc, fmt, ap);
+  va_end(ap);
+}
+
 // ---------------------------------------------------------------- files
 
 // rel = prefix/name (prefix "" for the report's own folder)
@@ -66,7 +92,7 @@ static void rel_path(char* out, size_t sz, const char* prefix, const char* name)
 static int rel_exists(const qwc_rep* r, const char* rel) {
   char p[QWC_PATH];
   if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return 0;
-  return qwc_file_nonempty(p);
+  return qwio_file_nonempty(p);
 }
 
 // read base/rel, NULL if absent (caller frees)
@@ -74,7 +100,7 @@ static char* rel_read(const qwc_rep* r, const char* rel) {
   char p[QWC_PATH];
   char* text = NULL;
   if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return NULL;
-  if (!qwc_file_nonempty(p) || qwc_read_text(p, &text, NULL, NULL, 0) != 0) return NULL;
+  if (!qwio_file_nonempty(p) || qwio_read_text(p, &text, NULL, NULL, 0) != 0) return NULL;
   return text;
 }
 
@@ -85,12 +111,9 @@ static void file_links(const qwc_rep* r, const char* prefix, const char* const* 
     char rel[QWC_PATH];
     rel_path(rel, sizeof rel, prefix, names[i]);
     if (!rel_exists(r, rel)) continue;
-    fprintf(r->h, "%s<a href=\"", first ? "<p class=\"files\">files: " : " · ");
-    h_esc(r->h, rel);
-    fprintf(r->h, "\"><code>");
-    h_esc(r->h, names[i]);
-    fprintf(r->h, "</code></a>");
-    fprintf(r->m, "%s[`%s`](%s)", first ? "files: " : " · ", names[i], rel);
+    h_out(r, "%S<a href=\"%s\"><code>%s</code></a>", first ? "<p class=\"files\">files: " : " · ",
+          rel, names[i]);
+    m_out(r, "%S[`%S`](%S)", first ? "files: " : " · ", names[i], rel);
     first = 0;
   }
   if (!first) {
@@ -111,7 +134,7 @@ typedef struct qwc_table {
 // a simple CSV (no quoted fields): header, then rows; 0 on success
 static int table_read(const char* path, qwc_table* t, char* err, size_t err_sz) {
   memset(t, 0, sizeof *t);
-  if (qwc_read_text(path, &t->text, NULL, err, err_sz) != 0) return -1;
+  if (qwio_read_text(path, &t->text, NULL, err, err_sz) != 0) return -1;
   char* p = t->text;
   int line = 0;
   while (*p) {
@@ -121,14 +144,14 @@ static int table_read(const char* path, qwc_table* t, char* err, size_t err_sz) 
     if (len > 0 && p[len - 1] == '\r') p[--len] = '\0';
     if (len > 0) {
       if (line > QWC_TABLE_ROWS) {
-        set_err(err, err_sz, "%s: more than %d rows", path, QWC_TABLE_ROWS);
+        qwio_set_err(err, err_sz, "%s: more than %d rows", path, QWC_TABLE_ROWS);
         return -1;
       }
       const char** dst = line == 0 ? t->head : t->cell[line - 1];
       int c = 0;
       for (char* q = p;; c++) {
         if (c >= QWC_TABLE_COLS) {
-          set_err(err, err_sz, "%s: more than %d columns", path, QWC_TABLE_COLS);
+          qwio_set_err(err, err_sz, "%s: more than %d columns", path, QWC_TABLE_COLS);
           return -1;
         }
         char* comma = strchr(q, ',');
@@ -146,7 +169,7 @@ static int table_read(const char* path, qwc_table* t, char* err, size_t err_sz) 
   }
   t->rows = line > 0 ? line - 1 : 0;
   if (t->cols == 0) {
-    set_err(err, err_sz, "%s is empty", path);
+    qwio_set_err(err, err_sz, "%s is empty", path);
     return -1;
   }
   return 0;
@@ -168,7 +191,7 @@ static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* e
   int ix[NCOL];
   for (int i = 0; i < NCOL; i++)
     if ((ix[i] = table_col(t, names[i])) < 0) {
-      set_err(err, err_sz, "%s has no column %s", path, names[i]);
+      qwio_set_err(err, err_sz, "%s has no column %s", path, names[i]);
       return -1;
     }
   fprintf(r->h,
@@ -191,14 +214,9 @@ static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* e
       int col = k < 10 ? order[k] : (k == 10 ? SR : MAXE);
       const char* v = c[ix[col]];
       int paper = col >= PX;
-      fprintf(r->h, "<td%s>", k < 2 ? "" : paper ? " class=\"num paper\"" : " class=\"num\"");
-      if (paper && !v[0]) fprintf(r->h, "–");
-      else h_esc(r->h, v);
-      fprintf(r->h, "</td>");
-      fprintf(r->m, " ");
-      if (paper && !v[0]) fprintf(r->m, "–");
-      else m_esc(r->m, v);
-      fprintf(r->m, " |");
+      if (paper && !v[0]) v = "–";
+      h_out(r, "<td%S>%s</td>", k < 2 ? "" : paper ? " class=\"num paper\"" : " class=\"num\"", v);
+      m_out(r, " %s |", v);
     }
     fprintf(r->h, "</tr>\n");
     fprintf(r->m, "\n");
@@ -227,17 +245,13 @@ static void write_summary(qwc_rep* r, const char* js) {
                 "<th>y / pitch</th><th>z / yaw</th></tr>\n");
   fprintf(r->m, "| summary.json | x / roll | y / pitch | z / yaw |\n|---|---:|---:|---:|\n");
   for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
-    fprintf(r->h, "<tr><td>%s</td>", rows[i].label);
-    fprintf(r->m, "| %s |", rows[i].label);
+    h_out(r, "<tr><td>%S</td>", rows[i].label);
+    m_out(r, "| %S |", rows[i].label);
     for (int k = 0; k < 3; k++) {
       snprintf(path, sizeof path, "%s.%s", rows[i].key, rows[i].sub[k]);
-      if (qwc_json_token(js, path, v, sizeof v) != 0) snprintf(v, sizeof v, "–");
-      fprintf(r->h, "<td class=\"num\">");
-      h_esc(r->h, v);
-      fprintf(r->h, "</td>");
-      fprintf(r->m, " ");
-      m_esc(r->m, v);
-      fprintf(r->m, " |");
+      if (qwio_json_token(js, path, v, sizeof v) != 0) snprintf(v, sizeof v, "–");
+      h_out(r, "<td class=\"num\">%s</td>", v);
+      m_out(r, " %s |", v);
     }
     fprintf(r->h, "</tr>\n");
     fprintf(r->m, "\n");
@@ -264,13 +278,9 @@ static void write_summary(qwc_rep* r, const char* js) {
   fprintf(r->h, "<p class=\"facts\">");
   int first = 1;
   for (size_t i = 0; i < sizeof facts / sizeof facts[0]; i++) {
-    if (qwc_json_token(js, facts[i].key, v, sizeof v) != 0) continue;
-    fprintf(r->h, "%s%s: <b>", first ? "" : " · ", facts[i].label);
-    h_esc(r->h, v);
-    fprintf(r->h, "</b>");
-    fprintf(r->m, "%s%s: **", first ? "" : " · ", facts[i].label);
-    m_esc(r->m, v);
-    fprintf(r->m, "**");
+    if (qwio_json_token(js, facts[i].key, v, sizeof v) != 0) continue;
+    h_out(r, "%S%S: <b>%s</b>", first ? "" : " · ", facts[i].label, v);
+    m_out(r, "%S%S: **%s**", first ? "" : " · ", facts[i].label, v);
     first = 0;
   }
   fprintf(r->h, "</p>\n");
@@ -290,41 +300,26 @@ static int write_figures(qwc_rep* r, const char* prefix, const qwc_figure* figs,
     snprintf(file, sizeof file, "%s.gp", figs[i].name);
     rel_path(gp, sizeof gp, figdir, file);
     int has_gp = rel_exists(r, gp);
-    fprintf(r->h, "<figure><a href=\"");
-    h_esc(r->h, png);
-    fprintf(r->h, "\"><img src=\"");
-    h_esc(r->h, png);
-    fprintf(r->h, "\" width=\"%d\" height=\"%d\" loading=\"lazy\" alt=\"", figs[i].width,
-            figs[i].height);
-    h_esc(r->h, figs[i].caption);
-    fprintf(r->h, "\"></a><figcaption>");
-    h_esc(r->h, figs[i].caption);
-    if (has_gp) {
-      fprintf(r->h, " (script: <a href=\"");
-      h_esc(r->h, gp);
-      fprintf(r->h, "\"><code>%s.gp</code></a>)", figs[i].name);
-    }
-    fprintf(r->h, "</figcaption></figure>\n");
-    fprintf(r->m, "![");
-    m_esc(r->m, figs[i].caption);
-    fprintf(r->m, "](%s)\n\n*", png);
-    m_esc(r->m, figs[i].caption);
-    if (has_gp) fprintf(r->m, " (script: [`%s.gp`](%s))", figs[i].name, gp);
-    fprintf(r->m, "*\n\n");
+    const char* cap = figs[i].caption;
+    h_out(r, "<figure><a href=\"%s\"><img src=\"%s\" width=\"%d\" height=\"%d\" loading=\"lazy\" "
+          "alt=\"%s\"></a><figcaption>%s", png, png, figs[i].width, figs[i].height, cap, cap);
+    if (has_gp) h_out(r, " (script: <a href=\"%s\"><code>%S.gp</code></a>)", gp, figs[i].name);
+    h_out(r, "</figcaption></figure>\n");
+    m_out(r, "![%s](%S)\n\n*%s", cap, png, cap);
+    if (has_gp) m_out(r, " (script: [`%S.gp`](%S))", figs[i].name, gp);
+    m_out(r, "*\n\n");
     shown++;
   }
   return shown;
 }
 
 static void no_figures_note(qwc_rep* r, const char* dir) {
-  fprintf(r->h, "<p class=\"note\">No figures here: they were skipped or not made yet. "
-                "Install gnuplot (<code>apt-get install gnuplot-nox</code>) and run "
-                "<code>quadwind plot ");
-  h_esc(r->h, dir);
-  fprintf(r->h, "</code>, then write the report again.</p>\n");
-  fprintf(r->m, "*No figures here: they were skipped or not made yet. Install gnuplot "
-                "(`apt-get install gnuplot-nox`) and run `quadwind plot %s`, then write the "
-                "report again.*\n\n", dir);
+  h_out(r, "<p class=\"note\">No figures here: they were skipped or not made yet. Install "
+        "gnuplot (<code>apt-get install gnuplot-nox</code>) and run <code>quadwind plot %s</code>, "
+        "then write the report again.</p>\n", dir);
+  m_out(r, "*No figures here: they were skipped or not made yet. Install gnuplot "
+        "(`apt-get install gnuplot-nox`) and run `quadwind plot %S`, then write the report "
+        "again.*\n\n", dir);
 }
 
 // scenario.cfg, shown in full
@@ -333,19 +328,12 @@ static void write_cfg(qwc_rep* r, const char* prefix, const char* label) {
   rel_path(rel, sizeof rel, prefix, "scenario.cfg");
   char* cfg = rel_read(r, rel);
   if (!cfg) {
-    fprintf(r->h, "<p class=\"note\">No <code>scenario.cfg</code> in ");
-    h_esc(r->h, label);
-    fprintf(r->h, ".</p>\n");
-    fprintf(r->m, "*No `scenario.cfg` in %s.*\n\n", label);
+    h_out(r, "<p class=\"note\">No <code>scenario.cfg</code> in %s.</p>\n", label);
+    m_out(r, "*No `scenario.cfg` in %S.*\n\n", label);
     return;
   }
-  fprintf(r->h, "<details><summary>");
-  h_esc(r->h, label);
-  fprintf(r->h, ": <a href=\"");
-  h_esc(r->h, rel);
-  fprintf(r->h, "\"><code>scenario.cfg</code></a></summary>\n<pre>");
-  h_esc(r->h, cfg);
-  fprintf(r->h, "</pre></details>\n");
+  h_out(r, "<details><summary>%s: <a href=\"%s\"><code>scenario.cfg</code></a></summary>\n"
+        "<pre>%s</pre></details>\n", label, rel, cfg);
   const char* fence = strstr(cfg, "```") ? "~~~~" : "```";
   size_t len = strlen(cfg);
   fprintf(r->m, "%s: [`scenario.cfg`](%s)\n\n%s\n%s%s%s\n\n", label, rel, fence, cfg,
@@ -357,12 +345,8 @@ static void write_cfg(qwc_rep* r, const char* prefix, const char* label) {
 static int write_run(qwc_rep* r, const char* prefix, const char* heading, const char* id,
                      int level) {
   char rel[QWC_PATH];
-  fprintf(r->h, "<section id=\"%s\">\n<h%d>", id, level);
-  h_esc(r->h, heading);
-  fprintf(r->h, "</h%d>\n", level);
-  fprintf(r->m, "%.*s ", level, "######");
-  m_esc(r->m, heading);
-  fprintf(r->m, "\n\n");
+  h_out(r, "<section id=\"%S\">\n<h%d>%s</h%d>\n", id, level, heading, level);
+  m_out(r, "%S %s\n\n", &"######"[6 - level], heading);
   rel_path(rel, sizeof rel, prefix, "summary.json");
   char* js = rel_read(r, rel);
   if (js) {
@@ -397,16 +381,11 @@ static const char* const k_css =
     "details{margin:.4em 0}summary{cursor:pointer}nav a{margin-right:1em}";
 
 static void page_start(qwc_rep* r, const char* title) {
-  fprintf(r->h, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-                "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-                "<title>");
-  h_esc(r->h, title);
-  fprintf(r->h, "</title>\n<style>%s</style>\n</head>\n<body>\n<h1>", k_css);
-  h_esc(r->h, title);
-  fprintf(r->h, "</h1>\n");
-  fprintf(r->m, "# ");
-  m_esc(r->m, title);
-  fprintf(r->m, "\n\n");
+  h_out(r, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+        "<title>%s</title>\n<style>%S</style>\n</head>\n<body>\n<h1>%s</h1>\n", title, k_css,
+        title);
+  m_out(r, "# %s\n\n", title);
 }
 
 static void page_end(qwc_rep* r) { fprintf(r->h, "</body>\n</html>\n"); }
@@ -421,7 +400,7 @@ static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz
       snprintf(rel, sizeof rel, "%s/%s/summary.json", qwc_study_scenarios[s], qwc_study_cases[c]);
       char* js = rel_read(r, rel);
       if (!js) continue;
-      if (qwc_json_token(js, key, v, sizeof v) == 0) {
+      if (qwio_json_token(js, key, v, sizeof v) == 0) {
         if (!any) snprintf(out, sz, "%s", v);
         else if (strcmp(out, v) != 0) same = 0;
         any = 1;
@@ -434,27 +413,12 @@ static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz
 
 static void write_meta(qwc_rep* r, const char* version, const char* seed, const char* window,
                        const char* run_version) {
-  fprintf(r->h, "<p class=\"meta\">quadwind <b>");
-  h_esc(r->h, version);
-  fprintf(r->h, "</b> · seed <b>");
-  h_esc(r->h, seed);
-  fprintf(r->h, "</b> · statistics window <b>");
-  h_esc(r->h, window);
-  fprintf(r->h, "</b> s");
-  fprintf(r->m, "quadwind **");
-  m_esc(r->m, version);
-  fprintf(r->m, "** · seed **");
-  m_esc(r->m, seed);
-  fprintf(r->m, "** · statistics window **");
-  m_esc(r->m, window);
-  fprintf(r->m, "** s");
+  h_out(r, "<p class=\"meta\">quadwind <b>%s</b> · seed <b>%s</b> · statistics window <b>%s</b> s",
+        version, seed, window);
+  m_out(r, "quadwind **%s** · seed **%s** · statistics window **%s** s", version, seed, window);
   if (run_version[0] && strcmp(run_version, version) != 0) {
-    fprintf(r->h, " · runs made with quadwind <b>");
-    h_esc(r->h, run_version);
-    fprintf(r->h, "</b>");
-    fprintf(r->m, " · runs made with quadwind **");
-    m_esc(r->m, run_version);
-    fprintf(r->m, "**");
+    h_out(r, " · runs made with quadwind <b>%s</b>", run_version);
+    m_out(r, " · runs made with quadwind **%s**", run_version);
   }
   fprintf(r->h, "<br>The paper: <i>%s</i>.</p>\n", k_paper_title);
   fprintf(r->m, "  \nThe paper: *%s*.\n\n", k_paper_title);
@@ -465,7 +429,7 @@ static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz
   snprintf(path, sizeof path, "%s/paper_table.csv", r->base);
   qwc_table* t = malloc(sizeof *t);  // ~17 KiB of cell pointers
   if (!t) {
-    set_err(err, err_sz, "out of memory");
+    qwio_set_err(err, err_sz, "out of memory");
     return -1;
   }
   if (table_read(path, t, err, err_sz) != 0) {
@@ -535,11 +499,11 @@ static int write_single(qwc_rep* r, const char* version) {
   char scn[64] = "run", acase[64] = "", seed[64] = "unknown", window[64] = "unknown",
        run_version[64] = "";
   if (js) {
-    qwc_json_token(js, "scenario", scn, sizeof scn);
-    qwc_json_token(js, "case", acase, sizeof acase);
-    qwc_json_token(js, "seed", seed, sizeof seed);
-    qwc_json_token(js, "window_s", window, sizeof window);
-    qwc_json_token(js, "quadwind_version", run_version, sizeof run_version);
+    qwio_json_token(js, "scenario", scn, sizeof scn);
+    qwio_json_token(js, "case", acase, sizeof acase);
+    qwio_json_token(js, "seed", seed, sizeof seed);
+    qwio_json_token(js, "window_s", window, sizeof window);
+    qwio_json_token(js, "quadwind_version", run_version, sizeof run_version);
     free(js);
   }
   char title[160];
@@ -554,63 +518,52 @@ static int write_single(qwc_rep* r, const char* version) {
   return 0;
 }
 
-// close f, then rename tmp to final; 0 on success
-static int finish(FILE* f, const char* tmp, const char* final, char* err, size_t err_sz) {
-  int bad = ferror(f) != 0;
-  if (fclose(f) != 0) bad = 1;
-  if (bad) {
-    set_err(err, err_sz, "write error on %s", tmp);
-    remove(tmp);
-    return -1;
-  }
-  if (rename(tmp, final) != 0) {
-    set_err(err, err_sz, "cannot rename %s to %s: %s", tmp, final, strerror(errno));
-    remove(tmp);
-    return -1;
-  }
-  return 0;
+// close and rename onto the report file; 0, or -1 with the message
+static int finish(qwio_atomic* a, char* err, size_t err_sz) {
+  int rc = qwio_atomic_commit(a, NULL, 0);
+  if (rc == -1) qwio_set_err(err, err_sz, "write error on %s", a->tmp);
+  if (rc == -2)
+    qwio_set_err(err, err_sz, "cannot rename %s to %s: %s", a->tmp, a->path, strerror(errno));
+  return rc ? -1 : 0;
+}
+
+// open path.tmp; 0, or -1 with the message
+static int start(qwio_atomic* a, const char* path, char* err, size_t err_sz) {
+  if (qwio_atomic_open(a, path, NULL, 0) == 0) return 0;
+  qwio_set_err(err, err_sz, "cannot write %s: %s", a->tmp, strerror(errno));
+  return -1;
 }
 
 int qwc_report_write(const char* study_dir, const char* version, char* err, size_t err_sz) {
-  char p[QWC_PATH], h_tmp[QWC_PATH], m_tmp[QWC_PATH], h_fin[QWC_PATH], m_fin[QWC_PATH];
-  if (snprintf(h_fin, sizeof h_fin, "%s/report.html", study_dir) >= (int)sizeof h_fin ||
-      snprintf(m_fin, sizeof m_fin, "%s/report.md", study_dir) >= (int)sizeof m_fin ||
-      snprintf(h_tmp, sizeof h_tmp, "%s.tmp", h_fin) >= (int)sizeof h_tmp ||
-      snprintf(m_tmp, sizeof m_tmp, "%s.tmp", m_fin) >= (int)sizeof m_tmp ||
-      snprintf(p, sizeof p, "%s/paper_table.csv", study_dir) >= (int)sizeof p) {
-    set_err(err, err_sz, "path too long: %s", study_dir);
+  char p[QWC_PATH], h_fin[QWC_PATH], m_fin[QWC_PATH];
+  if (qwio_join(h_fin, sizeof h_fin - 4, study_dir, "report.html") ||
+      qwio_join(m_fin, sizeof m_fin - 4, study_dir, "report.md") ||
+      qwio_join(p, sizeof p, study_dir, "paper_table.csv")) {
+    qwio_set_err(err, err_sz, "path too long: %s", study_dir);
     return -1;
   }
-  int study = qwc_file_nonempty(p);
-  snprintf(p, sizeof p, "%s/summary.json", study_dir);
-  if (!study && !qwc_file_nonempty(p)) {
-    set_err(err, err_sz, "%s is neither a study folder (paper_table.csv) nor a run folder "
-                         "(summary.json)", study_dir);
+  int study = qwio_file_nonempty(p);
+  qwio_join(p, sizeof p, study_dir, "summary.json");
+  if (!study && !qwio_file_nonempty(p)) {
+    qwio_set_err(err, err_sz, "%s is neither a study folder (paper_table.csv) nor a run folder "
+                 "(summary.json)", study_dir);
     return -1;
   }
-  qwc_rep r = {NULL, NULL, study_dir};
-  r.h = fopen(h_tmp, "w");
-  if (!r.h) {
-    set_err(err, err_sz, "cannot write %s: %s", h_tmp, strerror(errno));
+  qwio_atomic h, m;
+  if (start(&h, h_fin, err, err_sz)) return -1;
+  if (start(&m, m_fin, err, err_sz)) {
+    qwio_atomic_abort(&h);
     return -1;
   }
-  r.m = fopen(m_tmp, "w");
-  if (!r.m) {
-    set_err(err, err_sz, "cannot write %s: %s", m_tmp, strerror(errno));
-    fclose(r.h);
-    remove(h_tmp);
-    return -1;
-  }
+  qwc_rep r = {h.f, m.f, study_dir};
   int rc = study ? write_study(&r, version ? version : "?", err, err_sz)
                  : write_single(&r, version ? version : "?");
   if (rc != 0) {
-    fclose(r.h);
-    fclose(r.m);
-    remove(h_tmp);
-    remove(m_tmp);
+    qwio_atomic_abort(&h);
+    qwio_atomic_abort(&m);
     return -1;
   }
-  int rh = finish(r.h, h_tmp, h_fin, err, err_sz);
-  int rm = finish(r.m, m_tmp, m_fin, rh == 0 ? err : NULL, rh == 0 ? err_sz : 0);
+  int rh = finish(&h, err, err_sz);
+  int rm = finish(&m, rh == 0 ? err : NULL, rh == 0 ? err_sz : 0);
   return rh == 0 && rm == 0 ? 0 : -1;
 }

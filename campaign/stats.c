@@ -1,4 +1,4 @@
-// Campaigns: one statistics-only flight, the per-run statistics, and their
+// quadwind campaign: one statistics-only flight, the per-run statistics, and their
 // aggregation over seeds (mean, std, Student-t confidence interval).
 #include <math.h>
 #ifndef M_PI
@@ -6,9 +6,7 @@
 #endif
 #include <string.h>
 
-#include "runner.h"
-#define QWC_CAMPAIGN_INTERNAL
-#include "sweep.h"
+#include "internal.h"
 
 static const char* const stat_columns[QWC_NSTAT] = {
     "position_std_x_m",        "position_std_y_m",        "position_std_z_m",
@@ -48,7 +46,7 @@ int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec
   qw_stats s;
   qw_reset(m, &d, seed);
   qw_stats_init(&s);
-  // same step count and loop as qwc_run (runner.c), so a run can be reproduced
+  // same step count and loop as qwio_run (io/run.c), so a run can be reproduced
   // with `quadwind run --seed S`
   uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
   int rc = QW_OK;
@@ -66,8 +64,8 @@ int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec
     int has = s.pos_err[i].n > 0.0;
     r->v[QWC_ST_POS_STD_X + i] = has ? clean(qw_stat_std(&s.pos_err[i])) : NAN;
     r->v[QWC_ST_POS_MEAN_X + i] = has ? clean(s.pos_err[i].mean) : NAN;
-    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s.euler[i].mean * QWC_DEG) : NAN;
-    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s.euler[i]) * QWC_DEG) : NAN;
+    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s.euler[i].mean * QWIO_DEG) : NAN;
+    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s.euler[i]) * QWIO_DEG) : NAN;
   }
   r->v[QWC_ST_MAX_POS_ERR] = s.err_norm.n > 0.0 ? clean(s.err_norm.max) : NAN;
   return 0;

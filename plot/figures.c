@@ -1,6 +1,7 @@
 // Figures of a run folder and of the paper study: generated gnuplot scripts,
 // one gnuplot process per folder (docs/figures.md).
 #include "plot.h"
+#include "qwio_util.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -15,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#define QWC_PATH 4096
+#define QWC_PATH QWIO_PATH
 #define QWC_MAX_POINTS 2000  // most samples drawn per curve (every step-th row): 2-3 per pixel
 #define QWC_MAX_JOBS 16
 
@@ -78,71 +79,15 @@ typedef struct qwc_run_info {
 
 // ---------------------------------------------------------------- small helpers
 
-static void set_err(char* err, size_t err_sz, const char* fmt, ...) {
-  if (!err || err_sz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, err_sz, fmt, ap);
-  va_end(ap);
-}
-
-// dst = a/b; -1 if it does not fit
-static int join(char* dst, size_t sz, const char* a, const char* b) {
-  int n = snprintf(dst, sz, "%s/%s", a, b);
-  return n < 0 || (size_t)n >= sz ? -1 : 0;
-}
-
-int qwc_file_nonempty(const char* path) {
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0;
-}
-
-static int is_dir(const char* path) {
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
-}
-
+// figdir, made if missing; "cannot create P: reason" on failure
 static int make_dir(const char* path, char* err, size_t err_sz) {
-  if (mkdir(path, 0777) == 0 || (errno == EEXIST && is_dir(path))) return 0;
-  set_err(err, err_sz, "cannot create %s: %s", path, strerror(errno));
+  if (qwio_mkdir_p(path, NULL, 0) == 0) return 0;
+  qwio_set_err(err, err_sz, "cannot create %s: %s", path, strerror(errno));
   return -1;
 }
 
-int qwc_read_text(const char* path, char** text, size_t* len, char* err, size_t err_sz) {
-  *text = NULL;
-  FILE* f = fopen(path, "rb");
-  if (!f) {
-    set_err(err, err_sz, "cannot open %s: %s", path, strerror(errno));
-    return -1;
-  }
-  size_t cap = 4096, n = 0;
-  char* buf = malloc(cap);
-  while (buf) {
-    n += fread(buf + n, 1, cap - 1 - n, f);
-    if (n < cap - 1) break;
-    char* nb = realloc(buf, cap * 2);
-    if (!nb) {
-      free(buf);
-      buf = NULL;
-      break;
-    }
-    buf = nb;
-    cap *= 2;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (!buf || bad) {
-    free(buf);
-    set_err(err, err_sz, bad ? "cannot read %s" : "out of memory reading %s", path);
-    return -1;
-  }
-  buf[n] = '\0';
-  *text = buf;
-  if (len) *len = n;
-  return 0;
-}
-
-int qwc_find_gnuplot(char* out, size_t out_sz) {
+// full path of the gnuplot executable on the PATH into out; 0 if found
+static int find_gnuplot(char* out, size_t out_sz) {
   const char* path = getenv("PATH");
   if (!path) path = "/usr/local/bin:/usr/bin:/bin";
   while (*path) {
@@ -162,127 +107,6 @@ int qwc_find_gnuplot(char* out, size_t out_sz) {
   return -1;
 }
 
-// ---------------------------------------------------------------- JSON lookup
-
-static const char* js_ws(const char* p) {
-  while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
-  return p;
-}
-
-// p at '"': pointer after the closing quote, or NULL
-static const char* js_string_end(const char* p) {
-  for (p++; *p; p++) {
-    if (*p == '\\') {
-      if (!*++p) return NULL;
-    } else if (*p == '"') {
-      return p + 1;
-    }
-  }
-  return NULL;
-}
-
-// pointer after the value at p, or NULL
-static const char* js_skip(const char* p, int depth) {
-  p = js_ws(p);
-  if (depth > 64) return NULL;
-  if (*p == '"') return js_string_end(p);
-  if (*p == '{' || *p == '[') {
-    char close = *p == '{' ? '}' : ']';
-    p = js_ws(p + 1);
-    if (*p == close) return p + 1;
-    for (;;) {
-      if (close == '}') {
-        if (*p != '"' || !(p = js_string_end(p))) return NULL;
-        p = js_ws(p);
-        if (*p++ != ':') return NULL;
-      }
-      if (!(p = js_skip(p, depth + 1))) return NULL;
-      p = js_ws(p);
-      if (*p == close) return p + 1;
-      if (*p++ != ',') return NULL;
-      p = js_ws(p);
-    }
-  }
-  const char* s = p;
-  while (*p && !strchr(",}] \t\r\n", *p)) p++;
-  return p > s ? p : NULL;
-}
-
-// the value of member key (len bytes) of the object at p, or NULL
-static const char* js_member(const char* p, const char* key, size_t len) {
-  p = js_ws(p);
-  if (*p != '{') return NULL;
-  p = js_ws(p + 1);
-  while (*p == '"') {
-    const char* k = p + 1;
-    const char* e = js_string_end(p);
-    if (!e) return NULL;
-    p = js_ws(e);
-    if (*p++ != ':') return NULL;
-    p = js_ws(p);
-    if ((size_t)(e - 1 - k) == len && memcmp(k, key, len) == 0) return p;
-    if (!(p = js_skip(p, 0))) return NULL;
-    p = js_ws(p);
-    if (*p != ',') return NULL;
-    p = js_ws(p + 1);
-  }
-  return NULL;
-}
-
-static const char* js_find(const char* json, const char* path) {
-  const char* v = json;
-  while (v && *path) {
-    const char* dot = strchr(path, '.');
-    size_t len = dot ? (size_t)(dot - path) : strlen(path);
-    v = js_member(v, path, len);
-    path += len + (dot ? 1 : 0);
-  }
-  return v ? js_ws(v) : NULL;
-}
-
-int qwc_json_number(const char* json, const char* path, double* v) {
-  const char* p = js_find(json, path);
-  if (!p || !(*p == '-' || (*p >= '0' && *p <= '9'))) return -1;
-  char* end;
-  errno = 0;
-  double x = strtod(p, &end);
-  if (end == p || errno == ERANGE) return -1;
-  *v = x;
-  return 0;
-}
-
-int qwc_json_string(const char* json, const char* path, char* out, size_t out_sz) {
-  const char* p = js_find(json, path);
-  if (!p || *p != '"' || out_sz == 0) return -1;
-  size_t n = 0;
-  for (p++; *p && *p != '"'; p++) {
-    char c = *p;
-    if (c == '\\') {
-      c = *++p;
-      if (!c) return -1;
-      if (c == 'n') c = '\n';
-      else if (c == 't') c = '\t';
-      else if (c == 'u') {  // keep \uXXXX as '?': the tool writes none
-        for (int i = 0; i < 4 && p[1]; i++) p++;
-        c = '?';
-      }
-    }
-    if (n + 1 < out_sz) out[n++] = c;
-  }
-  out[n] = '\0';
-  return *p == '"' ? 0 : -1;
-}
-
-int qwc_json_token(const char* json, const char* path, char* out, size_t out_sz) {
-  const char* p = js_find(json, path);
-  if (!p || out_sz == 0) return -1;
-  if (*p == '"') return qwc_json_string(json, path, out, out_sz);
-  const char* e = js_skip(p, 0);
-  if (!e) return -1;
-  snprintf(out, out_sz, "%.*s", (int)(e - p), p);
-  return 0;
-}
-
 // ---------------------------------------------------------------- the run folder
 
 static int col_index(const char* name) {
@@ -295,7 +119,7 @@ static int col_index(const char* name) {
 static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t err_sz) {
   FILE* f = fopen(path, "r");
   if (!f) {
-    set_err(err, err_sz, "cannot open %s: %s", path, strerror(errno));
+    qwio_set_err(err, err_sz, "cannot open %s: %s", path, strerror(errno));
     return -1;
   }
   char* line = NULL;
@@ -303,7 +127,7 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
   ssize_t n = getline(&line, &cap, f);
   int rc = 0;
   if (n <= 0) {
-    set_err(err, err_sz, "%s is empty", path);
+    qwio_set_err(err, err_sz, "%s is empty", path);
     rc = -1;
   }
   for (int i = 0; i < QWC_NCOLS; i++) ri->col[i] = 0;
@@ -316,7 +140,7 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
     }
     for (int i = 0; i < QWC_NCOLS && rc == 0; i++)
       if (ri->col[i] == 0) {
-        set_err(err, err_sz, "%s has no column %s (docs/output.md)", path, k_cols[i]);
+        qwio_set_err(err, err_sz, "%s has no column %s (docs/output.md)", path, k_cols[i]);
         rc = -1;
       }
   }
@@ -327,7 +151,7 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
     char* end;
     t[rows] = strtod(line, &end);
     if (end == line) {
-      set_err(err, err_sz, "%s: row %ld does not start with a time", path, rows + 2);
+      qwio_set_err(err, err_sz, "%s: row %ld does not start with a time", path, rows + 2);
       rc = -1;
     }
     rows++;
@@ -343,14 +167,14 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
     }
     if (last != '\n') rows++;  // a last row without its newline
     if (ferror(f)) {
-      set_err(err, err_sz, "cannot read %s", path);
+      qwio_set_err(err, err_sz, "cannot read %s", path);
       rc = -1;
     }
   }
   free(line);
   fclose(f);
   if (rc == 0 && rows < 2) {
-    set_err(err, err_sz, "%s has %ld data rows: nothing to plot (scenario.log_rate 0?)", path, rows);
+    qwio_set_err(err, err_sz, "%s has %ld data rows: nothing to plot (scenario.log_rate 0?)", path, rows);
     rc = -1;
   }
   if (rc == 0) {
@@ -372,49 +196,49 @@ static void copy_clean(char* dst, size_t sz, const char* src) {
 static int load_run(const char* dir, qwc_run_info* ri, char* err, size_t err_sz) {
   memset(ri, 0, sizeof *ri);
   char path[QWC_PATH];
-  if (join(path, sizeof path, dir, "summary.json") != 0) {
-    set_err(err, err_sz, "path too long: %s", dir);
+  if (qwio_join(path, sizeof path, dir, "summary.json") != 0) {
+    qwio_set_err(err, err_sz, "path too long: %s", dir);
     return -1;
   }
   char* js;
-  if (qwc_read_text(path, &js, NULL, err, err_sz) != 0) return -1;
+  if (qwio_read_text(path, &js, NULL, err, err_sz) != 0) return -1;
   char tmp[160];
-  if (qwc_json_string(js, "scenario", tmp, sizeof tmp) != 0) {
-    set_err(err, err_sz, "%s: no \"scenario\" (not a quadwind summary?)", path);
+  if (qwio_json_string(js, "scenario", tmp, sizeof tmp) != 0) {
+    qwio_set_err(err, err_sz, "%s: no \"scenario\" (not a quadwind summary?)", path);
     free(js);
     return -1;
   }
   copy_clean(ri->scenario, sizeof ri->scenario, tmp);
   ri->hover = strcmp(tmp, "hover") == 0;
-  if (qwc_json_string(js, "case", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
+  if (qwio_json_string(js, "case", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
   copy_clean(ri->acase, sizeof ri->acase, tmp);
-  if (qwc_json_token(js, "seed", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
+  if (qwio_json_token(js, "seed", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
   copy_clean(ri->seed, sizeof ri->seed, tmp);
-  if (qwc_json_string(js, "quadwind_version", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
+  if (qwio_json_string(js, "quadwind_version", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
   copy_clean(ri->version, sizeof ri->version, tmp);
-  if (qwc_json_number(js, "wind_onset_s", &ri->onset) != 0) ri->onset = 10.0;
+  if (qwio_json_number(js, "wind_onset_s", &ri->onset) != 0) ri->onset = 10.0;
   // window_s: [t0, t1]
-  const char* w = js_find(js, "window_s");
+  const char* w = qwio_json_find(js, "window_s");
   if (w && *w == '[') {
     char* end;
     ri->w0 = strtod(w + 1, &end);
-    const char* q = js_ws(end);
+    const char* q = qwio_json_ws(end);
     if (end != w + 1 && *q == ',') {
       const char* b = q + 1;
       ri->w1 = strtod(b, &end);
       ri->have_window = end != b && ri->w1 > ri->w0;
     }
   }
-  const char* dv = js_find(js, "diverged");
+  const char* dv = qwio_json_find(js, "diverged");
   ri->diverged = dv && strncmp(dv, "true", 4) == 0;
   if (ri->diverged) {
-    if (qwc_json_number(js, "divergence.time_s", &ri->div_t) != 0) ri->div_t = NAN;
-    if (qwc_json_string(js, "divergence.reason", tmp, sizeof tmp) != 0) tmp[0] = '\0';
+    if (qwio_json_number(js, "divergence.time_s", &ri->div_t) != 0) ri->div_t = NAN;
+    if (qwio_json_string(js, "divergence.reason", tmp, sizeof tmp) != 0) tmp[0] = '\0';
     copy_clean(ri->div_reason, sizeof ri->div_reason, tmp);
   }
   free(js);
-  if (join(path, sizeof path, dir, "timeseries.csv") != 0) {
-    set_err(err, err_sz, "path too long: %s", dir);
+  if (qwio_join(path, sizeof path, dir, "timeseries.csv") != 0) {
+    qwio_set_err(err, err_sz, "path too long: %s", dir);
     return -1;
   }
   return read_csv_shape(path, ri, err, err_sz);
@@ -440,19 +264,19 @@ static FILE* gp_open(const char* figdir, const char* name, char* path, size_t pa
                      size_t err_sz) {
   char file[64];
   snprintf(file, sizeof file, "%s.gp", name);
-  if (join(path, path_sz, figdir, file) != 0) {
-    set_err(err, err_sz, "path too long: %s", figdir);
+  if (qwio_join(path, path_sz, figdir, file) != 0) {
+    qwio_set_err(err, err_sz, "path too long: %s", figdir);
     return NULL;
   }
   FILE* f = fopen(path, "w");
-  if (!f) set_err(err, err_sz, "cannot write %s: %s", path, strerror(errno));
+  if (!f) qwio_set_err(err, err_sz, "cannot write %s: %s", path, strerror(errno));
   return f;
 }
 
 static int gp_close(FILE* f, const char* path, char* err, size_t err_sz) {
   int bad = ferror(f) != 0;
   if (fclose(f) != 0) bad = 1;
-  if (bad) set_err(err, err_sz, "write error on %s", path);
+  if (bad) qwio_set_err(err, err_sz, "write error on %s", path);
   return bad ? -1 : 0;
 }
 
@@ -882,37 +706,37 @@ static pid_t job_start(const char* gnuplot, const qwc_job* j) {
 // after gnuplot exited: 0 if it succeeded and made every figure
 static int job_check(const qwc_job* j, int status, char* err, size_t err_sz) {
   char log[QWC_PATH];
-  if (join(log, sizeof log, j->dir, "gnuplot.log") != 0) log[0] = '\0';
+  if (qwio_join(log, sizeof log, j->dir, "gnuplot.log") != 0) log[0] = '\0';
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     char* text = NULL;
     char msg[600] = "";
-    if (log[0] && qwc_read_text(log, &text, NULL, NULL, 0) == 0) {
+    if (log[0] && qwio_read_text(log, &text, NULL, NULL, 0) == 0) {
       size_t n = strlen(text), from = n > 500 ? n - 500 : 0;
       copy_clean(msg, sizeof msg, text + from);
       free(text);
     }
     if (WIFEXITED(status))
-      set_err(err, err_sz, "gnuplot failed in %s (exit %d; see gnuplot.log there): %s", j->dir,
+      qwio_set_err(err, err_sz, "gnuplot failed in %s (exit %d; see gnuplot.log there): %s", j->dir,
               WEXITSTATUS(status), msg);
     else
-      set_err(err, err_sz, "gnuplot was killed in %s (signal %d)", j->dir,
+      qwio_set_err(err, err_sz, "gnuplot was killed in %s (signal %d)", j->dir,
               WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     for (int i = 0; i < j->n_figs; i++) {  // drop the figure it was writing
       char png[QWC_PATH], file[80];
       snprintf(file, sizeof file, "%s.png", j->figs[j->first_fig + i].name);
-      if (join(png, sizeof png, j->dir, file) == 0 && !qwc_file_nonempty(png)) unlink(png);
+      if (qwio_join(png, sizeof png, j->dir, file) == 0 && !qwio_file_nonempty(png)) unlink(png);
     }
     return -1;
   }
   for (int i = 0; i < j->n_figs; i++) {
     char png[QWC_PATH], file[80];
     snprintf(file, sizeof file, "%s.png", j->figs[j->first_fig + i].name);
-    if (join(png, sizeof png, j->dir, file) != 0 || !qwc_file_nonempty(png)) {
-      set_err(err, err_sz, "gnuplot did not write %s/%s", j->dir, file);
+    if (qwio_join(png, sizeof png, j->dir, file) != 0 || !qwio_file_nonempty(png)) {
+      qwio_set_err(err, err_sz, "gnuplot did not write %s/%s", j->dir, file);
       return -1;
     }
   }
-  if (log[0] && !qwc_file_nonempty(log)) unlink(log);  // keep warnings, drop empty logs
+  if (log[0] && !qwio_file_nonempty(log)) unlink(log);  // keep warnings, drop empty logs
   return 0;
 }
 
@@ -926,7 +750,7 @@ static int run_jobs(const char* gnuplot, qwc_job* jobs, int n, int parallel, cha
     while (running < parallel && next < n) {
       pid_t pid = job_start(gnuplot, &jobs[next]);
       if (pid < 0) {
-        if (rc == 0) set_err(err, err_sz, "cannot start gnuplot: %s", strerror(errno));
+        if (rc == 0) qwio_set_err(err, err_sz, "cannot start gnuplot: %s", strerror(errno));
         rc = -1;
         next = n;
         break;
@@ -944,7 +768,7 @@ static int run_jobs(const char* gnuplot, qwc_job* jobs, int n, int parallel, cha
       running--;
       reaped = 1;
       if (r < 0) {
-        if (rc == 0) set_err(err, err_sz, "waiting for gnuplot: %s", strerror(errno));
+        if (rc == 0) qwio_set_err(err, err_sz, "waiting for gnuplot: %s", strerror(errno));
         rc = -1;
       } else if (job_check(&jobs[i], status, rc == 0 ? err : NULL, rc == 0 ? err_sz : 0) != 0) {
         rc = -1;
@@ -967,12 +791,12 @@ static void remove_pngs(const char* figdir, const qwc_figure* figs, int n) {
   for (int i = 0; i < n; i++) {
     char png[QWC_PATH], file[80];
     snprintf(file, sizeof file, "%s.png", figs[i].name);
-    if (join(png, sizeof png, figdir, file) == 0) unlink(png);
+    if (qwio_join(png, sizeof png, figdir, file) == 0) unlink(png);
   }
 }
 
 static void no_gnuplot_msg(char* err, size_t err_sz, const char* dir) {
-  set_err(err, err_sz,
+  qwio_set_err(err, err_sz,
           "gnuplot not found on the PATH: figures skipped (the scripts are in %s/figures). "
           "To get them: apt-get install gnuplot-nox, then run `quadwind plot %s`",
           dir, dir);
@@ -983,8 +807,8 @@ static int prepare_run(const char* run_dir, qwc_job* job, qwc_run_info* ri, char
                        size_t err_sz) {
   if (load_run(run_dir, ri, err, err_sz) != 0) return -1;
   char figdir[QWC_PATH];
-  if (join(figdir, sizeof figdir, run_dir, "figures") != 0) {
-    set_err(err, err_sz, "path too long: %s", run_dir);
+  if (qwio_join(figdir, sizeof figdir, run_dir, "figures") != 0) {
+    qwio_set_err(err, err_sz, "path too long: %s", run_dir);
     return -1;
   }
   if (make_dir(figdir, err, err_sz) != 0) return -1;
@@ -1002,7 +826,7 @@ int qwc_plot_run(const char* run_dir, char* err, size_t err_sz) {
   qwc_run_info ri;
   if (prepare_run(run_dir, &job, &ri, err, err_sz) != 0) return -1;
   char gp[QWC_PATH];
-  if (qwc_find_gnuplot(gp, sizeof gp) != 0) {
+  if (find_gnuplot(gp, sizeof gp) != 0) {
     no_gnuplot_msg(err, err_sz, run_dir);
     return QWC_PLOT_NO_GNUPLOT;
   }
@@ -1014,8 +838,8 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
   int n = 0, rc = 0;
   char missing[512] = "";
   char figdir[QWC_PATH];
-  if (join(figdir, sizeof figdir, study_dir, "figures") != 0) {
-    set_err(err, err_sz, "path too long: %s", study_dir);
+  if (qwio_join(figdir, sizeof figdir, study_dir, "figures") != 0) {
+    qwio_set_err(err, err_sz, "path too long: %s", study_dir);
     return -1;
   }
   for (int s = 0; s < 2 && rc == 0; s++) {
@@ -1026,11 +850,11 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
       char run[QWC_PATH], probe[QWC_PATH];
       if (snprintf(run, sizeof run, "%s/%s/%s", study_dir, qwc_study_scenarios[s],
                    qwc_study_cases[c]) >= (int)sizeof run ||
-          join(probe, sizeof probe, run, "timeseries.csv") != 0) {
-        set_err(err, err_sz, "path too long: %s", study_dir);
+          qwio_join(probe, sizeof probe, run, "timeseries.csv") != 0) {
+        qwio_set_err(err, err_sz, "path too long: %s", study_dir);
         return -1;
       }
-      if (!qwc_file_nonempty(probe)) {
+      if (!qwio_file_nonempty(probe)) {
         size_t len = strlen(missing);
         snprintf(missing + len, sizeof missing - len, "%s%s/%s", len ? ", " : "",
                  qwc_study_scenarios[s], qwc_study_cases[c]);
@@ -1042,7 +866,7 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
         break;
       }
       if (any && memcmp(ri.col, first.col, sizeof ri.col) != 0) {
-        set_err(err, err_sz, "%s: timeseries.csv columns differ from the other cases", run);
+        qwio_set_err(err, err_sz, "%s: timeseries.csv columns differ from the other cases", run);
         rc = -1;
         break;
       }
@@ -1066,13 +890,13 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
   }
   if (rc != 0) return -1;
   if (n == 0) {
-    set_err(err, err_sz, "%s has no run folders (hover/none ... track/both)", study_dir);
+    qwio_set_err(err, err_sz, "%s has no run folders (hover/none ... track/both)", study_dir);
     return -1;
   }
   char gp[QWC_PATH];
-  if (qwc_find_gnuplot(gp, sizeof gp) != 0) {
+  if (find_gnuplot(gp, sizeof gp) != 0) {
     if (missing[0]) {
-      set_err(err, err_sz, "%s: missing run folders: %s; and gnuplot is not on the PATH", study_dir,
+      qwio_set_err(err, err_sz, "%s: missing run folders: %s; and gnuplot is not on the PATH", study_dir,
               missing);
       return -1;
     }
@@ -1081,7 +905,7 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
   }
   if (run_jobs(gp, jobs, n, n_parallel(), err, err_sz) != 0) return -1;
   if (missing[0]) {
-    set_err(err, err_sz, "%s: plotted the rest; missing run folders: %s", study_dir, missing);
+    qwio_set_err(err, err_sz, "%s: plotted the rest; missing run folders: %s", study_dir, missing);
     return -1;
   }
   return 0;
@@ -1089,8 +913,8 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
 
 int qwc_plot_dir(const char* dir, char* err, size_t err_sz) {
   char p[QWC_PATH];
-  int study = (join(p, sizeof p, dir, "paper_table.csv") == 0 && qwc_file_nonempty(p)) ||
-              (join(p, sizeof p, dir, "hover") == 0 && is_dir(p)) ||
-              (join(p, sizeof p, dir, "track") == 0 && is_dir(p));
+  int study = (qwio_join(p, sizeof p, dir, "paper_table.csv") == 0 && qwio_file_nonempty(p)) ||
+              (qwio_join(p, sizeof p, dir, "hover") == 0 && qwio_is_dir(p)) ||
+              (qwio_join(p, sizeof p, dir, "track") == 0 && qwio_is_dir(p));
   return study ? qwc_plot_study(dir, err, err_sz) : qwc_plot_run(dir, err, err_sz);
 }

@@ -1,4 +1,5 @@
-// quadwind command-line tool: figures (gnuplot) and the study report.
+// quadwind plot: figures (gnuplot) and the study report, the library
+// quadwind_plot on top of quadwind_io (plot/figures.c, plot/report.c).
 // See docs/figures.md. Reads the run folder files of docs/output.md.
 #ifndef QWC_PLOT_H
 #define QWC_PLOT_H
@@ -52,27 +53,6 @@ const qwc_figure* qwc_plot_study_figures(int* count);
 // the study's scenarios and aero cases, in folder order
 extern const char* const qwc_study_scenarios[2];  // "hover", "track"
 extern const char* const qwc_study_cases[4];      // "none", "flapping", "drag", "both"
-
-// ---------------------------------------------------------------- helpers (plot.c)
-// shared by plot.c and report.c
-
-// full path of the gnuplot executable on the PATH into out; 0 if found
-int qwc_find_gnuplot(char* out, size_t out_sz);
-
-// read a whole file into a new NUL-terminated buffer (*text, caller frees);
-// 0 on success, else -1 with a message
-int qwc_read_text(const char* path, char** text, size_t* len, char* err, size_t err_sz);
-
-// 1 if path is a regular file of at least one byte
-int qwc_file_nonempty(const char* path);
-
-// JSON lookup by dotted path ("position_std_m.x") in an object text.
-// qwc_json_number: 0 and *v for a number; qwc_json_string: 0 and the unescaped
-// string; qwc_json_token: 0 and the raw text of the value (a number as
-// written, true, null, [20, 60]; a string unescaped, without its quotes). Else -1.
-int qwc_json_number(const char* json, const char* path, double* v);
-int qwc_json_string(const char* json, const char* path, char* out, size_t out_sz);
-int qwc_json_token(const char* json, const char* path, char* out, size_t out_sz);
 
 #ifdef __cplusplus
 }

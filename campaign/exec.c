@@ -1,0 +1,286 @@
+// quadwind campaign: running the flights. Worker threads take runs one at a
+// time and push each finished record into a bounded queue; the main thread
+// drains it. Without MPI (or on rank 0) the workers share an atomic counter
+// over the list of pending runs. In an MPI build rank 0 also hands out blocks
+// of that list on request (exec_mpi.c: smaller blocks as the end nears, so
+// ranks of unequal speed finish together); the other ranks' main threads ask
+// for work when their threads are about to run dry and send their records to
+// rank 0, and only rank 0's main thread calls back the caller.
+// One const qw_model per worker and parameter point, one qw_data per run: the
+// memory of a worker does not grow with the flight or the campaign.
+#include <errno.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "exec.h"
+
+int qwc_ncores(void) {
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n < 1 ? 1 : (n > 1024 ? 1024 : (int)n);
+}
+
+// ---------------------------------------------------------------- the queue
+
+int qwc_pool_stopping(qwc_pool* sh) {
+  return atomic_load_explicit(&sh->halt, memory_order_relaxed) ||
+         (sh->stop && atomic_load_explicit(sh->stop, memory_order_relaxed));
+}
+
+void qwc_pool_halt(qwc_pool* sh) {
+  atomic_store(&sh->halt, 1);
+  pthread_mutex_lock(&sh->mu);
+  pthread_cond_broadcast(&sh->more);
+  pthread_mutex_unlock(&sh->mu);
+}
+
+void qwc_pool_check_stop(qwc_pool* sh) {
+  if (sh->stop && atomic_load(sh->stop) && !atomic_load(&sh->halt)) qwc_pool_halt(sh);
+}
+
+// the next position of list to fly, or -1 when there is none (or we stop)
+static int64_t take(qwc_pool* sh) {
+  if (qwc_pool_stopping(sh)) return -1;
+  if (sh->local) {
+    int64_t j = atomic_fetch_add(&sh->next, 1);
+    return j < sh->nlist ? j : -1;
+  }
+  pthread_mutex_lock(&sh->mu);
+  while (sh->taken >= sh->avail && !sh->exhausted && !qwc_pool_stopping(sh))
+    pthread_cond_wait(&sh->more, &sh->mu);
+  int64_t j = sh->taken < sh->avail && !qwc_pool_stopping(sh) ? sh->mine[sh->taken++] : -1;
+  pthread_mutex_unlock(&sh->mu);
+  return j;
+}
+
+static void* worker(void* arg) {
+  qwc_pool* sh = arg;
+  qw_model m;
+  int64_t cur = -1;
+  for (;;) {
+    int64_t j = take(sh);
+    if (j < 0) break;
+    int64_t run = sh->list[j];
+    int64_t point = run / sh->c->seeds;
+    if (point != cur) {
+      char err[512];
+      if (qwc_campaign_model(sh->c, point, &m, err, sizeof err)) {
+        pthread_mutex_lock(&sh->mu);
+        if (!sh->failed) snprintf(sh->err, sizeof sh->err, "%s", err);
+        sh->failed = 1;
+        pthread_mutex_unlock(&sh->mu);
+        qwc_pool_halt(sh);
+        break;
+      }
+      cur = point;
+    }
+    qwc_rec r;
+    memset(&r, 0, sizeof r);
+    r.run = run;
+    if (qwc_campaign_fly(&m, qwc_campaign_seed_of(sh->c, run), &sh->halt, &r)) break;
+    pthread_mutex_lock(&sh->mu);
+    while (sh->count == QWC_QCAP) pthread_cond_wait(&sh->not_full, &sh->mu);
+    sh->ring[(sh->head + sh->count) % QWC_QCAP] = r;
+    sh->count++;
+    pthread_cond_signal(&sh->not_empty);
+    pthread_mutex_unlock(&sh->mu);
+  }
+  pthread_mutex_lock(&sh->mu);
+  sh->alive--;
+  pthread_cond_signal(&sh->not_empty);
+  pthread_mutex_unlock(&sh->mu);
+  return NULL;
+}
+
+int qwc_pool_drain(qwc_pool* sh, qwc_rec* out, int max, double wait_s, int* alive) {
+  pthread_mutex_lock(&sh->mu);
+  if (sh->count == 0 && sh->alive > 0 && wait_s > 0) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    long ns = ts.tv_nsec + (long)(wait_s * 1e9);
+    ts.tv_sec += ns / 1000000000L;
+    ts.tv_nsec = ns % 1000000000L;
+    pthread_cond_timedwait(&sh->not_empty, &sh->mu, &ts);
+  }
+  int n = 0;
+  while (n < max && sh->count > 0) {
+    out[n++] = sh->ring[sh->head];
+    sh->head = (sh->head + 1) % QWC_QCAP;
+    sh->count--;
+  }
+  if (n) pthread_cond_broadcast(&sh->not_full);
+  *alive = sh->alive;
+  pthread_mutex_unlock(&sh->mu);
+  return n;
+}
+
+void qwc_deliver(qwc_exec* e, qwc_pool* sh, const qwc_rec* recs, int n, int* cb_failed) {
+  for (int i = 0; i < n; i++) {
+    e->finished++;
+    e->steps += recs[i].steps;
+    if (!*cb_failed && e->on_rec && e->on_rec(e->ctx, &recs[i])) {
+      *cb_failed = 1;
+      qwc_pool_halt(sh);
+    }
+  }
+}
+
+// ---------------------------------------------------------------- execute
+
+// the runs not in done (rank 0's bitmap, shared with every rank), in run order
+static int64_t* pending_runs(const qwc_ranks* rk, const qwc_exec* e, int64_t* n) {
+  int64_t runs = e->c->runs;
+  size_t nbytes = (size_t)((runs + 7) / 8);
+  uint8_t* done = calloc(nbytes ? nbytes : 1, 1);
+  if (!done) return NULL;
+  if (rk->rank == 0 && e->done) memcpy(done, e->done, nbytes);
+  qwc_ranks_share(rk, done, nbytes);
+  int64_t npend = 0;
+  for (int64_t i = 0; i < runs; i++)
+    if (!(done[i >> 3] & (1u << (i & 7)))) npend++;
+  int64_t* list = malloc((size_t)(npend > 0 ? npend : 1) * sizeof *list);
+  if (list) {
+    int64_t k = 0;
+    for (int64_t i = 0; i < runs; i++)
+      if (!(done[i >> 3] & (1u << (i & 7)))) list[k++] = i;
+  }
+  free(done);
+  *n = npend;
+  return list;
+}
+
+static void pool_init(qwc_pool* sh, const qwc_campaign* c, const int64_t* list, int64_t nl,
+                      int local, int64_t* mine, atomic_int* stop) {
+  sh->c = c;
+  sh->list = list;
+  sh->nlist = nl;
+  sh->local = local;
+  sh->mine = mine;
+  atomic_init(&sh->next, 0);
+  atomic_init(&sh->halt, 0);
+  sh->stop = stop;
+  pthread_condattr_t ca;
+  pthread_condattr_init(&ca);
+  pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
+  pthread_mutex_init(&sh->mu, NULL);
+  pthread_cond_init(&sh->not_empty, &ca);
+  pthread_cond_init(&sh->not_full, &ca);
+  pthread_cond_init(&sh->more, &ca);
+  pthread_condattr_destroy(&ca);
+}
+
+static void pool_destroy(qwc_pool* sh) {
+  pthread_mutex_destroy(&sh->mu);
+  pthread_cond_destroy(&sh->not_empty);
+  pthread_cond_destroy(&sh->not_full);
+  pthread_cond_destroy(&sh->more);
+}
+
+// start up to jobs workers; returns how many started
+static int start_workers(qwc_pool* sh, pthread_t* th, int jobs) {
+  int started = 0;
+  sh->alive = 0;
+  for (int t = 0; th && t < jobs; t++) {
+    pthread_mutex_lock(&sh->mu);
+    sh->alive++;
+    pthread_mutex_unlock(&sh->mu);
+    if (pthread_create(&th[t], NULL, worker, sh) != 0) {
+      pthread_mutex_lock(&sh->mu);
+      sh->alive--;
+      pthread_mutex_unlock(&sh->mu);
+      break;
+    }
+    started++;
+  }
+  return started;
+}
+
+// rank 0's main thread: records to the caller, the other ranks served, the
+// ticks, until every worker here and every other rank is done
+static void collect(qwc_exec* e, qwc_pool* sh, qwc_ranks* rk, qwc_rec* batch, int alive,
+                    int* cb_failed) {
+  double last_tick = qwio_now_s();
+  for (;;) {
+    qwc_pool_check_stop(sh);
+    int n = qwc_pool_drain(sh, batch, QWC_BATCH, rk->size > 1 ? 0.002 : 0.1, &alive);
+    qwc_deliver(e, sh, batch, n, cb_failed);
+    if (rk->size > 1) qwc_ranks_serve(rk, sh, e, cb_failed);
+    double t = qwio_now_s();
+    if (e->on_tick && t - last_tick >= 0.1) {
+      e->on_tick(e->ctx);
+      last_tick = t;
+    }
+    if (alive > 0) continue;
+    pthread_mutex_lock(&sh->mu);
+    int left = sh->count;
+    pthread_mutex_unlock(&sh->mu);
+    if (left || qwc_ranks_busy(rk)) continue;
+    break;
+  }
+}
+
+// the result of an execution from what happened in it
+static int outcome(qwc_pool* sh, int rc, int cb_failed, char* err, size_t err_sz) {
+  if (sh->failed && rc == 0) {
+    qwio_set_err(err, err_sz, "%s", sh->err);
+    rc = -1;
+  }
+  if (cb_failed && rc == 0) {
+    qwio_set_err(err, err_sz, "writing the results failed");
+    rc = -1;
+  }
+  if (rc == 0 && sh->stop && atomic_load(sh->stop)) rc = 1;
+  return rc;
+}
+
+int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
+  qwc_ranks rk;
+  qwc_ranks_open(&rk);
+  e->finished = 0;
+  e->steps = 0;
+  int64_t nl = 0;
+  int64_t* list = pending_runs(&rk, e, &nl);
+  qwc_pool* sh = calloc(1, sizeof *sh);
+  qwc_rec* batch = malloc(QWC_BATCH * sizeof *batch);
+  int64_t* mine = rk.rank > 0 ? malloc((size_t)(nl > 0 ? nl : 1) * sizeof *mine) : NULL;
+  if (!list || !sh || !batch || (rk.rank > 0 && !mine)) {
+    free(list), free(sh), free(batch), free(mine);
+    qwio_set_err(err, err_sz, "out of memory");
+    return -1;
+  }
+  pool_init(sh, e->c, list, nl, rk.rank == 0, mine, e->stop);
+  int jobs = e->jobs < 1 ? 1 : e->jobs;
+  if (jobs > nl) jobs = nl > 0 ? (int)nl : 0;
+  pthread_t* th = calloc((size_t)(jobs > 0 ? jobs : 1), sizeof *th);
+  int started = start_workers(sh, th, jobs);
+  int rc = 0, cb_failed = 0;
+  if (jobs > 0 && started == 0) {
+    qwio_set_err(err, err_sz, "cannot start worker threads: %s", strerror(errno));
+    rc = -1;
+    qwc_pool_halt(sh);
+  }
+  if (rk.rank > 0) {
+    qwc_ranks_work(&rk, sh, batch, jobs);
+  } else {
+    if (rk.size > 1 && qwc_ranks_serve_begin(&rk)) {
+      qwio_set_err(err, err_sz, "out of memory");
+      rc = -1;
+      qwc_pool_halt(sh);
+    }
+    collect(e, sh, &rk, batch, started, &cb_failed);
+  }
+  qwc_ranks_close(&rk);
+  for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
+  free(th);
+  rc = outcome(sh, rc, cb_failed, err, err_sz);
+  pool_destroy(sh);
+  free(sh);
+  free(list);
+  free(mine);
+  free(batch);
+  return rc;
+}

@@ -1,0 +1,105 @@
+// quadwind io: scenario files in and out, and a flight's output folder.
+//
+// The library quadwind_io (libconfig) on top of the core. For a program that
+// embeds quadwind and wants the scenario files of the command-line tool:
+//
+//   qw_model m = qw_model_default();
+//   char err[1024];
+//   if (qwio_load_file("my.cfg", &m, NULL, err, sizeof err) ||
+//       qwio_compile(&m, NULL, err, sizeof err)) { puts(err); ... }
+//
+// Errors go into the caller's buffer as "file:line: key: message" (the shape of
+// MuJoCo's mj_loadXML(file, vfs, error, error_sz)); every function returns 0 on
+// success and -1 on failure. Link: -lquadwind_io -lquadwind -lconfig -lm.
+// File formats: docs/output.md (run folders), the README (scenario files).
+#ifndef QUADWIND_IO_H
+#define QUADWIND_IO_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "quadwind/quadwind.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+// ---------------------------------------------------------------- scenario files
+
+#define QWIO_MAX_KEYS 256
+
+// where each key was set: for messages that name file and line. Optional
+// everywhere (NULL): the messages then name no line.
+typedef struct qwio_origin {
+  char file[256];
+  int n;
+  struct {
+    char key[96];
+    int line;  // 0: from --set
+  } at[QWIO_MAX_KEYS];
+} qwio_origin;
+
+// record that key was set at line (0: from --set)
+void qwio_origin_note(qwio_origin* o, const char* key, int line);
+
+// load the scenario file path into m (which holds the defaults to start from,
+// e.g. qw_model_default()); every leaf setting's dotted path must be a
+// parameter key (quadwind params). m is unchanged on failure.
+int qwio_load_file(const char* path, qw_model* m, qwio_origin* o, char* err, size_t err_sz);
+
+// the same from text; name stands for the file in messages
+int qwio_load_string(const char* text, const char* name, qw_model* m, qwio_origin* o, char* err,
+                     size_t err_sz);
+
+// apply a libconfig group of scenario keys (as in a scenario file) to m; label
+// is put before the keys in messages (e.g. "base." for a campaign's base)
+struct config_setting_t;
+int qwio_load_group(const struct config_setting_t* g, const char* file, const char* label,
+                    qw_model* m, qwio_origin* o, char* err, size_t err_sz);
+
+// apply one "key=value" override (the tool's --set); message "--set A: ..."
+int qwio_apply_set(const char* assignment, qw_model* m, qwio_origin* o, char* err, size_t err_sz);
+
+// qw_model_compile; on failure name the file and line where the offending key was set
+int qwio_compile(qw_model* m, const qwio_origin* o, char* err, size_t err_sz);
+
+// write every parameter of m as a scenario file (libconfig syntax) that loads back
+// to the same values
+int qwio_write_scenario(FILE* f, const qw_model* m);
+
+// ---------------------------------------------------------------- one flight and its folder
+
+typedef struct qwio_result {
+  qw_stats stats;
+  int diverged;        // QW_OK or a QW_DIV_* code
+  double t_end;        // s
+  uint64_t steps;
+  double wall_s;
+  char state[256];     // the state at divergence, for the message
+} qwio_result;
+
+// fly m (compiled) from seed; out_dir NULL: statistics only, nothing written.
+// Else out_dir (made with its parents) gets scenario.cfg, timeseries.csv (at
+// scenario.log_rate; none if 0) and summary.json (docs/output.md). A divergence
+// is a result (r->diverged), not an error.
+int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result* r, char* err,
+             size_t err_sz);
+
+// write dir/summary.json atomically (tmp + rename)
+int qwio_write_summary(const char* dir, const qw_model* m, uint64_t seed, const qwio_result* r,
+                       char* err, size_t err_sz);
+
+// the wind onset: the earliest start of an enabled wind component (0 if none)
+double qwio_wind_onset(const qw_model* m);
+
+// name of the scenario kind: "hover", "track" or "open-loop"
+const char* qwio_scenario_name(const qw_model* m);
+
+// degrees per radian
+#define QWIO_DEG 57.29577951308232
+
+#ifdef __cplusplus
+}
+#endif
+#endif

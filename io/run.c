@@ -1,0 +1,214 @@
+// quadwind io: one flight and its folder: the step loop, the streamed time
+// series (timeseries.csv), the resolved parameters (scenario.cfg) and the
+// statistics (summary.json). docs/output.md describes the files.
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "qwio_util.h"
+
+const char* qwio_scenario_name(const qw_model* m) {
+  switch (m->scn.kind) {
+    case QW_SCN_TRACK: return "track";
+    case QW_SCN_OPEN_LOOP: return "open-loop";
+    default: return "hover";
+  }
+}
+
+double qwio_wind_onset(const qw_model* m) {
+  double t = HUGE_VAL;
+  if (m->wind.shear.enabled && m->wind.shear.t_start < t) t = m->wind.shear.t_start;
+  for (int i = 0; i < QW_GUST_MAX; i++)
+    if (m->wind.gusts[i].enabled && m->wind.gusts[i].t_start < t) t = m->wind.gusts[i].t_start;
+  if (m->wind.turb.enabled && m->wind.turb.t_start < t) t = m->wind.turb.t_start;
+  return isfinite(t) ? t : 0.0;
+}
+
+// ---------------------------------------------------------------- timeseries.csv
+
+static const char* const header =
+    "t_s,x_m,y_m,z_m,h_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,p_dps,q_dps,r_dps,"
+    "omega1_radps,omega2_radps,omega3_radps,omega4_radps,x_cmd_m,y_cmd_m,z_cmd_m,"
+    "roll_cmd_deg,pitch_cmd_deg,yaw_cmd_deg,thrust_cmd_N,"
+    "shear_x_mps,shear_y_mps,shear_z_mps,gust_x_mps,gust_y_mps,gust_z_mps,"
+    "turb_x_mps,turb_y_mps,turb_z_mps,wind_x_mps,wind_y_mps,wind_z_mps,"
+    "airspeed_x_mps,airspeed_y_mps,airspeed_z_mps\n";
+
+static void write_row(FILE* f, const qw_data* d) {
+  double v[40];
+  int k = 0;
+  v[k++] = d->time;
+  for (int i = 0; i < 3; i++) v[k++] = d->body.pos[i];
+  v[k++] = -d->body.pos[2];
+  for (int i = 0; i < 3; i++) v[k++] = d->body.vel[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->euler[i] * QWIO_DEG;
+  for (int i = 0; i < 3; i++) v[k++] = d->body.rate[i] * QWIO_DEG;
+  for (int i = 0; i < 4; i++) v[k++] = d->omega[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->ref_pos[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->att_cmd[i] * QWIO_DEG;
+  v[k++] = d->u[0];
+  for (int i = 0; i < 3; i++) v[k++] = d->wind.shear[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->wind.gust[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->wind.turb[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->wind.total[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->airspeed[i];
+  char line[40 * 24];
+  size_t n = 0;
+  for (int i = 0; i < k; i++) {
+    int w = snprintf(line + n, sizeof line - n, i ? ",%.9g" : "%.9g", v[i] + 0.0);  // no -0
+    n += (size_t)w;
+  }
+  line[n++] = '\n';
+  fwrite(line, 1, n, f);
+}
+
+// the time series of a run being flown
+typedef struct series {
+  FILE* f;        // NULL: none
+  char* buf;
+  uint64_t every;  // a row every this many steps
+} series;
+
+// out_dir: scenario.cfg now, no stale summary.json, timeseries.csv opened
+static int open_folder(const qw_model* m, const char* out_dir, series* ts, char* err,
+                       size_t err_sz) {
+  char path[QWIO_PATH];
+  if (qwio_mkdir_p(out_dir, err, err_sz)) return -1;
+  qwio_join(path, sizeof path, out_dir, "scenario.cfg");
+  FILE* sc = fopen(path, "w");
+  if (!sc || qwio_write_scenario(sc, m) || fclose(sc)) {
+    qwio_set_err(err, err_sz, "cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  // a stale summary from an earlier run must not outlive this one
+  qwio_join(path, sizeof path, out_dir, "summary.json");
+  remove(path);
+  if (!(m->scn.log_rate > 0.0)) return 0;
+  qwio_join(path, sizeof path, out_dir, "timeseries.csv");
+  ts->f = fopen(path, "w");
+  if (!ts->f) {
+    qwio_set_err(err, err_sz, "cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  ts->buf = malloc(1 << 16);
+  if (ts->buf) setvbuf(ts->f, ts->buf, _IOFBF, 1 << 16);
+  fputs(header, ts->f);
+  double ev = 1.0 / (m->scn.log_rate * m->scn.dt);
+  ts->every = ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
+  return 0;
+}
+
+static int close_series(series* ts, const char* out_dir, char* err, size_t err_sz) {
+  if (!ts->f) return 0;
+  int bad = ferror(ts->f) != 0;
+  bad |= fclose(ts->f) != 0;
+  free(ts->buf);
+  if (bad) {
+    qwio_set_err(err, err_sz, "cannot write '%s/timeseries.csv': %s", out_dir, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- the flight
+
+int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result* r, char* err,
+             size_t err_sz) {
+  memset(r, 0, sizeof *r);
+  series ts = {NULL, NULL, 0};
+  if (out_dir && open_folder(m, out_dir, &ts, err, err_sz)) return -1;
+  qw_data d;
+  qw_reset(m, &d, seed);
+  qw_stats_init(&r->stats);
+  uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
+  if (ts.f) write_row(ts.f, &d);
+  double t0 = qwio_now_s();
+  int rc = QW_OK;
+  for (uint64_t i = 1; i <= n; i++) {
+    rc = qw_step(m, &d);
+    if (ts.f && (i % ts.every == 0 || rc)) write_row(ts.f, &d);
+    if (rc) break;
+    qw_stats_add(m, &d, &r->stats);
+  }
+  r->wall_s = qwio_now_s() - t0;
+  r->diverged = rc;
+  r->t_end = d.time;
+  r->steps = d.step;
+  if (rc)
+    snprintf(r->state, sizeof r->state,
+             "position (%.4g, %.4g, %.4g) m, velocity (%.4g, %.4g, %.4g) m/s, "
+             "roll %.4g pitch %.4g yaw %.4g deg, rates (%.4g, %.4g, %.4g) deg/s",
+             d.body.pos[0], d.body.pos[1], d.body.pos[2], d.body.vel[0], d.body.vel[1],
+             d.body.vel[2], d.euler[0] * QWIO_DEG, d.euler[1] * QWIO_DEG, d.euler[2] * QWIO_DEG,
+             d.body.rate[0] * QWIO_DEG, d.body.rate[1] * QWIO_DEG, d.body.rate[2] * QWIO_DEG);
+  if (close_series(&ts, out_dir, err, err_sz)) return -1;
+  if (out_dir && qwio_write_summary(out_dir, m, seed, r, err, err_sz)) return -1;
+  return 0;
+}
+
+// ---------------------------------------------------------------- summary.json
+
+static void jxyz(FILE* f, const char* name, const char* const k[3], const double v[3]) {
+  fprintf(f, "  \"%s\": {", name);
+  for (int i = 0; i < 3; i++) {
+    fprintf(f, "%s\"%s\": ", i ? ", " : "", k[i]);
+    qwio_json_num(f, v[i]);
+  }
+  fputs("},\n", f);
+}
+
+// "  "key": value" and what follows it
+static void jfield(FILE* f, const char* key, double v, const char* after) {
+  fprintf(f, "  \"%s\": ", key);
+  qwio_json_num(f, v);
+  fputs(after, f);
+}
+
+static void write_summary_text(FILE* f, const qw_model* m, uint64_t seed, const qwio_result* r) {
+  static const char* const xyz[3] = {"x", "y", "z"};
+  static const char* const rpy[3] = {"roll", "pitch", "yaw"};
+  const qw_stats* s = &r->stats;
+  int any = s->err_norm.n > 0;
+  double std[3], mean[3], am[3], as[3];
+  for (int i = 0; i < 3; i++) {
+    std[i] = qw_stat_std(&s->pos_err[i]);
+    mean[i] = s->pos_err[i].n > 0 ? s->pos_err[i].mean : NAN;
+    am[i] = s->euler[i].n > 0 ? s->euler[i].mean * QWIO_DEG : NAN;
+    as[i] = qw_stat_std(&s->euler[i]) * QWIO_DEG;
+  }
+  fprintf(f, "{\n  \"quadwind_version\": \"%s\",\n", QW_VERSION_STRING);
+  fprintf(f, "  \"scenario\": \"%s\",\n  \"case\": \"%s\",\n", qwio_scenario_name(m),
+          qw_aero_case_name(&m->aero));
+  fprintf(f, "  \"seed\": %llu,\n", (unsigned long long)seed);
+  fputs("  \"window_s\": [", f);
+  qwio_json_num(f, any ? s->t0 : NAN);
+  fputs(", ", f);
+  qwio_json_num(f, any ? s->t1 : NAN);
+  fprintf(f, "],\n  \"samples\": %.0f,\n", s->err_norm.n);
+  jxyz(f, "position_std_m", xyz, std);
+  jxyz(f, "position_mean_error_m", xyz, mean);
+  jfield(f, "max_position_error_m", any ? s->err_norm.max : NAN, ",\n");
+  jxyz(f, "attitude_mean_deg", rpy, am);
+  jxyz(f, "attitude_std_deg", rpy, as);
+  fprintf(f, "  \"diverged\": %s,\n", r->diverged ? "true" : "false");
+  if (r->diverged)
+    fprintf(f, "  \"divergence\": {\"time_s\": %.9g, \"reason\": \"%s\"},\n", r->t_end,
+            qw_divergence_name(r->diverged));
+  else
+    fputs("  \"divergence\": null,\n", f);
+  fprintf(f, "  \"wind_onset_s\": %.9g,\n", qwio_wind_onset(m));
+  fprintf(f, "  \"duration_s\": %.9g,\n  \"steps\": %llu,\n  \"wall_time_s\": %.6f\n}\n",
+          m->scn.duration, (unsigned long long)r->steps, r->wall_s);
+}
+
+int qwio_write_summary(const char* dir, const qw_model* m, uint64_t seed, const qwio_result* r,
+                       char* err, size_t err_sz) {
+  char path[QWIO_PATH];
+  qwio_join(path, sizeof path, dir, "summary.json");
+  qwio_atomic a;
+  if (qwio_atomic_open(&a, path, err, err_sz)) return -1;
+  write_summary_text(a.f, m, seed, r);
+  return qwio_atomic_commit(&a, err, err_sz) ? -1 : 0;
+}

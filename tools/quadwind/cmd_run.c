@@ -1,0 +1,46 @@
+// `quadwind run`: fly one scenario and write its folder (io: qwio_run).
+#include <stdio.h>
+
+#include "cmd.h"
+
+static const char* const usage_run =
+    "usage: quadwind run [FILE] [--set KEY=VALUE]... [--seed N] [--out DIR]\n"
+    "                    [--preset hover|track] [--case none|flapping|drag|both]\n"
+    "\n"
+    "Flies one scenario and writes DIR/timeseries.csv, DIR/scenario.cfg (every\n"
+    "parameter used) and DIR/summary.json (docs/output.md).\n"
+    "  FILE              scenario file (libconfig syntax); without it the paper's defaults\n"
+    "  --preset NAME     start from the paper's hover (default) or track scenario\n"
+    "  --case NAME       aero case: none, flapping, drag, both (default: both)\n"
+    "  --set KEY=VALUE   override any parameter (quadwind params lists them)\n"
+    "  --seed N          turbulence seed (default 1)\n"
+    "  --out DIR         output folder (default results/run)\n";
+
+int qwc_cmd_run(int argc, char** argv) {
+  qwc_args a;
+  int rc = qwc_args_get(argc, argv, "run", "FILE --set --seed --out --preset --case", usage_run,
+                        "results/run", &a);
+  if (rc >= 0) return rc;
+  qw_model m;
+  if (qwc_model_build(&a, "run", &m)) return 2;
+  char err[1024];
+  qwio_result r;
+  if (qwio_run(&m, a.seed, a.out, &r, err, sizeof err)) {
+    fprintf(stderr, "quadwind run: %s\n", err);
+    return 2;
+  }
+  if (r.diverged) {
+    fprintf(stderr, "quadwind run: diverged at t = %.4f s: %s; %s\n", r.t_end,
+            qw_divergence_name(r.diverged), r.state);
+    if (m.scn.log_rate > 0.0)
+      fprintf(stderr, "quadwind run: the time series up to then is in %s/timeseries.csv\n", a.out);
+    return 3;
+  }
+  printf("%s, case %s, seed %llu: %.0f s in %.3f s; position std x %.4f y %.4f z %.5f m, "
+         "pitch std %.4f deg\nresults in %s/\n",
+         qwio_scenario_name(&m), qw_aero_case_name(&m.aero), (unsigned long long)a.seed,
+         m.scn.duration, r.wall_s, qw_stat_std(&r.stats.pos_err[0]),
+         qw_stat_std(&r.stats.pos_err[1]), qw_stat_std(&r.stats.pos_err[2]),
+         qw_stat_std(&r.stats.euler[1]) * QWIO_DEG, a.out);
+  return 0;
+}

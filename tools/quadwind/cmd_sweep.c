@@ -1,0 +1,282 @@
+// `quadwind sweep`: run a campaign file, write runs.csv as runs finish, and
+// aggregate.csv / aggregate.json at the end; --resume picks an interrupted
+// campaign up from runs.csv. See docs/campaigns.md. The campaign library does
+// the work (loading, flying, the results folder); this file is the options,
+// the signals, the progress line and the messages.
+#include <math.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "campaign.h"
+#include "cmd.h"
+#include "qwio_util.h"
+
+static const char* const usage_sweep =
+    "usage: quadwind sweep FILE [--jobs N] [--out DIR] [--resume] [--force] [--dry-run]\n"
+    "\n"
+    "Runs the campaign in FILE (docs/campaigns.md): every parameter point of its\n"
+    "sweeps, each with its number of seeds, statistics only. Writes DIR/runs.csv\n"
+    "(one row per run, written as each finishes), DIR/aggregate.csv and\n"
+    "DIR/aggregate.json (mean, std and 95% confidence interval over the seeds of\n"
+    "each statistic, and the diverged share, per parameter point), DIR/campaign.json\n"
+    "and DIR/base.cfg.\n"
+    "  --jobs N     worker threads (default: all cores; under MPI, the cores of each\n"
+    "               machine shared among its ranks)\n"
+    "  --out DIR    output folder (default results/sweep/NAME)\n"
+    "  --resume     continue the campaign in DIR from its runs.csv\n"
+    "  --force      allow more than 100000 runs, and start over in a DIR that holds\n"
+    "               a campaign\n"
+    "  --dry-run    check FILE, print the number of runs, fly nothing\n"
+    "Exit codes: 0 done (diverged runs are results, not errors), 1 cannot write the\n"
+    "results, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (continue with --resume).\n"
+    "Under mpirun (MPI build), the runs are shared among the ranks.\n";
+
+// set by the signal handler: the signal number
+static atomic_int g_stop;
+
+static void on_signal(int sig) { atomic_store(&g_stop, sig); }
+
+typedef struct opts {
+  const char* file;
+  const char* out;
+  int jobs;
+  int resume, force, dry;
+} opts;
+
+static int parse_opts(int argc, char** argv, opts* o, int say) {
+  memset(o, 0, sizeof *o);
+  for (int i = 2; i < argc; i++) {
+    const char* s = argv[i];
+    if (qwc_is_help(s)) {
+      if (say) fputs(usage_sweep, stdout);
+      return 1;
+    } else if (!strcmp(s, "--jobs") || !strcmp(s, "-j")) {
+      char* end = NULL;
+      long v = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : 0;
+      if (i + 1 >= argc || *end || v < 1 || v > 4096) {
+        if (say) fprintf(stderr, "quadwind sweep: --jobs needs a whole number from 1 to 4096\n");
+        return -1;
+      }
+      o->jobs = (int)v;
+      i++;
+    } else if (!strcmp(s, "--out")) {
+      if (i + 1 >= argc) {
+        if (say) fprintf(stderr, "quadwind sweep: --out needs a folder\n");
+        return -1;
+      }
+      o->out = argv[++i];
+    } else if (!strcmp(s, "--resume")) {
+      o->resume = 1;
+    } else if (!strcmp(s, "--force")) {
+      o->force = 1;
+    } else if (!strcmp(s, "--dry-run")) {
+      o->dry = 1;
+    } else if (s[0] != '-' && !o->file) {
+      o->file = s;
+    } else {
+      if (say)
+        fprintf(stderr, "quadwind sweep: unexpected argument '%s' (see quadwind sweep --help)\n", s);
+      return -1;
+    }
+  }
+  if (!o->file) {
+    if (say) fprintf(stderr, "quadwind sweep: a campaign FILE is needed (see quadwind sweep --help)\n");
+    return -1;
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- progress (rank 0)
+
+typedef struct ui {
+  qwc_results res;
+  int tty;
+  double t0;
+} ui;
+
+static int on_rec(void* ctx, const qwc_rec* r) { return qwc_results_add(&((ui*)ctx)->res, r); }
+
+static void fmt_hms(char* buf, size_t sz, double s) {
+  if (!isfinite(s) || s < 0) {
+    snprintf(buf, sz, "--:--");
+    return;
+  }
+  long t = (long)(s + 0.5);
+  if (t >= 3600)
+    snprintf(buf, sz, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    snprintf(buf, sz, "%ld:%02ld", t / 60, t % 60);
+}
+
+static void progress(ui* u, int final) {
+  if (!u->tty) return;
+  const qwc_results* k = &u->res;
+  double el = qwio_now_s() - u->t0;
+  int64_t total = qwc_campaign_runs(k->c);
+  double rate = el > 0 ? (double)k->session / el : 0.0;
+  double left = rate > 0 ? (double)(total - k->ndone) / rate : NAN;
+  char eta[32], ela[32];
+  fmt_hms(eta, sizeof eta, left);
+  fmt_hms(ela, sizeof ela, el);
+  fprintf(stderr, "\r  %lld/%lld runs (%.0f%%)  %.1f runs/s  %.3g vehicle-steps/s  elapsed %s  ETA %s   ",
+          (long long)k->ndone, (long long)total, total ? 100.0 * (double)k->ndone / (double)total : 100.0,
+          rate, el > 0 ? (double)k->steps / el : 0.0, ela, final ? "0:00" : eta);
+  if (final) fputc('\n', stderr);
+  fflush(stderr);
+}
+
+static void on_tick(void* ctx) { progress(ctx, 0); }
+
+// ---------------------------------------------------------------- the command
+
+// --dry-run: what the campaign would fly
+static void dry_run(const qwc_campaign* c) {
+  uint64_t steps = 0;
+  for (int64_t p = 0; p < qwc_campaign_points(c); p++) steps += qwc_campaign_steps(c, p);
+  steps *= (uint64_t)qwc_campaign_seeds(c);
+  printf("%s: %lld parameter point%s x %lld seeds = %lld runs, %.4g vehicle-steps at most\n",
+         qwc_campaign_name(c), (long long)qwc_campaign_points(c),
+         qwc_campaign_points(c) == 1 ? "" : "s", (long long)qwc_campaign_seeds(c),
+         (long long)qwc_campaign_runs(c), (double)steps);
+}
+
+// fly the runs not yet done, SIGINT / SIGTERM stopping the start of new ones
+// (a second signal ends the process at once); returns as qwc_campaign_execute,
+// *sig the signal that stopped it (0 if none), *wall the seconds
+static int fly(ui* u, int jobs, int* sig, double* wall, char* err, size_t err_sz) {
+  atomic_store(&g_stop, 0);
+  struct sigaction sa, old_int, old_term;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = (int)SA_RESETHAND;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  u->t0 = qwio_now_s();
+  qwc_exec e;
+  memset(&e, 0, sizeof e);
+  e.c = u->res.c;
+  e.jobs = jobs;
+  e.done = u->res.done;
+  e.stop = &g_stop;
+  e.on_rec = on_rec;
+  e.on_tick = on_tick;
+  e.ctx = u;
+  // collective under MPI: every rank calls it, even with nothing left to fly
+  int rc = qwc_campaign_execute(&e, err, err_sz);
+  *wall = qwio_now_s() - u->t0;
+  *sig = atomic_load(&g_stop);
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  return rc;
+}
+
+// rank 0 after the flights: the files and the closing message; the exit code
+static int finish(ui* u, const opts* o, const qwc_mpi* mp, int jobs, int rc, int sig, double wall,
+                  char* err, size_t err_sz) {
+  qwc_results* k = &u->res;
+  const qwc_campaign* c = k->c;
+  int64_t runs = qwc_campaign_runs(c);
+  if (u->tty) progress(u, 1);
+  if (qwc_results_close(k, err, err_sz) || rc < 0) {
+    fprintf(stderr, "quadwind sweep: %s\n", err);
+    return 1;
+  }
+  if (k->ndone != runs) {
+    // sig 0: another rank was stopped
+    int s = sig ? sig : SIGTERM;
+    fprintf(stderr, "quadwind sweep: stopped by %s: %lld of %lld runs done and kept in %s; "
+            "continue with: quadwind sweep %s --out %s --resume\n",
+            sig == 0 ? "a signal to another rank" : s == SIGTERM ? "SIGTERM" : "SIGINT",
+            (long long)k->ndone, (long long)runs, k->runs_path, o->file, k->dir);
+    return 128 + s;
+  }
+  // complete: runs.csv in run order, then the aggregates
+  if (qwc_results_finish(k, err, err_sz)) {
+    fprintf(stderr, "quadwind sweep: %s\n", err);
+    return 1;
+  }
+  char where[64] = "";
+  if (mp->size > 1)
+    snprintf(where, sizeof where, "%d ranks x %d threads", mp->size, jobs);
+  else
+    snprintf(where, sizeof where, "%d thread%s", jobs, jobs > 1 ? "s" : "");
+  printf("%s: %lld runs (%lld points x %lld seeds), %lld diverged", qwc_campaign_name(c),
+         (long long)runs, (long long)qwc_campaign_points(c), (long long)qwc_campaign_seeds(c),
+         (long long)k->ndiverged);
+  if (k->nresumed) printf(", %lld from an earlier invocation", (long long)k->nresumed);
+  printf("\n%lld flown in %.2f s on %s: %.3g vehicle-steps/s\nresults in %s/\n",
+         (long long)k->session, wall, where, wall > 0 ? (double)k->steps / wall : 0.0, k->dir);
+  return 0;
+}
+
+// under mpirun but built without MPI: say so rather than run K copies
+static int mpi_missing(const qwc_mpi* mp) {
+  const char* ws = mp->active ? NULL : getenv("OMPI_COMM_WORLD_SIZE");
+  if (!ws || atoi(ws) <= 1) return 0;
+  fprintf(stderr, "quadwind sweep: started by mpirun with %s ranks, but this quadwind was "
+          "built without MPI (cmake -DQUADWIND_MPI=ON)\n", ws);
+  return 1;
+}
+
+static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
+  int root = mp->rank == 0;
+  opts o;
+  int pr = parse_opts(argc, argv, &o, root);
+  if (pr) return pr > 0 ? 0 : 2;
+  if (mpi_missing(mp)) return 2;
+  char err[2048];
+  qwc_campaign* c = NULL;
+  if (qwc_campaign_load(o.file, o.force, &c, err, sizeof err)) {
+    if (root) fprintf(stderr, "quadwind sweep: %s\n", err);
+    return 2;
+  }
+  if (o.dry) {
+    if (root) dry_run(c);
+    qwc_campaign_free(c);
+    return 0;
+  }
+  int jobs = o.jobs;
+  if (jobs < 1) {
+    jobs = qwc_ncores() / (mp->local_size > 0 ? mp->local_size : 1);
+    if (jobs < 1) jobs = 1;
+  }
+  char dir[1024];
+  if (o.out)
+    snprintf(dir, sizeof dir, "%s", o.out);
+  else
+    snprintf(dir, sizeof dir, "results/sweep/%s", qwc_campaign_name(c));
+  ui u;
+  memset(&u, 0, sizeof u);
+  u.res.c = c;
+  int code = 0;
+  if (root) {
+    code = qwc_results_init(&u.res, c, dir, err, sizeof err) ? 1
+                                                             : qwc_results_open(&u.res, o.resume, o.force, err, sizeof err);
+    if (code) fprintf(stderr, "quadwind sweep: %s\n", err);
+  }
+  qwc_mpi_bcast_int(mp, &code);
+  if (code == 0) {
+    u.tty = root && isatty(STDERR_FILENO);
+    int sig = 0;
+    double wall = 0.0;
+    int rc = fly(&u, jobs, &sig, &wall, err, sizeof err);
+    if (root) code = finish(&u, &o, mp, jobs, rc, sig, wall, err, sizeof err);
+    qwc_mpi_bcast_int(mp, &code);
+  }
+  qwc_results_free(&u.res);
+  qwc_campaign_free(c);
+  return code;
+}
+
+int qwc_cmd_sweep(int argc, char** argv) {
+  qwc_mpi mp;
+  qwc_mpi_begin(&argc, &argv, &mp);
+  int rc = sweep_main(argc, argv, &mp);
+  qwc_mpi_end(&mp);
+  return rc;
+}

@@ -1,0 +1,420 @@
+// `quadwind wind`: step the wind of a scenario on its own and write it as CSV.
+// The stepping is the library's (qw_wind_prepare, qw_wind_advance, qw_wind_eval), in the
+// order qw_step uses, so a path with one row per step (a run's timeseries.csv logged at
+// scenario.log_rate = 1/dt) gives the run's wind for the same seed.
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "qwio_util.h"
+
+static const char* const usage =
+    "usage: quadwind wind [FILE] [--set KEY=VALUE]... [--seed N] [--duration T] [--dt S]\n"
+    "                     [--rate HZ] [--at X,Y,Z] [--vel VX,VY,VZ] [--path FILE.csv]\n"
+    "                     [--preset hover|track] [--out FILE.csv]\n"
+    "\n"
+    "Writes the wind of a scenario alone, earth NED (air velocity, m/s): shear, gusts,\n"
+    "turbulence and the total, plus the turbulence in its own axes (u, v, w), its angular\n"
+    "rates and parameters (docs/wind.md, \"Wind export\").\n"
+    "  FILE              scenario file; without it the paper's defaults\n"
+    "  --set KEY=VALUE   override any parameter (quadwind params lists them)\n"
+    "  --seed N          turbulence seed (default 1, as quadwind run)\n"
+    "  --duration T      seconds of wind (default scenario.duration, or the path's end)\n"
+    "  --dt S            step of the wind (default scenario.dt)\n"
+    "  --rate HZ         rows per second (default scenario.log_rate; 0: every step)\n"
+    "  --at X,Y,Z        fixed point, earth NED, m (default scenario.init_pos)\n"
+    "  --vel VX,VY,VZ    velocity at that point, earth NED, m/s (default 0: at rest)\n"
+    "  --path FILE.csv   fly a path instead: columns t_s, x_m, y_m, z_m and optionally\n"
+    "                    vx_mps, vy_mps, vz_mps (a run's timeseries.csv); linear between rows\n"
+    "  --preset NAME     start from the paper's hover (default) or track scenario\n"
+    "  --out FILE.csv    output (default results/wind.csv; - for standard output)\n";
+
+static const char* const header =
+    "t_s,x_m,y_m,z_m,h_m,v_air_mps,shear_x_mps,shear_y_mps,shear_z_mps,"
+    "gust_x_mps,gust_y_mps,gust_z_mps,turb_x_mps,turb_y_mps,turb_z_mps,"
+    "wind_x_mps,wind_y_mps,wind_z_mps,wind_speed_mps,turb_u_mps,turb_v_mps,turb_w_mps,"
+    "turb_p_radps,turb_q_radps,turb_r_radps,sigma_u_mps,sigma_v_mps,sigma_w_mps,"
+    "L_u_m,L_v_m,L_w_m\n";
+
+// a path: n rows of t, position, velocity
+typedef struct path {
+  int n;
+  double* t;
+  double (*p)[3];
+  double (*v)[3];
+} path;
+
+static void path_free(path* p) {
+  free(p->t);
+  free(p->p);
+  free(p->v);
+  memset(p, 0, sizeof *p);
+}
+
+// split a CSV line in place; returns the field count
+static int split(char* line, char** f, int max) {
+  int n = 0;
+  char* s = line;
+  while (n < max) {
+    f[n++] = s;
+    char* c = strchr(s, ',');
+    if (!c) break;
+    *c = '\0';
+    s = c + 1;
+  }
+  char* e = f[n - 1] + strlen(f[n - 1]);
+  while (e > f[n - 1] && (e[-1] == '\n' || e[-1] == '\r')) *--e = '\0';
+  return n;
+}
+
+static const char* const path_cols[7] = {"t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"};
+
+// room for one more row; 0, or -1 (out of memory)
+static int path_grow(path* p, int* cap_rows) {
+  if (p->n < *cap_rows) return 0;
+  *cap_rows = *cap_rows ? 2 * *cap_rows : 1024;
+  double* t = realloc(p->t, sizeof(double) * (size_t)*cap_rows);
+  if (t) p->t = t;
+  double(*pp)[3] = realloc(p->p, sizeof(double[3]) * (size_t)*cap_rows);
+  if (pp) p->p = pp;
+  double(*vv)[3] = realloc(p->v, sizeof(double[3]) * (size_t)*cap_rows);
+  if (vv) p->v = vv;
+  return t && pp && vv ? 0 : -1;
+}
+
+// one data row (fields fld[0..nf-1], columns col) onto p; 0, or -1 with a message
+static int path_row(path* p, char** fld, int nf, const int col[7], const char* file, int lineno,
+                    char* err, size_t err_sz) {
+  double val[7] = {0};
+  for (int k = 0; k < 7; k++) {
+    if (col[k] < 0) continue;
+    char* end = NULL;
+    if (col[k] >= nf || (val[k] = strtod(fld[col[k]], &end), end == fld[col[k]]) ||
+        !isfinite(val[k])) {
+      snprintf(err, err_sz, "%s:%d: column '%s': not a number", file, lineno, path_cols[k]);
+      return -1;
+    }
+  }
+  if (p->n > 0 && !(val[0] > p->t[p->n - 1])) {
+    snprintf(err, err_sz, "%s:%d: t_s must increase", file, lineno);
+    return -1;
+  }
+  p->t[p->n] = val[0];
+  for (int i = 0; i < 3; i++) {
+    p->p[p->n][i] = val[1 + i];
+    p->v[p->n][i] = val[4 + i];
+  }
+  p->n++;
+  return 0;
+}
+
+// velocity from the positions (central differences)
+static void path_velocity(path* p) {
+  for (int r = 0; r < p->n; r++) {
+    int a = r > 0 ? r - 1 : r, b = r + 1 < p->n ? r + 1 : r;
+    for (int i = 0; i < 3; i++)
+      p->v[r][i] = b > a ? (p->p[b][i] - p->p[a][i]) / (p->t[b] - p->t[a]) : 0.0;
+  }
+}
+
+static int path_load(const char* file, path* p, char* err, size_t err_sz) {
+  memset(p, 0, sizeof *p);
+  FILE* f = fopen(file, "r");
+  if (!f) {
+    snprintf(err, err_sz, "%s: cannot read the file: %s", file, strerror(errno));
+    return -1;
+  }
+  int col[7] = {-1, -1, -1, -1, -1, -1, -1};
+  char* line = NULL;
+  size_t cap = 0;
+  char* fld[256];
+  int rc = -1, cap_rows = 0, lineno = 1;
+  if (getline(&line, &cap, f) < 0) {
+    snprintf(err, err_sz, "%s: empty file", file);
+    goto done;
+  }
+  int nf = split(line, fld, 256);
+  for (int i = 0; i < nf; i++)
+    for (int k = 0; k < 7; k++)
+      if (strcmp(fld[i], path_cols[k]) == 0) col[k] = i;
+  for (int k = 0; k < 4; k++)
+    if (col[k] < 0) {
+      snprintf(err, err_sz, "%s:1: no column '%s' in the header", file, path_cols[k]);
+      goto done;
+    }
+  while (getline(&line, &cap, f) >= 0) {
+    lineno++;
+    if (line[0] == '\n' || line[0] == '\0') continue;
+    nf = split(line, fld, 256);
+    if (path_grow(p, &cap_rows)) {
+      snprintf(err, err_sz, "%s: out of memory", file);
+      goto done;
+    }
+    if (path_row(p, fld, nf, col, file, lineno, err, err_sz)) goto done;
+  }
+  if (p->n < 1) {
+    snprintf(err, err_sz, "%s: no rows", file);
+    goto done;
+  }
+  if (col[4] < 0 || col[5] < 0 || col[6] < 0) path_velocity(p);
+  rc = 0;
+done:
+  free(line);
+  fclose(f);
+  if (rc) path_free(p);
+  return rc;
+}
+
+// position and velocity at t (linear between rows, held beyond the ends)
+static void path_at(const path* p, double t, int* hint, double pos[3], double vel[3]) {
+  int k = *hint;
+  if (k >= p->n - 1) k = p->n - 2 > 0 ? p->n - 2 : 0;
+  while (k > 0 && p->t[k] > t) k--;
+  while (k + 1 < p->n - 1 && p->t[k + 1] <= t) k++;
+  *hint = k;
+  if (p->n == 1 || t <= p->t[0]) {
+    memcpy(pos, p->p[0], sizeof(double[3]));
+    memcpy(vel, p->v[0], sizeof(double[3]));
+    return;
+  }
+  if (t >= p->t[p->n - 1]) {
+    memcpy(pos, p->p[p->n - 1], sizeof(double[3]));
+    memcpy(vel, p->v[p->n - 1], sizeof(double[3]));
+    return;
+  }
+  double f = (t - p->t[k]) / (p->t[k + 1] - p->t[k]);
+  for (int i = 0; i < 3; i++) {
+    pos[i] = f == 0.0 ? p->p[k][i] : p->p[k][i] + f * (p->p[k + 1][i] - p->p[k][i]);
+    vel[i] = f == 0.0 ? p->v[k][i] : p->v[k][i] + f * (p->v[k + 1][i] - p->v[k][i]);
+  }
+}
+
+static int parse_vec3(const char* s, double v[3]) {
+  char* end = NULL;
+  for (int i = 0; i < 3; i++) {
+    errno = 0;
+    v[i] = strtod(s, &end);  // NOLINT(clang-analyzer-core.NonNullParamChecker): set when the option takes a value
+    if (end == s || errno || !isfinite(v[i])) return -1;
+    s = end;
+    if (i < 2) {
+      if (*s != ',') return -1;
+      s++;
+    }
+  }
+  return *s ? -1 : 0;
+}
+
+static int parse_num(const char* s, double* v) {
+  char* end = NULL;
+  errno = 0;
+  *v = strtod(s, &end);  // NOLINT(clang-analyzer-core.NonNullParamChecker): set when the option takes a value
+  return (end == s || *end || errno || !isfinite(*v)) ? -1 : 0;
+}
+
+static void write_row(FILE* f, const qw_data* d, const double pos[3]) {
+  const qw_wind_sample* w = &d->wind;
+  double v[31];
+  int k = 0;
+  v[k++] = d->time;
+  for (int i = 0; i < 3; i++) v[k++] = pos[i];
+  v[k++] = -pos[2];
+  v[k++] = d->turb_v;
+  for (int i = 0; i < 3; i++) v[k++] = w->shear[i];
+  for (int i = 0; i < 3; i++) v[k++] = w->gust[i];
+  for (int i = 0; i < 3; i++) v[k++] = w->turb[i];
+  for (int i = 0; i < 3; i++) v[k++] = w->total[i];
+  v[k++] = sqrt(w->total[0] * w->total[0] + w->total[1] * w->total[1] + w->total[2] * w->total[2]);
+  for (int i = 0; i < 3; i++) v[k++] = w->turb_uvw[i];
+  for (int i = 0; i < 3; i++) v[k++] = w->turb_pqr[i];
+  for (int i = 0; i < 3; i++) v[k++] = d->turb.started ? d->turb.sigma[i] : 0.0;
+  for (int i = 0; i < 3; i++) v[k++] = d->turb.started ? d->turb.length[i] : 0.0;
+  for (int i = 0; i < k; i++) fprintf(f, i ? ",%.9g" : "%.9g", v[i] + 0.0);
+  fputc('\n', f);
+}
+
+// ---------------------------------------------------------------- options
+
+typedef struct wind_opts {
+  qwc_args a;  // FILE, --set, --seed, --preset, --out
+  const char* path_file;
+  double duration, dt, rate, at[3], vel[3];
+  int has_at;
+} wind_opts;
+
+// the value of option s (it takes one); 1 if the value is not valid
+static int take(wind_opts* o, const char* s, const char* val) {
+  if (!strcmp(s, "--seed")) return qwc_parse_seed(val, &o->a.seed) ? 1 : 0;
+  if (!strcmp(s, "--duration")) return parse_num(val, &o->duration) || !(o->duration > 0.0);
+  if (!strcmp(s, "--dt")) return parse_num(val, &o->dt) || !(o->dt > 0.0);
+  if (!strcmp(s, "--rate")) return parse_num(val, &o->rate) || o->rate < 0.0;
+  if (!strcmp(s, "--at")) {
+    o->has_at = 1;
+    return parse_vec3(val, o->at) ? 1 : 0;
+  }
+  if (!strcmp(s, "--vel")) return parse_vec3(val, o->vel) ? 1 : 0;
+  if (!strcmp(s, "--path")) o->path_file = val;
+  else if (!strcmp(s, "--out")) o->a.out = val;
+  else o->a.preset = val;  // --preset
+  return 0;
+}
+
+// 0 to go on, or 1 with *rc the exit code (usage printed, or a message)
+static int parse_opts(int argc, char** argv, wind_opts* o, int* rc) {
+  static const char* const valued[] = {"--set", "--seed", "--duration", "--dt", "--rate",
+                                       "--at", "--vel", "--path", "--out", "--preset"};
+  memset(o, 0, sizeof *o);
+  o->a.out = "results/wind.csv";
+  o->a.seed = 1;
+  o->duration = o->dt = o->rate = -1.0;
+  *rc = 2;
+  for (int i = 2; i < argc; i++) {
+    const char* s = argv[i];
+    const char* val = i + 1 < argc ? argv[i + 1] : NULL;
+    if (qwc_is_help(s)) return fputs(usage, stdout), *rc = 0, 1;
+    size_t v = 0;
+    while (v < sizeof valued / sizeof valued[0] && strcmp(s, valued[v]) != 0) v++;
+    if (v == sizeof valued / sizeof valued[0]) {
+      if (s[0] == '-' || o->a.file) {
+        fprintf(stderr, "quadwind wind: unexpected argument '%s' (see quadwind wind --help)\n", s);
+        return 1;
+      }
+      o->a.file = s;
+      continue;
+    }
+    if (!val) return fprintf(stderr, "quadwind wind: %s needs a value\n", s), 1;
+    if (v == 0) {  // --set
+      if (o->a.n_sets >= QWC_MAX_SETS)
+        return fprintf(stderr, "quadwind wind: more than %d --set options\n", QWC_MAX_SETS), 1;
+      o->a.sets[o->a.n_sets++] = val;
+    } else if (take(o, s, val)) {
+      fprintf(stderr, "quadwind wind: %s '%s' is not valid (see quadwind wind --help)\n", s, val);
+      return 1;
+    }
+    i++;
+  }
+  if (o->path_file && (o->has_at || o->vel[0] != 0.0 || o->vel[1] != 0.0 || o->vel[2] != 0.0)) {
+    fprintf(stderr, "quadwind wind: --path and --at/--vel exclude each other\n");
+    return 1;
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- the model
+
+// defaults, preset, file, --set, the path, the command's own step; compiled
+static int build(const wind_opts* o, qw_model* m, path* p) {
+  char err[1024];
+  qwio_origin* org = calloc(1, sizeof *org);
+  if (!org) return -1;
+  int rc = -1;
+  if (qwc_model_begin(&o->a, "wind", m, org)) goto done;
+  if (o->path_file && path_load(o->path_file, p, err, sizeof err)) {
+    fprintf(stderr, "quadwind wind: %s\n", err);
+    goto done;
+  }
+  if (o->dt > 0.0) m->scn.dt = o->dt;
+  if (o->duration > 0.0)
+    m->scn.duration = o->duration;
+  else if (o->path_file && p->t[p->n - 1] < m->scn.duration)
+    m->scn.duration = p->t[p->n - 1];
+  if (o->rate >= 0.0) m->scn.log_rate = o->rate;
+  m->scn.stats_t0 = m->scn.stats_t1 = 0.0;  // no statistics here
+  if (m->scn.log_rate * m->scn.dt > 1.0) m->scn.log_rate = 0.0;  // every step
+  if (qwio_compile(m, org, err, sizeof err)) {
+    fprintf(stderr, "quadwind wind: %s\n", err);
+    goto done;
+  }
+  if (!(m->scn.duration > 0.0)) {
+    fprintf(stderr, "quadwind wind: the duration must be above 0 s\n");
+    goto done;
+  }
+  rc = 0;
+done:
+  free(org);
+  return rc;
+}
+
+// the output file (its folder made), or stdout for "-"; NULL after a message
+static FILE* open_out(const char* out) {
+  if (!strcmp(out, "-")) return stdout;
+  char dir[1024], err[1024];
+  snprintf(dir, sizeof dir, "%s", out);
+  char* slash = strrchr(dir, '/');
+  if (slash && slash != dir) {
+    *slash = '\0';
+    if (qwio_mkdir_p(dir, err, sizeof err)) {
+      fprintf(stderr, "quadwind wind: %s\n", err);
+      return NULL;
+    }
+  }
+  FILE* f = fopen(out, "w");
+  if (!f) fprintf(stderr, "quadwind wind: cannot write '%s': %s\n", out, strerror(errno));
+  return f;
+}
+
+// ---------------------------------------------------------------- the wind
+
+// step the wind of m (init_pos, init_vel: where it starts) along the path (or
+// at the point) and write its rows to f
+static int fly(const qw_model* m, const path* p, uint64_t seed, FILE* f) {
+  qw_data* d = malloc(sizeof *d);
+  if (!d) return -1;
+  int hint = 0;
+  qw_reset(m, d, seed);
+  uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
+  uint64_t every = m->scn.log_rate > 0.0 ? (uint64_t)llround(1.0 / (m->scn.log_rate * m->scn.dt)) : 1;
+  if (every < 1) every = 1;
+  fputs(header, f);
+  write_row(f, d, m->scn.init_pos);
+  for (uint64_t k = 1; k <= n; k++) {
+    // the step as qw_step takes it: V at its start, then the wind's state over it
+    if (p->n) path_at(p, d->time, &hint, d->body.pos, d->body.vel);
+    qw_wind_prepare(m, d);
+    d->step = k;
+    d->time = (double)k * m->scn.dt;
+    qw_wind_advance(m, d);
+    if (p->n) path_at(p, d->time, &hint, d->body.pos, d->body.vel);
+    qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
+    if (k % every == 0) write_row(f, d, d->body.pos);
+  }
+  free(d);
+  return 0;
+}
+
+int qwc_cmd_wind(int argc, char** argv) {
+  wind_opts o;
+  int rc;
+  if (parse_opts(argc, argv, &o, &rc)) return rc;
+  qw_model m;
+  path p = {0, NULL, NULL, NULL};
+  FILE* f = NULL;
+  rc = 2;
+  if (build(&o, &m, &p)) goto done;
+  // start where the path (or the point) starts, as qw_reset does for a run
+  double pos[3], v0[3];
+  int hint = 0;
+  if (o.path_file) {
+    path_at(&p, 0.0, &hint, pos, v0);
+  } else {
+    for (int i = 0; i < 3; i++) {
+      pos[i] = o.has_at ? o.at[i] : m.scn.init_pos[i];
+      v0[i] = o.vel[i];
+    }
+  }
+  for (int i = 0; i < 3; i++) {
+    m.scn.init_pos[i] = pos[i];
+    m.scn.init_vel[i] = v0[i];
+  }
+  f = open_out(o.a.out);
+  if (f && fly(&m, &p, o.a.seed, f) == 0) rc = 0;
+done:
+  if (f && f != stdout && fclose(f) != 0 && rc == 0) {
+    fprintf(stderr, "quadwind wind: cannot write '%s': %s\n", o.a.out, strerror(errno));
+    rc = 2;
+  }
+  path_free(&p);
+  return rc;
+}
