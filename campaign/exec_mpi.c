@@ -93,8 +93,8 @@ int qwc_ranks_serve_begin(qwc_ranks* rk) {
   serve* s = calloc(1, sizeof *s);
   if (!s) return -1;
   rk->mpi = s;
-  s->reqs = calloc((size_t)(2 * rk->size), sizeof *s->reqs);
-  s->greq = malloc((size_t)rk->size * sizeof *s->greq);
+  s->reqs = calloc(2 * (size_t)rk->size, sizeof(MPI_Request));
+  s->greq = malloc((size_t)rk->size * sizeof(MPI_Request));
   s->gbuf = calloc((size_t)rk->size, sizeof *s->gbuf);
   s->rbuf = malloc(QWC_BATCH * sizeof *s->rbuf);
   for (int r = 0; s->greq && r < rk->size; r++) s->greq[r] = MPI_REQUEST_NULL;
@@ -223,7 +223,8 @@ void qwc_ranks_close(qwc_ranks* rk) {
   serve* s = rk->mpi;
   if (rk->rank == 0 && s && s->reqs && s->greq) {
     for (int r = 1; r < rk->size; r++)
-      MPI_Isend(zero, (int)sizeof zero, MPI_BYTE, r, TAG_FINAL, MPI_COMM_WORLD, &s->reqs[s->nreq++]);
+      MPI_Isend(zero, (int)sizeof zero, MPI_BYTE, r, TAG_FINAL, MPI_COMM_WORLD,
+                &s->reqs[s->nreq++]);
     MPI_Waitall(s->nreq, s->reqs, MPI_STATUSES_IGNORE);
     MPI_Waitall(rk->size, s->greq, MPI_STATUSES_IGNORE);
   } else if (rk->rank > 0) {

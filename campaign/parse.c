@@ -98,7 +98,8 @@ static int parse_stats(const config_setting_t* s, const char* file, qwc_campaign
   int ln = qwc_line_of(s);
   if (!qwc_is_list(s))
     return qwio_fail_at(err, err_sz, file, ln,
-                        "stats: expected a list of names, e.g. [\"position_std\", \"attitude_std\"]");
+                        "stats: expected a list of names, e.g. [\"position_std\", "
+                        "\"attitude_std\"]");
   int n = config_setting_length(s);
   if (n == 0) return qwio_fail_at(err, err_sz, file, ln, "stats: empty list");
   int on[QWC_NSTAT] = {0};
@@ -205,7 +206,8 @@ static int whole_int(const config_setting_t* s, long long* v) {
 static int parse_header(qwc_campaign* c, const config_setting_t* const* s, const char* file,
                         char* err, size_t err_sz) {
   if (s[S_NAME] && config_setting_type(s[S_NAME]) != CONFIG_TYPE_STRING)
-    return qwio_fail_at(err, err_sz, file, qwc_line_of(s[S_NAME]), "name: expected a name in quotes");
+    return qwio_fail_at(err, err_sz, file, qwc_line_of(s[S_NAME]),
+                        "name: expected a name in quotes");
   parse_name(c, s[S_NAME], file);
   long long v;
   c->seed = 1;

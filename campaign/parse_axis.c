@@ -254,7 +254,8 @@ static int number_of(const config_setting_t* s, double* v) {
 static int step_count(const char* K, const config_setting_t* s, double f, double tv, double* sv,
                       int64_t* nv, const char* file, char* err, size_t err_sz) {
   int ln = qwc_line_of(s);
-  if (number_of(s, sv)) return qwio_fail_at(err, err_sz, file, ln, "%s: step: expected a number", K);
+  if (number_of(s, sv))
+    return qwio_fail_at(err, err_sz, file, ln, "%s: step: expected a number", K);
   if (*sv == 0.0) return qwio_fail_at(err, err_sz, file, ln, "%s: range step is zero", K);
   if (!isfinite(*sv)) return qwio_fail_at(err, err_sz, file, ln, "%s: range step is not finite", K);
   double span = (tv - f) / *sv;

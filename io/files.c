@@ -91,6 +91,7 @@ int qwio_read_text(const char* path, char** text, size_t* len, char* err, size_t
 // ---------------------------------------------------------------- atomic files
 
 int qwio_atomic_open(qwio_atomic* a, const char* path, char* err, size_t err_sz) {
+  memset(a, 0, sizeof *a);
   snprintf(a->path, sizeof a->path, "%s", path);
   snprintf(a->tmp, sizeof a->tmp, "%s.tmp", path);
   a->f = fopen(a->tmp, "w");

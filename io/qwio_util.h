@@ -33,9 +33,12 @@ double qwio_now_s(void);
 // vsnprintf into err; nothing if err is NULL or err_sz 0
 void qwio_set_err(char* err, size_t err_sz, const char* fmt, ...) QWIO_PRINTF(3, 4);
 
-// "file:line: " and the message into err; returns -1 (return qwio_fail_at(...))
-int qwio_fail_at(char* err, size_t err_sz, const char* file, int line, const char* fmt, ...)
+// "file:line: " and the message into err
+void qwio_err_at(char* err, size_t err_sz, const char* file, int line, const char* fmt, ...)
     QWIO_PRINTF(5, 6);
+// the same as an expression worth -1, for `return qwio_fail_at(err, err_sz, file, line, ...);`
+// (a macro, so that the analysers see the -1)
+#define qwio_fail_at(...) (qwio_err_at(__VA_ARGS__), -1)
 
 // msg without a leading "key: " (for a caller that names the key itself)
 const char* qwio_after_key(const char* msg, const char* key);

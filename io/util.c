@@ -22,8 +22,8 @@ void qwio_set_err(char* err, size_t err_sz, const char* fmt, ...) {
   va_end(ap);
 }
 
-int qwio_fail_at(char* err, size_t err_sz, const char* file, int line, const char* fmt, ...) {
-  if (!err || err_sz == 0) return -1;
+void qwio_err_at(char* err, size_t err_sz, const char* file, int line, const char* fmt, ...) {
+  if (!err || err_sz == 0) return;
   int n = snprintf(err, err_sz, "%s:%d: ", file, line);
   if (n > 0 && (size_t)n < err_sz) {
     va_list ap;
@@ -31,7 +31,6 @@ int qwio_fail_at(char* err, size_t err_sz, const char* file, int line, const cha
     vsnprintf(err + n, err_sz - (size_t)n, fmt, ap);
     va_end(ap);
   }
-  return -1;
 }
 
 const char* qwio_after_key(const char* msg, const char* key) {

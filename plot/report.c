@@ -1,6 +1,6 @@
-// quadwind plot: the study report: report.html (static, relative links, no network) and
-// report.md, from paper_table.csv, each run's summary.json and scenario.cfg,
-// and the figures that exist (docs/figures.md).
+// quadwind plot: the study report, report.html (static, relative links, no
+// network) and report.md side by side, from paper_table.csv, each run's
+// summary.json and scenario.cfg, and the figures that exist (docs/figures.md).
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -413,8 +413,8 @@ static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz
 
 static void write_meta(qwc_rep* r, const char* version, const char* seed, const char* window,
                        const char* run_version) {
-  h_out(r, "<p class=\"meta\">quadwind <b>%s</b> · seed <b>%s</b> · statistics window <b>%s</b> s",
-        version, seed, window);
+  h_out(r, "<p class=\"meta\">quadwind <b>%s</b> · seed <b>%s</b> · statistics window "
+        "<b>%s</b> s", version, seed, window);
   m_out(r, "quadwind **%s** · seed **%s** · statistics window **%s** s", version, seed, window);
   if (run_version[0] && strcmp(run_version, version) != 0) {
     h_out(r, " · runs made with quadwind <b>%s</b>", run_version);

@@ -3,14 +3,17 @@
 # (.cppcheck-suppressions, .clang-tidy); any finding fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-srcs=(src tools/cli examples bench)
+srcs=(src io campaign plot tools examples bench)
 cppcheck --enable=warning,performance,portability --std=c11 --inline-suppr --quiet \
   --error-exitcode=1 --suppressions-list=.cppcheck-suppressions -D__GNUC__ \
-  -Iinclude -Isrc -Itools/cli "${srcs[@]}"
+  -Iinclude -Isrc -Iio/include -Iio -Icampaign -Iplot -Itools/quadwind "${srcs[@]}"
 echo "cppcheck: no findings"
 B=${BUILD_LINT:-build-lint}
-cmake -S . -B "$B" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DQUADWIND_TESTS=OFF >/dev/null
+# MPI on when OpenMPI is installed, so that campaign/exec_mpi.c is checked too
+mpi=OFF; command -v mpicc >/dev/null && mpi=ON
+cmake -S . -B "$B" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DQUADWIND_TESTS=OFF -DQUADWIND_MPI=$mpi >/dev/null
 files=$(find "${srcs[@]}" -name '*.c' | sort)
+[ $mpi = ON ] || files=$(echo "$files" | grep -v 'campaign/exec_mpi\.c$')
 # clang-tidy exits non-zero on any finding (WarningsAsErrors: '*')
 echo "$files" | xargs -P "$(nproc)" -n 4 clang-tidy -p "$B" --quiet 2>/dev/null
 echo "clang-tidy: no findings"

@@ -3,12 +3,10 @@
 // study folder of eight of them with its paper table.
 #include "sample.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "quadwind/io.h"
 #include "qwio_util.h"

@@ -34,6 +34,7 @@ int qwc_cmd_params(int argc, char** argv) {
   }
   int na;
   const qwio_alias* al = qwio_aliases(&na);
-  for (int i = 0; i < na; i++) printf("%-34s %-14s %-28s %s\n", al[i].key, "", al[i].def, al[i].help);
+  for (int i = 0; i < na; i++)
+    printf("%-34s %-14s %-28s %s\n", al[i].key, "", al[i].def, al[i].help);
   return 0;
 }

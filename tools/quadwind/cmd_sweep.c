@@ -255,8 +255,10 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   u.res.c = c;
   int code = 0;
   if (root) {
-    code = qwc_results_init(&u.res, c, dir, err, sizeof err) ? 1
-                                                             : qwc_results_open(&u.res, o.resume, o.force, err, sizeof err);
+    // out of memory: 1; the folder: 0, 1 or 2
+    code = qwc_results_init(&u.res, c, dir, err, sizeof err)
+               ? 1
+               : qwc_results_open(&u.res, o.resume, o.force, err, sizeof err);
     if (code) fprintf(stderr, "quadwind sweep: %s\n", err);
   }
   qwc_mpi_bcast_int(mp, &code);

@@ -365,7 +365,8 @@ static int fly(const qw_model* m, const path* p, uint64_t seed, FILE* f) {
   int hint = 0;
   qw_reset(m, d, seed);
   uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
-  uint64_t every = m->scn.log_rate > 0.0 ? (uint64_t)llround(1.0 / (m->scn.log_rate * m->scn.dt)) : 1;
+  uint64_t every =
+      m->scn.log_rate > 0.0 ? (uint64_t)llround(1.0 / (m->scn.log_rate * m->scn.dt)) : 1;
   if (every < 1) every = 1;
   fputs(header, f);
   write_row(f, d, m->scn.init_pos);
