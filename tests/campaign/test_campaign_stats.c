@@ -15,7 +15,7 @@
 
 #include "quadwind/quadwind.h"
 #include "quadwind/util.h"
-#include "sweep.h"
+#include "campaign.h"
 
 #define NEAR(a, b, tol)                                                                    \
   do {                                                                                     \
