@@ -1,6 +1,7 @@
 // Figures of a run folder and of the paper study: generated gnuplot scripts,
 // one gnuplot process per folder (docs/figures.md).
 #include "plot.h"
+#include "viewer.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -1092,5 +1093,6 @@ int qwc_plot_dir(const char* dir, char* err, size_t err_sz) {
   int study = (join(p, sizeof p, dir, "paper_table.csv") == 0 && qwc_file_nonempty(p)) ||
               (join(p, sizeof p, dir, "hover") == 0 && is_dir(p)) ||
               (join(p, sizeof p, dir, "track") == 0 && is_dir(p));
+  if (!study && qwp_viewer_is_campaign(dir)) return 0;  // no figures; its page: plot/viewer.c
   return study ? qwc_plot_study(dir, err, err_sz) : qwc_plot_run(dir, err, err_sz);
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "plot.h"
+#include "viewer.h"
 
 #define QWC_PATH 4096
 #define QWC_TABLE_ROWS 64
@@ -378,6 +379,7 @@ static int write_run(qwc_rep* r, const char* prefix, const char* heading, const 
   const qwc_figure* figs = qwc_plot_run_figures(&n);
   int shown = write_figures(r, prefix, figs, n);
   if (shown == 0) no_figures_note(r, prefix[0] ? prefix : ".");
+  qwp_viewer_run_section(r->h, r->m, r->base, prefix);  // the 3D replay (plot/viewer.c)
   fprintf(r->h, "</section>\n");
   return shown;
 }
@@ -388,7 +390,7 @@ static const char* const k_css =
     "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;"
     "max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}"
     "h1{margin-bottom:.2em}h2{border-bottom:1px solid #ddd;padding-bottom:.2em;margin-top:2em}"
-    "table{border-collapse:collapse;margin:.8em 0}th,td{border:1px solid #ccc;padding:.25em .6em}"
+    "table{border-collapse:collapse;margin:.8em 0;display:block;overflow-x:auto;max-width:100%}th,td{border:1px solid #ccc;padding:.25em .6em}"
     "th{background:#f4f4f4}td.num{text-align:right;font-variant-numeric:tabular-nums}"
     ".paper{background:#fff7e6}figure{margin:1em 0}figure img{max-width:100%;height:auto;"
     "border:1px solid #eee}figcaption{color:#555;font-size:.92em}"
@@ -583,6 +585,8 @@ int qwc_report_write(const char* study_dir, const char* version, char* err, size
   }
   int study = qwc_file_nonempty(p);
   snprintf(p, sizeof p, "%s/summary.json", study_dir);
+  if (!study && !qwc_file_nonempty(p) && qwp_viewer_is_campaign(study_dir))
+    return qwp_viewer_campaign_page(study_dir, version, err, err_sz);  // plot/viewer.c
   if (!study && !qwc_file_nonempty(p)) {
     set_err(err, err_sz, "%s is neither a study folder (paper_table.csv) nor a run folder "
                          "(summary.json)", study_dir);
