@@ -308,6 +308,22 @@ int qwp_viewer_run_page(const char* run_dir, char* err, size_t err_sz) {
     csv_free(&c);
     return -1;
   }
+  static const char* const needed[] = {
+      "t_s", "x_m", "y_m", "z_m", "x_cmd_m", "y_cmd_m", "z_cmd_m", "roll_deg", "pitch_deg",
+      "yaw_deg", "roll_cmd_deg", "pitch_cmd_deg", "yaw_cmd_deg", "omega1_radps", "omega2_radps",
+      "omega3_radps", "omega4_radps", "shear_x_mps", "shear_y_mps", "shear_z_mps", "gust_x_mps",
+      "gust_y_mps", "gust_z_mps", "turb_x_mps", "turb_y_mps", "turb_z_mps", "wind_x_mps",
+      "wind_y_mps", "wind_z_mps"};
+  for (size_t i = 0; i < sizeof needed / sizeof needed[0]; i++) {
+    int k = 0;
+    while (k < c.cols && strcmp(c.head[k], needed[i]) != 0) k++;
+    if (k == c.cols || c.rows == 0) {
+      if (k == c.cols) set_err(err, err_sz, "%s:1: no column %s", p_ts, needed[i]);
+      else set_err(err, err_sz, "%s has no rows", p_ts);
+      csv_free(&c);
+      return -1;
+    }
+  }
   char* sum = file_nonempty(p_sum) ? read_all(p_sum, NULL, 0) : NULL;
   double arm;
   char layout[16];

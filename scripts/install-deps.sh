@@ -8,5 +8,6 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake pkg-config \
   libconfig-dev libcmocka-dev libfftw3-dev zlib1g-dev \
-  gnuplot-nox openmpi-bin libopenmpi-dev >/dev/null
+  gnuplot-nox openmpi-bin libopenmpi-dev \
+  chromium python3 >/dev/null  # chromium, python3: the viewer test (tests/viewer)
 echo "install-deps: done"

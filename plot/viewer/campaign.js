@@ -2,6 +2,7 @@
 // (aggregate.csv) against each swept parameter (campaign.json), one line per
 // combination of the other parameters' values.
 "use strict";
+// one closure: the page's data, then one plot per statistic and parameter
 (function () {
   var A = QW.json("qw-aggregate"), M = QW.json("qw-campaign") || {}, version = QW.json("qw-version");
   var col = {};

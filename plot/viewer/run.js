@@ -2,6 +2,8 @@
 // hand) linked to interactive time series. Data: #qw-series (timeseries.csv,
 // every stride-th row), #qw-summary (summary.json), #qw-vehicle.
 "use strict";
+// One closure holds the page's state (data, view, time) and its parts below:
+// the replay (camera, drawVehicle, drawWind), the controls and the plots.
 (function () {
   var S = QW.json("qw-series"), sum = QW.json("qw-summary") || {}, veh = QW.json("qw-vehicle");
   var col = {};
@@ -210,7 +212,16 @@
     line(ctx, P, cmdPts, "#000000", 1.2, [6, 4]);
     line(ctx, P, pathPts, "#bbbbbb", 1.5);
     line(ctx, P, pathPts.slice(0, i + 1), "#555555", 1.5);
-    // the vehicle
+    box = drawVehicle(ctx, P, pos, i);
+    if (windOn.checked) drawWind(ctx, P, pos, i);
+    ctx.fillStyle = "#444444";
+    ctx.font = "12px system-ui, sans-serif";
+    ctx.fillText("t = " + T[i].toFixed(2) + " s", 8, 16);
+    updateReadout(i);
+  }
+
+  // arms, rotor discs (far ones first) and body axes; returns the drawn extent
+  function drawVehicle(ctx, P, pos, i) {
     var f = +tilt.value;
     var R = rot(RO[i] * D2R * f, PI_[i] * D2R * f, YA[i] * D2R);
     function at(b) {
@@ -257,15 +268,8 @@
       ctx.arc(pc[0], pc[1], 4, 0, 2 * Math.PI);
       ctx.fill();
     }
-    box = xs.length ? {left: Math.min.apply(null, xs), right: Math.max.apply(null, xs),
-                       top: Math.min.apply(null, ys), bottom: Math.max.apply(null, ys)} : null;
-    if (windOn.checked) drawWind(ctx, P, pos, i);
-    ctx.fillStyle = "#444444";
-    ctx.font = "12px system-ui, sans-serif";
-    ctx.fillText("t = " + T[i].toFixed(2) + " s", 8, 16);
-    ctx.fillText("grid " + QW.fmt(gridStep(), 2) + " m, " + QW.fmt(floorDepth, 3) + " m below the lowest point; " +
-                 "wind: 1 m drawn = " + QW.fmt(1 / wscale, 2) + " m/s", 8, h - 8);
-    updateReadout(i);
+    return xs.length ? {left: Math.min.apply(null, xs), right: Math.max.apply(null, xs),
+                        top: Math.min.apply(null, ys), bottom: Math.max.apply(null, ys)} : null;
   }
 
   // the wind at the vehicle, tip to tail
@@ -288,6 +292,9 @@
      ["turbulence", v3("turb"), QW.C.purple], ["wind", v3("wind"), "#000"]].forEach(function (r) {
       readout.appendChild(QW.el("span", {}, [QW.el("i", {style: "background:" + r[2]}), r[0] + " (" + r[1] + ") m/s"]));
     });
+    readout.appendChild(QW.el("span", {text: "grid " + QW.fmt(gridStep(), 2) + " m, " + QW.fmt(floorDepth, 3) +
+                                            " m below the lowest point flown; wind: 1 m drawn = " +
+                                            QW.fmt(1 / wscale, 2) + " m/s"}));
     readout.appendChild(QW.el("span", {text: "roll " + QW.fmt(RO[i], 3) + "°, pitch " + QW.fmt(PI_[i], 3) +
                                             "°, yaw " + QW.fmt(YA[i], 3) + "°"}));
   }
@@ -486,6 +493,12 @@
     },
     charts: QW.charts
   };
-  setTime(t0);
+  // a page embedding this one (an iframe) moves the replay with
+  // frame.contentWindow.postMessage({qwTime: 12.5}, "*"); viewer.html#t=12.5 opens there
+  window.addEventListener("message", function (e) {
+    if (e.data && typeof e.data.qwTime === "number") setTime(e.data.qwTime);
+  });
+  var m = /(?:^#|&)t=([0-9.eE+-]+)/.exec(location.hash);
+  setTime(m ? +m[1] : t0);
   draw();
 })();
