@@ -25,7 +25,7 @@
     "swept: " + (axes.length ? axes.join(", ") : "nothing")].join(" · ")}));
   app.appendChild(QW.el("p", {class: "qw-help", text:
       "Each plot: the mean over the seeds that did not diverge, with its 95 % Student t " +
-      "interval shaded (the diverged share: Wilson interval). Where more than one parameter " +
+      "interval shaded and in brackets (the diverged share: Wilson interval). Where more than one parameter " +
       "is swept, each line holds the other parameters at the values in its legend. Drag to " +
       "zoom, wheel to zoom, shift + drag to pan, double-click to zoom out, click a legend " +
       "entry to hide it. Data: aggregate.csv, runs.csv, campaign.json in this folder."}));
@@ -74,11 +74,14 @@
       var base = data.length;
       data.push(m, lo, hi);
       ser.push({label: g, stroke: c, width: 1.6, points: {show: true, size: 6},
-                value: function (u, v) { return QW.fmt(v, 4); }});
-      ser.push({label: "95 % lo", stroke: c + "66", width: 0.8, points: {show: false},
-                value: function (u, v) { return QW.fmt(v, 4); }});
-      ser.push({label: "95 % hi", stroke: c + "66", width: 0.8, points: {show: false},
-                value: function (u, v) { return QW.fmt(v, 4); }});
+                value: function (u, v, si, di) {
+                  if (v === null || di === null || di === undefined) return "–";
+                  return QW.fmt(v, 4) + " [" + QW.fmt(u.data[si + 1][di], 3) + ", " +
+                         QW.fmt(u.data[si + 2][di], 3) + "]";
+                }});
+      // the interval's edges: no legend entry of their own, shown with their line
+      ser.push({label: "95 % lo", stroke: c + "66", width: 0.8, points: {show: false}, qwEdge: true});
+      ser.push({label: "95 % hi", stroke: c + "66", width: 0.8, points: {show: false}, qwEdge: true});
       bands.push({series: [base + 2, base + 1], fill: c + "22"});
     });
     var xaxis = {label: key};
@@ -91,8 +94,23 @@
       xscale.range = function () { return [vals[0] - 1, vals[0] + 1]; };
     }
     var id = "st-" + st[1].replace(/[^a-z0-9]+/gi, "-") + "-" + key.replace(/[^a-z0-9]+/gi, "-");
+    var edges = {
+      hooks: {
+        ready: function (u) {
+          var rows = u.root.querySelectorAll(".u-legend .u-series");
+          u.series.forEach(function (s, i) { if (s.qwEdge && rows[i]) rows[i].style.display = "none"; });
+        },
+        setSeries: function (u, i, o) {
+          if (i === null || !o || u.series[i].qwEdge || u.series[i + 1] === undefined || !u.series[i + 1].qwEdge) return;
+          if (u.series[i + 1].show !== o.show) {
+            u.setSeries(i + 1, {show: o.show});
+            u.setSeries(i + 2, {show: o.show});
+          }
+        }
+      }
+    };
     var u = QW.chart(plots, st[1] + " against " + key, {
-      series: ser, bands: bands, scales: {x: xscale},
+      series: ser, bands: bands, scales: {x: xscale}, plugins: [edges],
       cursor: {drag: {x: true, y: false}},
       axes: [xaxis, {label: st[1], size: 70}]
     }, data);

@@ -30,6 +30,12 @@ var QW = (function () {
     return Number(v).toPrecision(digits || 4).replace(/\.?0+(e|$)/, "$1");
   }
 
+  function tick(v) {
+    if (v === 0) return "0";
+    var a = Math.abs(v);
+    return a >= 1e-3 && a < 1e5 ? String(+v.toPrecision(3)) : v.toExponential(1);
+  }
+
   // wheel: zoom x around the pointer; shift + drag: pan x. (uPlot itself:
   // drag to zoom, double-click to reset, hover for values, legend click hides.)
   function zoomPanPlugin() {
@@ -72,6 +78,9 @@ var QW = (function () {
     opts.width = w;
     opts.height = opts.height || Math.round(Math.min(320, Math.max(230, w * 0.5)));
     opts.plugins = (opts.plugins || []).concat([zoomPanPlugin()]);
+    // y tick labels to 3 significant digits, so 2e-05 does not print as 0
+    if (opts.axes && opts.axes[1] && !opts.axes[1].values)
+      opts.axes[1].values = function (u, splits) { return splits.map(tick); };
     var u = new uPlot(opts, data, box);
     u.qwBox = box;
     charts.push(u);

@@ -10,3 +10,14 @@ add_test(NAME viewer_browser
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.py
           $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(viewer_browser PROPERTIES TIMEOUT ${QW_T300} SKIP_RETURN_CODE 77 LABELS viewer)
+
+# plot/viewer.c without a browser: pages from small folders, messages on bad input
+find_path(QWP_CMOCKA_INCLUDE_DIR NAMES cmocka.h)
+find_library(QWP_CMOCKA_LIBRARY NAMES cmocka)
+if(QWP_CMOCKA_INCLUDE_DIR AND QWP_CMOCKA_LIBRARY)
+  add_executable(test_viewer_files test_viewer_files.c)
+  target_include_directories(test_viewer_files PRIVATE ${QWP_CMOCKA_INCLUDE_DIR})
+  target_link_libraries(test_viewer_files PRIVATE quadwind_plot ${QWP_CMOCKA_LIBRARY})
+  add_test(NAME viewer_files COMMAND test_viewer_files)
+  set_tests_properties(viewer_files PROPERTIES TIMEOUT ${QW_T60} LABELS viewer)
+endif()

@@ -66,6 +66,13 @@ def count_unlike(rows, colour, tol=12):
     return sum(1 for r in rows for p in r if max(abs(p[k] - colour[k]) for k in range(3)) > tol)
 
 
+def vehicle_mask(rows):
+    """pixels of the vehicle's lines: near black (arms, disc outlines) or strongly
+    coloured (body axes, rotor 1); not the grey disc fills, path, grid"""
+    return {(x, y) for y, r in enumerate(rows) for x, p in enumerate(r)
+            if max(p) < 70 or max(p) - min(p) > 90}
+
+
 def count_changed(a, b, tol=24):
     return sum(1 for ra, rb in zip(a, b) for p, q in zip(ra, rb)
                if max(abs(p[k] - q[k]) for k in range(3)) > tol)
@@ -172,9 +179,9 @@ class Browser:
             raise RuntimeError("page script: " + expr + ": " + json.dumps(r["exceptionDetails"]))
         return r["result"].get("value")
 
-    def shot(self, rect, path):
+    def shot(self, rect, path, scale=1):
         clip = {"x": rect["left"], "y": rect["top"], "width": rect["right"] - rect["left"],
-                "height": rect["bottom"] - rect["top"], "scale": 1}
+                "height": rect["bottom"] - rect["top"], "scale": scale}
         data = base64.b64decode(self.send("Page.captureScreenshot",
                                           {"format": "png", "clip": clip, "captureBeyondViewport": True})["data"])
         with open(path, "wb") as f:
@@ -236,34 +243,38 @@ def check_run_page(b, url, width, what, shots):
     check(not b.errors(), "%s at %d px: no console errors %s" % (what, width, b.errors()))
     no_overflow(b, width, what)
     canvas = b.js(RECT + "(document.getElementById('qw-canvas'))")
-    pix = b.shot(canvas, os.path.join(shots, "%s_%d_replay.png" % (what, width)))
-    check(count_unlike(pix, (0xfb, 0xfb, 0xfb)) > 500, "%s at %d px: the 3D canvas shows something" % (what, width))
+    pix = b.shot(canvas, os.path.join(shots, "%s_%d_replay.png" % (what, width)), scale=0.5)
+    check(count_unlike(pix, (0xfb, 0xfb, 0xfb)) > 150, "%s at %d px: the 3D canvas shows something" % (what, width))
     # the slider, clicked as a person would, at two times; wind arrows off so
-    # only the vehicle itself is compared
+    # only the vehicle itself is compared, in the box that holds both drawings
     b.js("document.getElementById('qw-wind').click()")
     slider = b.js(RECT + "(document.getElementById('qw-time'))")
-    sy = b.js("scrollY")
-    shots_at, boxes, times = [], [], []
-    for frac in (0.08, 0.6):
-        x = slider["left"] + 8 + frac * (slider["right"] - slider["left"] - 16)
+    sy, sx = b.js("scrollY"), b.js("scrollX")
+
+    def click_slider(frac):
+        x = slider["left"] - sx + 8 + frac * (slider["right"] - slider["left"] - 16)
         y = (slider["top"] + slider["bottom"]) / 2 - sy
         b.mouse("mousePressed", x, y)
         b.mouse("mouseReleased", x, y, 0)
         b.js("new Promise(function (r) { requestAnimationFrame(function () { requestAnimationFrame(r); }); })")
-        times.append(b.js("qwViewer.time()"))
-        boxes.append(b.js("qwViewer.vehicleBox()"))
-        shots_at.append(b.shot(canvas, os.path.join(shots, "%s_%d_replay_t%d.png" % (what, width, len(times)))))
-    check(times[1] > times[0] + 5, "%s at %d px: the slider moves the replay (t = %s)" % (what, width, times))
-    if boxes[0] and boxes[1]:
-        l = int(min(boxes[0]["left"], boxes[1]["left"]) - canvas["left"] + b.js("scrollX")) - 3
-        r = int(max(boxes[0]["right"], boxes[1]["right"]) - canvas["left"]) + 3
-        t = int(min(boxes[0]["top"], boxes[1]["top"]) - canvas["top"] + sy) - 3
-        bo = int(max(boxes[0]["bottom"], boxes[1]["bottom"]) - canvas["top"] + sy) + 3
-        crop = [[row[max(0, l):r] for row in s[max(0, t):bo]] for s in shots_at]
-        n = count_changed(crop[0], crop[1])
-        check(n > 20, "%s at %d px: the vehicle is drawn at another attitude (%d pixels differ)" % (what, width, n))
-    else:
+        return b.js("qwViewer.time()"), b.js("qwViewer.vehicleBox()")
+    (ta, box_a), (tb, box_b) = click_slider(0.08), click_slider(0.6)
+    check(tb > ta + 5, "%s at %d px: the slider moves the replay (t = %s, %s)" % (what, width, ta, tb))
+    if not (box_a and box_b):
         check(False, "%s at %d px: the vehicle is on the canvas" % (what, width))
+        return
+    union = {"left": min(box_a["left"], box_b["left"]) + sx - 3, "right": max(box_a["right"], box_b["right"]) + sx + 3,
+             "top": min(box_a["top"], box_b["top"]) + sy - 3, "bottom": max(box_a["bottom"], box_b["bottom"]) + sy + 3}
+    crops = []
+    for k, frac in enumerate((0.08, 0.6)):
+        click_slider(frac)
+        crops.append(b.shot(union, os.path.join(shots, "%s_%d_vehicle_%d.png" % (what, width, k + 1))))
+    # with the camera on the vehicle, only its attitude moves these lines
+    # (drawn level at both times, 1-2 % as many differ as drawn as flown: 0.1 % of the box)
+    n = len(vehicle_mask(crops[0]) ^ vehicle_mask(crops[1]))
+    need = max(40, int(0.015 * len(crops[0]) * len(crops[0][0])))
+    check(n > need, "%s at %d px: the vehicle is drawn at another attitude (%d pixels differ, need %d)"
+          % (what, width, n, need))
     check_zoom(b, width, what, shots)
     check(not b.errors(), "%s at %d px: no console errors after use %s" % (what, width, b.errors()))
 

@@ -375,11 +375,11 @@ static int write_run(qwc_rep* r, const char* prefix, const char* heading, const 
   }
   static const char* const files[] = {"summary.json", "timeseries.csv", "scenario.cfg"};
   file_links(r, prefix, files, 3);
+  qwp_viewer_run_section(r->h, r->m, r->base, prefix);  // the 3D replay (plot/viewer.c)
   int n;
   const qwc_figure* figs = qwc_plot_run_figures(&n);
   int shown = write_figures(r, prefix, figs, n);
   if (shown == 0) no_figures_note(r, prefix[0] ? prefix : ".");
-  qwp_viewer_run_section(r->h, r->m, r->base, prefix);  // the 3D replay (plot/viewer.c)
   fprintf(r->h, "</section>\n");
   return shown;
 }
