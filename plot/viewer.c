@@ -444,7 +444,8 @@ int qwp_viewer_campaign_page(const char* dir, const char* version, char* err, si
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-campaign\">\n", f);
   put_script_safe(f, man);
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-version\">\n", f);
-  put_json_str(f, version ? version : "?", 64);
+  const char* v = version ? version : "?";
+  put_json_str(f, v, strlen(v));
   fputs("\n</script>\n", f);
   page_scripts(f, qwp_asset_campaign_js, qwp_asset_campaign_js_len);
   csv_free(&c);

@@ -270,7 +270,8 @@ def check_run_page(b, url, width, what, shots):
         click_slider(frac)
         crops.append(b.shot(union, os.path.join(shots, "%s_%d_vehicle_%d.png" % (what, width, k + 1))))
     # with the camera on the vehicle, only its attitude moves these lines
-    # (drawn level at both times, 1-2 % as many differ as drawn as flown: 0.1 % of the box)
+    # (measured: with the attitude ignored 19 to 281 pixels differ, as flown 650 to
+    # 6828, at 320 and 1920 px; the bar is 1.5 % of the box)
     n = len(vehicle_mask(crops[0]) ^ vehicle_mask(crops[1]))
     need = max(40, int(0.015 * len(crops[0]) * len(crops[0][0])))
     check(n > need, "%s at %d px: the vehicle is drawn at another attitude (%d pixels differ, need %d)"
