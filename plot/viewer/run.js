@@ -63,7 +63,7 @@
   var readout = QW.el("div", {class: "qw-readout", id: "qw-readout"});
   replay.appendChild(readout);
   replay.appendChild(QW.el("p", {class: "qw-help", text:
-      "Drag to turn the view, wheel (or pinch) to zoom. Path flown: grey; command: dashed; " +
+      "Drag to turn the view, wheel to zoom. Path flown: grey; command: dashed; " +
       "body axes: forward vermillion, right green, down blue; rotor discs darker the faster " +
       "they turn. Wind at the vehicle (air velocity, tip to tail): shear blue, gust orange, " +
       "turbulence purple; their sum black."}));
