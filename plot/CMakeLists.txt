@@ -4,3 +4,4 @@
 add_library(quadwind_plot STATIC figures.c report.c)
 target_include_directories(quadwind_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadwind_plot PUBLIC quadwind_io m)
+include(${CMAKE_CURRENT_SOURCE_DIR}/viewer.cmake)  # the interactive viewer (viewer.c)

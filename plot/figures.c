@@ -2,6 +2,7 @@
 // one gnuplot process per folder (docs/figures.md).
 #include "plot.h"
 #include "qwio_util.h"
+#include "viewer.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -933,5 +934,6 @@ int qwc_plot_dir(const char* dir, char* err, size_t err_sz) {
   int study = (qwio_join(p, sizeof p, dir, "paper_table.csv") == 0 && qwio_file_nonempty(p)) ||
               (qwio_join(p, sizeof p, dir, "hover") == 0 && qwio_is_dir(p)) ||
               (qwio_join(p, sizeof p, dir, "track") == 0 && qwio_is_dir(p));
+  if (!study && qwp_viewer_is_campaign(dir)) return 0;  // no figures; its page: plot/viewer.c
   return study ? qwc_plot_study(dir, err, err_sz) : qwc_plot_run(dir, err, err_sz);
 }
