@@ -69,12 +69,8 @@ target_include_directories(quadwind_shared PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(quadwind_shared PUBLIC m)
 
 # ---------------------------------------------------------------- install
-include(GNUInstallDirs)
-install(TARGETS quadwind_static quadwind_shared
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/quadwind DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-configure_file(quadwind.pc.in quadwind.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadwind.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# headers, libraries, quadwind.pc, the CMake package; fat LTO objects in the archive
+include(cmake/install.cmake)
 
 # ---------------------------------------------------------------- the tool
 find_path(LIBCONFIG_INCLUDE_DIR libconfig.h)
@@ -122,7 +118,7 @@ foreach(t 60 120 180 300)
   math(EXPR QW_T${t} "${t} * ${QW_TSCALE}")
 endforeach()
 if(QUADWIND_TESTS)
-  foreach(dir tests/core tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism)
+  foreach(dir tests/core tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism tests/install)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

@@ -1,0 +1,10 @@
+# An embedder's project: examples/embed_hover.c against an installed quadwind.
+cmake_minimum_required(VERSION 3.18)
+project(embed_hover_consumer LANGUAGES C)
+set(QW_WANT 0.1 CACHE STRING "quadwind version to ask find_package for")
+find_package(quadwind ${QW_WANT} REQUIRED)
+find_package(Threads REQUIRED)
+add_executable(embed_shared ${QW_EXAMPLE})
+target_link_libraries(embed_shared PRIVATE quadwind::quadwind Threads::Threads)
+add_executable(embed_static ${QW_EXAMPLE})
+target_link_libraries(embed_static PRIVATE quadwind::quadwind_static Threads::Threads)
