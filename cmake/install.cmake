@@ -68,11 +68,16 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/quadwindConfig.cmake
 
 # pkg-config: the prefix is found from the .pc file's own place (${pcfiledir}),
 # so the installed tree is right under any --prefix or DESTDIR and after it is
-# moved. Absolute libdir or includedir settings are kept as given.
+# moved. Absolute libdir or includedir settings are kept as given (an absolute
+# libdir places the .pc file outside the prefix: the prefix is then fixed).
 set(QW_PC_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-file(RELATIVE_PATH qw_pc_up /qw/${QW_PC_DIR} /qw)
-string(REGEX REPLACE "/$" "" qw_pc_up "${qw_pc_up}")
-set(QW_PC_PREFIX "\${pcfiledir}/${qw_pc_up}")
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(QW_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  file(RELATIVE_PATH qw_pc_up /qw/${QW_PC_DIR} /qw)
+  string(REGEX REPLACE "/$" "" qw_pc_up "${qw_pc_up}")
+  set(QW_PC_PREFIX "\${pcfiledir}/${qw_pc_up}")
+endif()
 foreach(d LIBDIR INCLUDEDIR)
   if(IS_ABSOLUTE "${CMAKE_INSTALL_${d}}")
     set(QW_PC_${d} "${CMAKE_INSTALL_${d}}")
