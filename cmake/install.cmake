@@ -21,7 +21,9 @@ include(CMakePackageConfigHelpers)
 # are slim (bytecode only) by default: clang, or gcc -fno-lto, finds no code in
 # them. Fat objects carry machine code beside the bytecode, so the tool, the
 # benchmark and the shared library still link with LTO, unchanged. Compilers
-# without fat LTO objects here (clang 14) build the core without LTO.
+# without fat LTO objects here (clang 14) build the core without LTO. An
+# embedder linking with -flto under another GCC version may meet a bytecode
+# version error; -fno-lto then links the machine code.
 get_target_property(qw_obj_ipo quadwind_obj INTERPROCEDURAL_OPTIMIZATION)
 if(qw_obj_ipo)
   if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
