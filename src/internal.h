@@ -3,10 +3,20 @@
 #define QUADWIND_INTERNAL_H
 
 #include <math.h>
+#include <stdio.h>
 
 #include "quadwind/quadwind.h"
 #include "quadwind/util.h"
 #include "quadwind/wind.h"  // the wind pipeline (src/wind.c)
+
+// in a compile function with (key, key_sz, err, err_sz): name the key, format the
+// message, return -1
+#define QW_FAIL(k, ...)                                    \
+  do {                                                     \
+    if (key) snprintf(key, key_sz, "%s", k);               \
+    if (err) snprintf(err, err_sz, __VA_ARGS__);           \
+    return -1;                                             \
+  } while (0)
 
 #define QW_PI 3.14159265358979323846
 #define QW_DEG (QW_PI / 180.0)

@@ -112,13 +112,6 @@ void qw_scenario_set_track(qw_model* m) {
 
 // ---------------------------------------------------------------- compile
 
-#define FAIL(k, ...)                                       \
-  do {                                                     \
-    if (key) snprintf(key, key_sz, "%s", k);               \
-    if (err) snprintf(err, err_sz, __VA_ARGS__);           \
-    return -1;                                             \
-  } while (0)
-
 // preset unit positions (x, y) (times vehicle.arm) and spins (+1 CCW seen from above)
 static const double plus_xy[4][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
 static const double plus_spin[4] = {1, -1, 1, -1};
@@ -185,10 +178,10 @@ static int place_custom(const qw_vehicle* v, qw_derived* der, char* key, size_t 
                         size_t err_sz) {
   char k[48];
   if (v->rotors < 4)
-    FAIL("vehicle.rotors", "vehicle.rotors = %d: thrust, roll, pitch and yaw need at least 4 rotors",
+    QW_FAIL("vehicle.rotors", "vehicle.rotors = %d: thrust, roll, pitch and yaw need at least 4 rotors",
          v->rotors);
   if (v->rotors > QW_ROTOR_MAX)
-    FAIL("vehicle.rotors", "vehicle.rotors = %d: at most %d", v->rotors, QW_ROTOR_MAX);
+    QW_FAIL("vehicle.rotors", "vehicle.rotors = %d: at most %d", v->rotors, QW_ROTOR_MAX);
   der->n_rotor = v->rotors;
   for (int i = 0; i < der->n_rotor; i++) {
     const qw_rotor* r = &v->rotor[i];
@@ -199,7 +192,7 @@ static int place_custom(const qw_vehicle* v, qw_derived* der, char* key, size_t 
     double lo = or_default(r->omega_min, v->omega_min), hi = or_default(r->omega_max, v->omega_max);
     if (!(lo < hi)) {
       snprintf(k, sizeof k, "vehicle.rotor%d.omega_min", i + 1);
-      FAIL(k, "%s: rotor %d's omega_min (%g rad/s) must be below its omega_max (%g rad/s)", k,
+      QW_FAIL(k, "%s: rotor %d's omega_min (%g rad/s) must be below its omega_max (%g rad/s)", k,
            i + 1, lo, hi);
     }
     der->rotor_w2_lo[i] = lo * lo;
@@ -299,13 +292,13 @@ static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, 
   }
   // all one way: yaw only from unequal c_Q/c_T ratios, ill-conditioned however B's rank falls
   if (spin_sum == n || spin_sum == -n)
-    FAIL("vehicle.rotor1.spin", "vehicle.rotor1.spin .. vehicle.rotor%d.spin: every rotor turns "
+    QW_FAIL("vehicle.rotor1.spin", "vehicle.rotor1.spin .. vehicle.rotor%d.spin: every rotor turns "
          "the same way, so there is no yaw control", n);
   if (allocate(n, der->mix, der->unmix)) {
     if (v->layout != QW_LAYOUT_CUSTOM)
-      FAIL("vehicle.layout", "vehicle.layout: the rotors cannot give independent thrust, roll, "
+      QW_FAIL("vehicle.layout", "vehicle.layout: the rotors cannot give independent thrust, roll, "
            "pitch and yaw");
-    FAIL("vehicle.rotor1.pos", "vehicle.rotor1.pos .. vehicle.rotor%d.pos and their spins cannot "
+    QW_FAIL("vehicle.rotor1.pos", "vehicle.rotor1.pos .. vehicle.rotor%d.pos and their spins cannot "
          "give independent thrust, roll, pitch and yaw (the effectiveness matrix has rank < 4)", n);
   }
   limits(v, gravity, der);
@@ -324,46 +317,46 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     const qw_param* p = &tab[i];
     for (int j = 0; j < p->count; j++) {
       double v = qw_param_get_number(m, p, j);
-      if (!isfinite(v)) FAIL(p->key, "%s must be a finite number", p->key);
+      if (!isfinite(v)) QW_FAIL(p->key, "%s must be a finite number", p->key);
       if (p->type == QW_P_ENUM || p->type == QW_P_BOOL || p->type == QW_P_FLAGS) {
         int k = 0;
         while (p->names[k]) k++;
-        if (v < 0 || v >= k) FAIL(p->key, "%s: invalid choice %g", p->key, v);
+        if (v < 0 || v >= k) QW_FAIL(p->key, "%s: invalid choice %g", p->key, v);
         continue;
       }
       if (p->lo_open ? !(v > p->lo) : !(v >= p->lo))
-        FAIL(p->key, "%s = %g must be %s %g%s%s", p->key, v, p->lo_open ? ">" : ">=", p->lo,
+        QW_FAIL(p->key, "%s = %g must be %s %g%s%s", p->key, v, p->lo_open ? ">" : ">=", p->lo,
              p->unit[0] ? " " : "", p->unit);
       if (!(v <= p->hi))
-        FAIL(p->key, "%s = %g must be <= %g%s%s", p->key, v, p->hi, p->unit[0] ? " " : "", p->unit);
+        QW_FAIL(p->key, "%s = %g must be <= %g%s%s", p->key, v, p->hi, p->unit[0] ? " " : "", p->unit);
     }
   }
   qw_vehicle* v = &m->vehicle;
   qw_scenario* s = &m->scn;
   qw_derived* der = &m->der;
   if (v->omega_min >= v->omega_max)
-    FAIL("vehicle.omega_min", "vehicle.omega_min (%g) must be below vehicle.omega_max (%g)",
+    QW_FAIL("vehicle.omega_min", "vehicle.omega_min (%g) must be below vehicle.omega_max (%g)",
          v->omega_min, v->omega_max);
   if (m->wind.shear.h_ref <= m->wind.shear.z0)
-    FAIL("wind.shear.h_ref", "wind.shear.h_ref (%g m) must be above wind.shear.z0 (%g m)",
+    QW_FAIL("wind.shear.h_ref", "wind.shear.h_ref (%g m) must be above wind.shear.z0 (%g m)",
          m->wind.shear.h_ref, m->wind.shear.z0);
   if (s->dt >= s->duration)
-    FAIL("scenario.dt", "scenario.dt (%g s) must be shorter than scenario.duration (%g s)", s->dt,
+    QW_FAIL("scenario.dt", "scenario.dt (%g s) must be shorter than scenario.duration (%g s)", s->dt,
          s->duration);
   if (s->duration / s->dt > 1e10)
-    FAIL("scenario.dt", "scenario.dt = %g s makes over 1e10 steps of scenario.duration (%g s)",
+    QW_FAIL("scenario.dt", "scenario.dt = %g s makes over 1e10 steps of scenario.duration (%g s)",
          s->dt, s->duration);
   if (s->log_rate * s->dt > 1.0 + 1e-9)
-    FAIL("scenario.log_rate", "scenario.log_rate (%g Hz) is above the step rate (%g Hz)",
+    QW_FAIL("scenario.log_rate", "scenario.log_rate (%g Hz) is above the step rate (%g Hz)",
          s->log_rate, 1.0 / s->dt);
   if (s->stats_t0 >= s->duration)
-    FAIL("scenario.stats_t0", "scenario.stats_t0 (%g s) must be before the end (%g s)",
+    QW_FAIL("scenario.stats_t0", "scenario.stats_t0 (%g s) must be before the end (%g s)",
          s->stats_t0, s->duration);
   if (s->stats_t1 > 0.0 && s->stats_t1 <= s->stats_t0)
-    FAIL("scenario.stats_t1", "scenario.stats_t1 (%g s) must be after scenario.stats_t0 (%g s)",
+    QW_FAIL("scenario.stats_t1", "scenario.stats_t1 (%g s) must be after scenario.stats_t0 (%g s)",
          s->stats_t1, s->stats_t0);
   if (s->kind != QW_SCN_OPEN_LOOP && -s->init_pos[2] <= s->ground_h)
-    FAIL("scenario.init_pos", "scenario.init_pos: the start (h = %g m) is at or below the ground "
+    QW_FAIL("scenario.init_pos", "scenario.init_pos: the start (h = %g m) is at or below the ground "
          "(scenario.ground_h = %g m)", -s->init_pos[2], s->ground_h);
 
   if (rotors_compile(v, m->env.gravity, der, key, key_sz, err, err_sz)) return -1;
@@ -371,12 +364,12 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   for (int i = 0; i < 3; i++) der->inv_inertia[i] = 1.0 / v->inertia[i];
   for (int i = 0; i < der->n_rotor && s->kind == QW_SCN_OPEN_LOOP; i++)
     if (s->open_loop_omega[i] > sqrt(der->rotor_w2_hi[i]))
-      FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above rotor %d's "
+      QW_FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above rotor %d's "
            "omega_max (%g)", i, s->open_loop_omega[i], i + 1, sqrt(der->rotor_w2_hi[i]));
   der->inv_dt = 1.0 / s->dt;
   der->cos_max_tilt = cos(s->max_tilt);
   if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
-    FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (the rotors "
+    QW_FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (the rotors "
          "give at most %g N, the weight is %g N)", v->omega_max, der->thrust_max,
          v->mass * m->env.gravity);
   // the wind's checks and derived fields (src/wind.c)

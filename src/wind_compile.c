@@ -61,13 +61,6 @@ qw_wind qw_wind_default(void) {
 
 // ---------------------------------------------------------------- compile
 
-#define FAIL(k, ...)                                       \
-  do {                                                     \
-    if (key) snprintf(key, key_sz, "%s", k);               \
-    if (err) snprintf(err, err_sz, __VA_ARGS__);           \
-    return -1;                                             \
-  } while (0)
-
 static void gust_key(char* buf, size_t sz, int k, const char* field) {
   if (k == 0)
     snprintf(buf, sz, "wind.gust.%s", field);
@@ -81,25 +74,25 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
   qw_turbulence* tb = &w->turb;
   char k[64];
   if (tb->model < 0 || tb->model >= QW_TURB_COUNT)
-    FAIL("wind.turbulence.model", "wind.turbulence.model: unknown model %d", (int)tb->model);
+    QW_FAIL("wind.turbulence.model", "wind.turbulence.model: unknown model %d", (int)tb->model);
   if (tb->enabled && tb->rates && tb->model == QW_TURB_DRYDEN_PAPER)
-    FAIL("wind.turbulence.rates", "wind.turbulence.rates: angular-rate turbulence needs a MIL "
+    QW_FAIL("wind.turbulence.rates", "wind.turbulence.rates: angular-rate turbulence needs a MIL "
          "or von Karman model (wind.turbulence.model), not dryden-paper");
   if (tb->enabled && tb->params == QW_TURB_PARAMS_MIL &&
       (tb->severity == QW_SEV_CUSTOM || tb->severity == QW_SEV_SHEAR) &&
       (tb->poe_level < 1 || tb->poe_level > 7))
-    FAIL("wind.turbulence.poe_level", "wind.turbulence.poe_level = %d must be 1 to 7",
+    QW_FAIL("wind.turbulence.poe_level", "wind.turbulence.poe_level = %d must be 1 to 7",
          tb->poe_level);
   for (int g = 0; g < QW_GUST_MAX; g++) {
     const qw_gust* gu = &w->gusts[g];
     if (!gu->enabled) continue;
     if (gu->form == QW_GUST_TIME && !(gu->t_peak > 0.0)) {
       gust_key(k, sizeof k, g, "t_peak");
-      FAIL(k, "%s = %g: a gust needs a rise time above 0 s", k, gu->t_peak);
+      QW_FAIL(k, "%s = %g: a gust needs a rise time above 0 s", k, gu->t_peak);
     }
     if (gu->form == QW_GUST_DISTANCE && !(gu->d_m > 0.0)) {
       gust_key(k, sizeof k, g, "d_m");
-      FAIL(k, "%s = %g: a gust needs a rise length above 0 m", k, gu->d_m);
+      QW_FAIL(k, "%s = %g: a gust needs a rise length above 0 m", k, gu->d_m);
     }
   }
 
