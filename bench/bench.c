@@ -15,7 +15,7 @@ static int cmp(const void* a, const void* b) {
 
 // steps/s of one flight of m
 static double one_flight(const qw_model* m, uint64_t seed, double* checksum) {
-  uint64_t n = (uint64_t)(m->scn.duration / m->scn.dt + 0.5);
+  uint64_t n = (uint64_t)(m->scenario.duration / m->scenario.dt + 0.5);
   qw_data d;
   qw_reset(m, &d, seed);
   double t0 = qwio_now_s();
@@ -85,9 +85,9 @@ int main(int argc, char** argv) {
     med[k] = rates[k][reps / 2];
   }
   printf("model: paper hover, shear + gust + dryden-paper turbulence, flapping + drag, RK4, "
-         "dt = %g s, no logging; median of %d 60 s flights, one core\n", v[0].scn.dt, reps);
+         "dt = %g s, no logging; median of %d 60 s flights, one core\n", v[0].scenario.dt, reps);
   printf("steps_per_second: %.0f\n", med[0]);
-  printf("seconds_per_60s_flight: %.4f\n", 60.0 / v[0].scn.dt / med[0]);
+  printf("seconds_per_60s_flight: %.4f\n", 60.0 / v[0].scenario.dt / med[0]);
   printf("target_3M: %s (%.0f%% of it)\n", med[0] >= 3e6 ? "met" : "missed", 100.0 * med[0] / 3e6);
   printf("steps_per_second_no_wind_no_aero: %.0f\n", med[1]);
   for (int k = 2; k < NV; k++)

@@ -9,7 +9,7 @@
 
 int main(int argc, char** argv) {
   qw_model m = qw_model_default();
-  m.scn.duration = argc > 1 ? atof(argv[1]) : 60.0;
+  m.scenario.duration = argc > 1 ? atof(argv[1]) : 60.0;
   char key[64], err[256];
   if (qw_model_compile(&m, key, sizeof key, err, sizeof err)) {
     fprintf(stderr, "instr_step: %s\n", err);
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   }
   qw_data d;
   qw_reset(&m, &d, 1);
-  long n = (long)(m.scn.duration / m.scn.dt + 0.5);
+  long n = (long)(m.scenario.duration / m.scenario.dt + 0.5);
   for (long i = 0; i < n; i++)
     if (qw_step(&m, &d)) break;
   printf("%ld %.17g\n", (long)d.step, d.body.pos[0]);

@@ -557,5 +557,5 @@ uint64_t qwc_campaign_steps(const qwc_campaign* c, int64_t point) {
   qw_model m;
   char err[512];
   if (qwc_campaign_model(c, point, &m, err, sizeof err)) return 0;
-  return (uint64_t)llround(m.scn.duration / m.scn.dt);
+  return (uint64_t)llround(m.scenario.duration / m.scenario.dt);
 }

@@ -48,7 +48,7 @@ int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec
   qw_stats_init(&s);
   // same step count and loop as qwio_run (io/run.c), so a run can be reproduced
   // with `quadwind run --seed S`
-  uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
+  uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
   int rc = QW_OK;
   for (uint64_t i = 1; i <= n; i++) {
     if ((i & 4095u) == 0 && stop && atomic_load_explicit(stop, memory_order_relaxed)) return 1;

@@ -17,7 +17,7 @@ static void* fly(void* arg) {
   qw_data d;  // per-run state: on this thread's stack, nothing shared
   qw_reset(j->m, &d, j->seed);
   qw_stats_init(&j->stats);
-  uint64_t n = (uint64_t)(j->m->scn.duration / j->m->scn.dt + 0.5);
+  uint64_t n = (uint64_t)(j->m->scenario.duration / j->m->scenario.dt + 0.5);
   j->rc = QW_OK;
   for (uint64_t i = 0; i < n && j->rc == QW_OK; i++) {
     j->rc = qw_step(j->m, &d);

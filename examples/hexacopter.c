@@ -29,13 +29,13 @@ int main(void) {
     return 1;
   }
   printf("%d rotors, hover %.1f rad/s each, largest thrust %.1f N (weight %.1f N)\n",
-         m.der.n_rotor, m.der.omega_hover[0], m.der.thrust_max, m.vehicle.mass * m.env.gravity);
+         m.derived.n_rotor, m.derived.omega_hover[0], m.derived.thrust_max, m.vehicle.mass * m.env.gravity);
 
   qw_data d;
   qw_stats st;
   qw_reset(&m, &d, 1);
   qw_stats_init(&st);
-  uint64_t n = (uint64_t)(m.scn.duration / m.scn.dt + 0.5);
+  uint64_t n = (uint64_t)(m.scenario.duration / m.scenario.dt + 0.5);
   int rc = QW_OK;
   for (uint64_t i = 0; i < n && rc == QW_OK; i++) {
     rc = qw_step(&m, &d);
@@ -46,7 +46,7 @@ int main(void) {
     return 1;
   }
   printf("rotor speeds at the end:");
-  for (int i = 0; i < m.der.n_rotor; i++) printf(" %.1f", d.omega[i]);
+  for (int i = 0; i < m.derived.n_rotor; i++) printf(" %.1f", d.omega[i]);
   printf(" rad/s\n");
   double sx = qw_stat_std(&st.pos_err[0]), sy = qw_stat_std(&st.pos_err[1]);
   printf("60 s hover: ok, position std x %.4f y %.4f z %.5f m\n", sx, sy,

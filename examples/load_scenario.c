@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   qw_stats st;
   qw_reset(&m, &d, 1);  // seed
   qw_stats_init(&st);
-  long n = (long)(m.scn.duration / m.scn.dt + 0.5);
+  long n = (long)(m.scenario.duration / m.scenario.dt + 0.5);
   int rc = QW_OK;
   for (long i = 0; i < n && rc == QW_OK; i++)
     if ((rc = qw_step(&m, &d)) == QW_OK) qw_stats_add(&m, &d, &st);

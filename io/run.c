@@ -10,7 +10,7 @@
 #include "qwio_util.h"
 
 const char* qwio_scenario_name(const qw_model* m) {
-  switch (m->scn.kind) {
+  switch (m->scenario.kind) {
     case QW_SCN_TRACK: return "track";
     case QW_SCN_OPEN_LOOP: return "open-loop";
     default: return "hover";
@@ -40,7 +40,7 @@ static const char* const header_tail =
 
 static void write_header(FILE* f, const qw_model* m) {
   fputs(header_head, f);
-  for (int i = 0; i < m->der.n_rotor; i++) fprintf(f, "omega%d_radps,", i + 1);
+  for (int i = 0; i < m->derived.n_rotor; i++) fprintf(f, "omega%d_radps,", i + 1);
   fputs(header_tail, f);
 }
 
@@ -53,7 +53,7 @@ static void write_row(FILE* f, const qw_model* m, const qw_data* d) {
   for (int i = 0; i < 3; i++) v[k++] = d->body.vel[i];
   for (int i = 0; i < 3; i++) v[k++] = d->euler[i] * QWIO_DEG;
   for (int i = 0; i < 3; i++) v[k++] = d->body.rate[i] * QWIO_DEG;
-  for (int i = 0; i < m->der.n_rotor; i++) v[k++] = d->omega[i];
+  for (int i = 0; i < m->derived.n_rotor; i++) v[k++] = d->omega[i];
   for (int i = 0; i < 3; i++) v[k++] = d->ref_pos[i];
   for (int i = 0; i < 3; i++) v[k++] = d->att_cmd[i] * QWIO_DEG;
   v[k++] = d->u[0];
@@ -93,7 +93,7 @@ static int open_folder(const qw_model* m, const char* out_dir, series* ts, char*
   // a stale summary from an earlier run must not outlive this one
   qwio_join(path, sizeof path, out_dir, "summary.json");
   remove(path);
-  if (!(m->scn.log_rate > 0.0)) return 0;
+  if (!(m->scenario.log_rate > 0.0)) return 0;
   qwio_join(path, sizeof path, out_dir, "timeseries.csv");
   ts->f = fopen(path, "w");
   if (!ts->f) {
@@ -103,7 +103,7 @@ static int open_folder(const qw_model* m, const char* out_dir, series* ts, char*
   ts->buf = malloc(1 << 16);
   if (ts->buf) setvbuf(ts->f, ts->buf, _IOFBF, 1 << 16);
   write_header(ts->f, m);
-  double ev = 1.0 / (m->scn.log_rate * m->scn.dt);
+  double ev = 1.0 / (m->scenario.log_rate * m->scenario.dt);
   ts->every = ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
   return 0;
 }
@@ -130,7 +130,7 @@ int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result*
   qw_data d;
   qw_reset(m, &d, seed);
   qw_stats_init(&r->stats);
-  uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
+  uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
   if (ts.f) write_row(ts.f, m, &d);
   double t0 = qwio_now_s();
   int rc = QW_OK;
@@ -208,7 +208,7 @@ static void write_summary_text(FILE* f, const qw_model* m, uint64_t seed, const 
     fputs("  \"divergence\": null,\n", f);
   fprintf(f, "  \"wind_onset_s\": %.9g,\n", qwio_wind_onset(m));
   fprintf(f, "  \"duration_s\": %.9g,\n  \"steps\": %llu,\n  \"wall_time_s\": %.6f\n}\n",
-          m->scn.duration, (unsigned long long)r->steps, r->wall_s);
+          m->scenario.duration, (unsigned long long)r->steps, r->wall_s);
 }
 
 int qwio_write_summary(const char* dir, const qw_model* m, uint64_t seed, const qwio_result* r,

@@ -36,9 +36,9 @@ static double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, d
 static double wrap_pi(double a) { return remainder(a, 2.0 * QW_PI); }
 
 void qw_controller_update(const qw_model* m, qw_data* d) {
-  const qw_controller* c = &m->ctrl;
-  const qw_scenario* s = &m->scn;
-  const double dt = s->dt, alpha = m->der.d_alpha, g = m->env.gravity;
+  const qw_controller* c = &m->controller;
+  const qw_scenario* s = &m->scenario;
+  const double dt = s->dt, alpha = m->derived.d_alpha, g = m->env.gravity;
   const double* e = d->euler;
 
   qw_reference(s, d->time, d->ref_pos, d->ref_vel);
@@ -53,7 +53,7 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   double u[3];
   for (int i = 0; i < 3; i++)
     u[i] = pid_update(&c->vel[i], &d->vel_pid[i], d->vel_cmd[i] - d->body.vel[i], d->body.vel[i],
-                      dt, m->der.inv_dt, alpha);
+                      dt, m->derived.inv_dt, alpha);
   // heading from the quaternion: (cos, sin) of yaw without trigonometry
   const double* q = d->body.quat;
   double hc = 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]), hs = 2.0 * (q[0] * q[3] + q[1] * q[2]);
@@ -90,7 +90,7 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   double tc = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);  // cos(roll) cos(pitch)
   if (tc < 0.2) tc = 0.2;
   double thrust = m->vehicle.mass * (g - u[2]) / tc;
-  d->u[0] = qw_clamp(thrust, 0.0, m->der.thrust_max);
+  d->u[0] = qw_clamp(thrust, 0.0, m->derived.thrust_max);
 
   // attitude P -> rate command
   double err_att[3] = {roll_cmd - e[0], pitch_cmd - e[1], wrap_pi(s->yaw_cmd - e[2])};
@@ -102,8 +102,8 @@ void qw_controller_update(const qw_model* m, qw_data* d) {
   // rate PID -> moments as a fraction of the largest the rotors can give
   for (int i = 0; i < 3; i++) {
     double f = pid_update(&c->rate[i], &d->rate_pid[i], d->rate_cmd[i] - d->body.rate[i],
-                          d->body.rate[i], dt, m->der.inv_dt, alpha);
-    d->u[i + 1] = f * m->der.torque_max[i];
+                          d->body.rate[i], dt, m->derived.inv_dt, alpha);
+    d->u[i + 1] = f * m->derived.torque_max[i];
   }
 
   qw_mixer_solve(m, d->u, d->omega_cmd);

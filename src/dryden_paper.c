@@ -35,7 +35,7 @@ static double axis_step(double x, double var, double length, int i, double v, do
 
 void qw_turb_advance(const qw_model* m, double v, double dt, double x[3], qw_rng* r) {
   const qw_turbulence* tb = &m->wind.turb;
-  for (int i = 0; i < 3; i++) x[i] = axis_step(x[i], m->der.turb_var[i], tb->length[i], i, v, dt, r);
+  for (int i = 0; i < 3; i++) x[i] = axis_step(x[i], m->derived.turb_var[i], tb->length[i], i, v, dt, r);
 }
 
 // the same with the run's sigma and length (which the MIL parameters may vary with height);

@@ -42,10 +42,10 @@ static void normalize_quat(double* q) {
 void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b) {
   double U[4];
   qw_rotor_wrench(m, omega, U);
-  double h = m->scn.dt, t = d->time;
+  double h = m->scenario.dt, t = d->time;
   state x;
   x.b = *b;
-  switch (m->scn.integrator) {
+  switch (m->scenario.integrator) {
     case QW_INT_EULER: {
       state dx;
       deriv(m, d, t, &x, U, &dx);

@@ -44,7 +44,7 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
 // ---------------------------------------------------------------- engine stages
 // (called in the order of qw_step, src/sim.c; tests call them one by one)
 
-// state derivative of the rigid body for the der.n_rotor rotor speeds omega and wind w
+// state derivative of the rigid body for the derived.n_rotor rotor speeds omega and wind w
 void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
                    const double wind[3], qw_body* db);
 
@@ -52,21 +52,21 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
 void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
                     double force_e[3], double moment_b[3]);
 
-// der.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
+// derived.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
 // (saturation: yaw given up first, then roll/pitch; docs/model.md, "Rotors and mixer")
 void qw_mixer_solve(const qw_model* m, const double u[4], double* omega);
 
 // controller: from state and reference to rotor speed commands
 void qw_controller_update(const qw_model* m, qw_data* d);
 
-// rotor thrust U1 and moments U2..U4 for the der.n_rotor rotor speeds omega
+// rotor thrust U1 and moments U2..U4 for the derived.n_rotor rotor speeds omega
 void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);
 
 // qw_body_deriv with the rotor wrench U given
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db);
 
-// integrate the rigid body over one step of m->scn.dt with the der.n_rotor rotor speeds omega
+// integrate the rigid body over one step of m->scenario.dt with the derived.n_rotor rotor speeds omega
 void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b);
 
 #endif

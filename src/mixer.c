@@ -48,7 +48,7 @@ static void saturate(const qw_derived* der, const double u[4], double* omega) {
 }
 
 void qw_mixer_solve(const qw_model* m, const double u[4], double* omega) {
-  const qw_derived* der = &m->der;
+  const qw_derived* der = &m->derived;
   const double(*A)[4] = (const double(*)[4])der->unmix;
   const double u0 = u[0], u1 = u[1], u2 = u[2], u3 = u[3];  // omega may not alias u
   if (der->mixer_quad) {

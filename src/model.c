@@ -51,7 +51,7 @@ qw_model qw_model_default(void) {
   m.aero.drag_moment = QW_DRAG_MOMENT_PAPER;
 
   // Table 2
-  qw_controller* c = &m.ctrl;
+  qw_controller* c = &m.controller;
   c->pos_kp[0] = 1.0;
   c->pos_kp[1] = 1.0;
   c->pos_kp[2] = 1.0;
@@ -74,7 +74,7 @@ qw_model qw_model_default(void) {
   c->ff_velocity = 0.0;
 
   // point hover at 5 m
-  qw_scenario* s = &m.scn;
+  qw_scenario* s = &m.scenario;
   s->kind = QW_SCN_HOVER;
   s->duration = 60.0;
   s->dt = 0.001;
@@ -97,7 +97,7 @@ qw_model qw_model_default(void) {
 }
 
 void qw_scenario_set_track(qw_model* m) {
-  qw_scenario* s = &m->scn;
+  qw_scenario* s = &m->scenario;
   s->kind = QW_SCN_TRACK;
   s->ref_offset[0] = s->ref_offset[1] = 0.0;
   s->ref_offset[2] = -5.0;
@@ -310,7 +310,7 @@ static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, 
 }
 
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz) {
-  m->der.compiled = 0;  // until every check below has passed
+  m->derived.compiled = 0;  // until every check below has passed
   int n;
   const qw_param* tab = qw_params(&n);
   for (int i = 0; i < n; i++) {
@@ -332,8 +332,8 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     }
   }
   qw_vehicle* v = &m->vehicle;
-  qw_scenario* s = &m->scn;
-  qw_derived* der = &m->der;
+  qw_scenario* s = &m->scenario;
+  qw_derived* der = &m->derived;
   if (v->omega_min >= v->omega_max)
     QW_FAIL("vehicle.omega_min", "vehicle.omega_min (%g) must be below vehicle.omega_max (%g)",
          v->omega_min, v->omega_max);
@@ -374,7 +374,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
          v->mass * m->env.gravity);
   // the wind's checks and derived fields (src/wind.c)
   if (qw_wind_compile(m, key, key_sz, err, err_sz)) return -1;
-  der->d_alpha = m->ctrl.d_tau > 0.0 ? 1.0 - exp(-s->dt / m->ctrl.d_tau) : 1.0;
+  der->d_alpha = m->controller.d_tau > 0.0 ? 1.0 - exp(-s->dt / m->controller.d_tau) : 1.0;
   der->compiled = QW_COMPILED;
   return 0;
 }

@@ -2,7 +2,7 @@
 #include "internal.h"
 
 void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]) {
-  const qw_derived* der = &m->der;
+  const qw_derived* der = &m->derived;
   const int n = der->n_rotor;
   if (n == 4) {  // fixed trip counts: the quad's loops unrolled
     double q[4];
@@ -40,7 +40,7 @@ void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
   qw_aero_forces(m, (const double(*)[3])R, vk, fa, ma);
 
   // m dV_e/dt = R_e^b F_T + G + F_he + F_we, F_T = (0, 0, -U1)
-  double inv_m = m->der.inv_mass;
+  double inv_m = m->derived.inv_mass;
   for (int i = 0; i < 3; i++) {
     db->pos[i] = b->vel[i];
     db->vel[i] = (-U[0] * R[i][2] + fa[i]) * inv_m;
@@ -50,7 +50,7 @@ void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
   // J dw/dt = U + M_aero - w x (J w)
   double p = b->rate[0], q = b->rate[1], r = b->rate[2];
   const double* J = v->inertia;
-  const double* iJ = m->der.inv_inertia;
+  const double* iJ = m->derived.inv_inertia;
   db->rate[0] = (U[1] + ma[0] - (J[2] - J[1]) * q * r) * iJ[0];
   db->rate[1] = (U[2] + ma[1] - (J[0] - J[2]) * p * r) * iJ[1];
   db->rate[2] = (U[3] + ma[2] - (J[1] - J[0]) * p * q) * iJ[2];

@@ -15,19 +15,19 @@ static void update_outputs(const qw_model* m, qw_data* d) {
 
 int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   memset(d, 0, sizeof *d);
-  if (m->der.compiled != QW_COMPILED) {
+  if (m->derived.compiled != QW_COMPILED) {
     d->diverged = QW_ERR_NOT_COMPILED;  // qw_step returns it
     return QW_ERR_NOT_COMPILED;
   }
-  const qw_scenario* s = &m->scn;
+  const qw_scenario* s = &m->scenario;
   for (int i = 0; i < 3; i++) {
     d->body.pos[i] = s->init_pos[i];
     d->body.vel[i] = s->init_vel[i];
     d->body.rate[i] = s->init_rates[i];
   }
   qw_quat_from_euler(s->init_euler[0], s->init_euler[1], s->init_euler[2], d->body.quat);
-  for (int i = 0; i < m->der.n_rotor; i++) {
-    d->omega[i] = s->kind == QW_SCN_OPEN_LOOP ? s->open_loop_omega[i] : m->der.omega_hover[i];
+  for (int i = 0; i < m->derived.n_rotor; i++) {
+    d->omega[i] = s->kind == QW_SCN_OPEN_LOOP ? s->open_loop_omega[i] : m->derived.omega_hover[i];
     d->omega_cmd[i] = d->omega[i];
   }
   d->seed = seed;
@@ -41,14 +41,14 @@ int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
 }
 
 static int check(const qw_model* m, const qw_data* d) {
-  const qw_scenario* s = &m->scn;
+  const qw_scenario* s = &m->scenario;
   const double* x = (const double*)&d->body;
   for (int i = 0; i < 13; i++)
     if (!isfinite(x[i])) return QW_DIV_NONFINITE;
   // tilt of the body z axis from the vertical: cos = R[2][2] = 1 - 2(x^2 + y^2)
   const double* q = d->body.quat;
   double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
-  if (c < m->der.cos_max_tilt) return QW_DIV_TILT;
+  if (c < m->derived.cos_max_tilt) return QW_DIV_TILT;
   double e2 = 0.0;
   for (int i = 0; i < 3; i++) e2 += qw_sq(d->body.pos[i] - d->ref_pos[i]);
   if (s->kind != QW_SCN_OPEN_LOOP && e2 > s->max_pos_error * s->max_pos_error) return QW_DIV_POSITION;
@@ -59,9 +59,9 @@ static int check(const qw_model* m, const qw_data* d) {
 }
 
 int qw_step(const qw_model* m, qw_data* d) {
-  const qw_scenario* s = &m->scn;
+  const qw_scenario* s = &m->scenario;
   if (d->diverged) return d->diverged;
-  const int n = m->der.n_rotor;
+  const int n = m->derived.n_rotor;
   if (s->kind == QW_SCN_OPEN_LOOP) {
     for (int i = 0; i < n; i++) d->omega_cmd[i] = s->open_loop_omega[i];
   } else {

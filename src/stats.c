@@ -30,14 +30,14 @@ void qw_stats_init(qw_stats* s) {
 }
 
 void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s) {
-  double t = d->time, t0 = m->scn.stats_t0, t1 = m->scn.stats_t1;
+  double t = d->time, t0 = m->scenario.stats_t0, t1 = m->scenario.stats_t1;
   if (t < t0 - 1e-9 || (t1 > 0.0 && t > t1 + 1e-9)) return;
   if (s->err_norm.n == 0.0) s->t0 = t;
   s->t1 = t;
   double e2 = 0.0;
   // the command at time t (the controller's ref_pos is one step old)
   double ref[3];
-  qw_reference(&m->scn, t, ref, NULL);
+  qw_reference(&m->scenario, t, ref, NULL);
   for (int i = 0; i < 3; i++) {
     double e = d->body.pos[i] - ref[i];
     stat_add(&s->pos_err[i], e);

@@ -108,7 +108,7 @@ static void build_filters(qw_turb_model model, const double beta[3], int ch0, in
 
 void qw_turb_compile(qw_model* m) {
   const qw_turbulence* tb = &m->wind.turb;
-  qw_derived* der = &m->der;
+  qw_derived* der = &m->derived;
   qw_turb_variance(tb, der->turb_var);
   double az = tb->axes == QW_TURB_AXES_EARTH ? 0.0 : m->wind.shear.azimuth;
   double ca = cos(az), sa = sin(az);
@@ -129,7 +129,7 @@ void qw_turb_compile(qw_model* m) {
 
 // scale length of channel ch, m
 static double channel_scale(const qw_model* m, const qw_turb_state* ts, int ch) {
-  return ch < 3 ? ts->length[ch] : m->der.turb_p_scale;
+  return ch < 3 ? ts->length[ch] : m->derived.turb_p_scale;
 }
 
 // parameters at height h; returns 1 if the filter lengths changed
@@ -205,10 +205,10 @@ static void discretise(const qw_model* m, qw_turb_state* ts, double ds) {
 
 // the turbulence axes to earth NED
 static inline void rotate(const qw_model* m, qw_turb_state* ts) {
-  if (m->der.turb_axes_identity) {
+  if (m->derived.turb_axes_identity) {
     for (int i = 0; i < 3; i++) ts->earth[i] = ts->uvw[i];
   } else {
-    qw_mat_vec(m->der.turb_axes, ts->uvw, ts->earth);
+    qw_mat_vec(m->derived.turb_axes, ts->uvw, ts->earth);
   }
 }
 
@@ -242,7 +242,7 @@ void qw_turb_start(const qw_model* m, qw_turb_state* ts, double h, qw_rng* r) {
     qw_dryden_paper_start(ts, r);
   } else {
     if (!(tb->rates && tb->params == QW_TURB_PARAMS_MIL)) {
-      memcpy(ts->f, m->der.turb_filter, sizeof ts->f);
+      memcpy(ts->f, m->derived.turb_filter, sizeof ts->f);
     } else {
       double beta[3];
       qw_turb_rate_betas(tb->span, ts->length, beta);

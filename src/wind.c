@@ -29,20 +29,20 @@ static inline double cached_log(const qw_wind_state* ws, double h) {
 
 // the shear's logs from the compiled model (ln Z0, ln h') and the step's cache (ln h)
 typedef struct shear_logs {
-  const qw_derived* der;
+  const qw_derived* derived;
   const qw_wind_state* ws;
 } shear_logs;
 
 static inline double cached_ratio_log(const void* ctx, const qw_shear* s, double h, int power) {
   (void)s;
   const shear_logs* c = ctx;
-  return cached_log(c->ws, h) - (power ? c->der->ln_h_ref : c->der->ln_z0);
+  return cached_log(c->ws, h) - (power ? c->derived->ln_h_ref : c->derived->ln_z0);
 }
 
 // the shear's horizontal speed at height h
 static inline double shear_at(const qw_model* m, const qw_data* d, double h) {
-  shear_logs c = {&m->der, &d->wind_state};
-  return qw_shear_eval(&m->wind.shear, h, m->der.ln_h_ref_z0, cached_ratio_log, &c);
+  shear_logs c = {&m->derived, &d->wind_state};
+  return qw_shear_eval(&m->wind.shear, h, m->derived.ln_h_ref_z0, cached_ratio_log, &c);
 }
 
 // the time-domain gusts at t, added to out (the first apart: the common one-gust case
@@ -84,10 +84,10 @@ static inline void mean_wind(const qw_model* m, const qw_data* d, double t, doub
   const qw_shear* sh = &m->wind.shear;
   if (sh->enabled && t >= sh->t_start) {
     double s = shear_at(m, d, h);
-    for (int i = 0; i < 3; i++) shear[i] += s * m->der.shear_dir[i];
+    for (int i = 0; i < 3; i++) shear[i] += s * m->derived.shear_dir[i];
     if (sh->v_vertical != 0.0) shear[2] -= sh->v_vertical;
   }
-  time_gusts(&m->der, t, gust);
+  time_gusts(&m->derived, t, gust);
 }
 
 void qw_wind_stage(const qw_model* m, const qw_data* d, double t, double h, double out[3]) {
@@ -105,7 +105,7 @@ static void hold(const qw_model* m, qw_data* d) {
   qw_wind_state* ws = &d->wind_state;
   int live = ws->turb.started;
   for (int i = 0; i < 3; i++) ws->held[i] = live ? ws->turb.earth[i] : 0.0;
-  if (m->der.n_gust_dist > 0 && dist_gusts(&m->der, ws, d->time, ws->held) > 0) live = 1;
+  if (m->derived.n_gust_dist > 0 && dist_gusts(&m->derived, ws, d->time, ws->held) > 0) live = 1;
   ws->held_live = live;
 }
 
@@ -129,7 +129,7 @@ void qw_wind_prepare(const qw_model* m, qw_data* d) {
   if (m->wind.shear.enabled) log_cache(ws, ws->h);
   // V: speed relative to the mean wind at the start of the step
   if (ws->turb.started ||
-      (m->der.n_gust_dist > 0 && d->time + m->scn.dt > m->der.gust_dist_t0)) {
+      (m->derived.n_gust_dist > 0 && d->time + m->scenario.dt > m->derived.gust_dist_t0)) {
     double vr2 = 0.0;
     for (int i = 0; i < 3; i++) vr2 += qw_sq(d->body.vel[i] - d->wind.shear[i] - d->wind.gust[i]);
     ws->speed = qw_turb_speed_of(&m->wind.turb, sqrt(vr2));
@@ -137,15 +137,15 @@ void qw_wind_prepare(const qw_model* m, qw_data* d) {
 }
 
 void qw_wind_advance(const qw_model* m, qw_data* d) {
-  const qw_derived* der = &m->der;
+  const qw_derived* der = &m->derived;
   qw_wind_state* ws = &d->wind_state;
-  double t1 = d->time, t0 = t1 - m->scn.dt;
+  double t1 = d->time, t0 = t1 - m->scenario.dt;
   for (int k = 0; k < der->n_gust_dist; k++) {
     double ts = der->gust_dist[k].t_start;
     if (t1 > ts) ws->gust_dist[der->gust_dist[k].index] += ws->speed * (t1 - (t0 > ts ? t0 : ts));
   }
   if (ws->turb.started)
-    qw_turb_step(m, &ws->turb, ws->h, ws->speed, m->scn.dt, &d->rng);
+    qw_turb_step(m, &ws->turb, ws->h, ws->speed, m->scenario.dt, &d->rng);
   else
     start_if_due(m, d);
   if (ws->turb.started || der->n_gust_dist > 0) hold(m, d);
@@ -158,7 +158,7 @@ void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double po
   const qw_wind_state* ws = &d->wind_state;
   for (int i = 0; i < 3; i++) w->shear[i] = w->gust[i] = 0.0;
   mean_wind(m, d, t, -pos[2], w->shear, w->gust);
-  dist_gusts(&m->der, ws, t, w->gust);
+  dist_gusts(&m->derived, ws, t, w->gust);
   int tu = ws->turb.started;
   for (int i = 0; i < 3; i++) {
     w->turb[i] = tu ? ws->turb.earth[i] : 0.0;

@@ -70,7 +70,7 @@ static void gust_key(char* buf, size_t sz, int k, const char* field) {
 
 int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz) {
   qw_wind* w = &m->wind;
-  qw_derived* der = &m->der;
+  qw_derived* der = &m->derived;
   qw_turbulence* tb = &w->turb;
   char k[64];
   if (tb->model < 0 || tb->model >= QW_TURB_COUNT)

@@ -99,7 +99,7 @@ void qw_turb_rate_betas(double b, const double length[3], double beta[3]);
 // beta: the rate filter's span ratio (qw_turb_rate_betas), 0 for none
 void qw_turb_filter_build(qw_turb_model model, int ch, double beta, qw_turb_filter* f);
 
-// the turbulence's derived fields of m->der (called by qw_wind_compile)
+// the turbulence's derived fields of m->derived (called by qw_wind_compile)
 void qw_turb_compile(qw_model* m);
 
 // start the turbulence at height h (m) with a stationary draw from r; the caller (the

@@ -28,7 +28,7 @@ int qw_aero_set_case(qw_aero* a, const char* name);
 // name of the aero case a is in ("none", "flapping", "drag", "both")
 const char* qw_aero_case_name(const qw_aero* a);
 
-// validate m and fill m->der; 0 on success, else -1 with the offending key
+// validate m and fill m->derived; 0 on success, else -1 with the offending key
 // (dotted, as in qw_param_set) and a message in err
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz);
 
@@ -82,7 +82,7 @@ void qw_reference(const qw_scenario* s, double t, double pos[3], double vel[3]);
 // QW_ERR_NOT_COMPILED if m has not been compiled (d is then zeroed and qw_step refuses it)
 int qw_reset(const qw_model* m, qw_data* d, uint64_t seed);
 
-// advance one step of m->scn.dt (d reset by qw_reset on this m); returns QW_OK, a QW_DIV_*
+// advance one step of m->scenario.dt (d reset by qw_reset on this m); returns QW_OK, a QW_DIV_*
 // code (the run has ended), or QW_ERR_NOT_COMPILED
 int qw_step(const qw_model* m, qw_data* d);
 

@@ -335,9 +335,9 @@ typedef struct qw_model {
   qw_env env;
   qw_wind wind;
   qw_aero aero;
-  qw_controller ctrl;
-  qw_scenario scn;
-  qw_derived der;
+  qw_controller controller;
+  qw_scenario scenario;
+  qw_derived derived;
 } qw_model;
 
 // ---------------------------------------------------------------- data

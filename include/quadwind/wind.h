@@ -2,12 +2,12 @@
 // turbulence V_wd, earth NED, for `quadwind wind` and for other simulators. Depends on
 // libm only; nothing here allocates.
 //
-// Stand-alone use, per step of m->scn.dt (the order qw_step keeps, docs/wind.md "Step order"):
+// Stand-alone use, per step of m->scenario.dt (the order qw_step keeps, docs/wind.md "Step order"):
 //   qw_model m = qw_model_default();  ... set m.wind ...;  qw_model_compile(&m, ...);
 //   qw_reset(&m, d, seed);                  // seeds d->rng, calls qw_wind_reset
 //   loop: set d->body.pos, d->body.vel      // the point the wind is wanted at
 //         qw_wind_prepare(&m, d);
-//         d->step++; d->time = d->step * m.scn.dt;
+//         d->step++; d->time = d->step * m.scenario.dt;
 //         qw_wind_advance(&m, d);
 //         qw_wind_eval(&m, d, d->time, d->body.pos, &d->wind);
 #ifndef QUADWIND_WIND_H

@@ -190,8 +190,8 @@ static void sweep_values(void** st) {
   qw_model m;
   assert_int_equal(qwc_campaign_model(c, 5, &m, err, sizeof err), 0);
   assert_true(m.wind.shear.v_ref == 0.3);
-  assert_true(m.ctrl.att_kp[0] == 4.0 && m.ctrl.att_kp[2] == 2.0);
-  assert_true(m.scn.duration == 2.0);
+  assert_true(m.controller.att_kp[0] == 4.0 && m.controller.att_kp[2] == 2.0);
+  assert_true(m.scenario.duration == 2.0);
 
   // a row reads back bit for bit
   qwc_rec r;

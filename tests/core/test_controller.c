@@ -17,9 +17,9 @@ static qw_model wind_model(int track, const char* aero) {
 static double pos_error(const qw_model* m, const qw_data* d) {
   double e2 = 0.0;
   for (int i = 0; i < 3; i++) {
-    double ref = m->scn.ref_offset[i];
-    if (m->scn.ref_amp[i] != 0.0)
-      ref += m->scn.ref_amp[i] * sin(m->scn.ref_omega[i] * d->time + m->scn.ref_phase[i]);
+    double ref = m->scenario.ref_offset[i];
+    if (m->scenario.ref_amp[i] != 0.0)
+      ref += m->scenario.ref_amp[i] * sin(m->scenario.ref_omega[i] * d->time + m->scenario.ref_phase[i]);
     e2 += (d->body.pos[i] - ref) * (d->body.pos[i] - ref);
   }
   return sqrt(e2);
@@ -32,12 +32,12 @@ static double pos_error(const qw_model* m, const qw_data* d) {
 static void check_stable(int track) {
   for (int c = 0; c < 4; c++) {
     qw_model m = wind_model(track, CASES[c]);
-    assert_near(m.scn.duration, 60.0, 0.0);
+    assert_near(m.scenario.duration, 60.0, 0.0);
     qw_data d;
     qw_stats st;
     qw_reset(&m, &d, 1);
     qw_stats_init(&st);
-    long n = lround(m.scn.duration / m.scn.dt);
+    long n = lround(m.scenario.duration / m.scenario.dt);
     double max_err = 0.0, max_tilt = 0.0;
     for (long i = 0; i < n; i++) {
       int rc = qw_step(&m, &d);
@@ -103,7 +103,7 @@ static step_metrics step_response(int ax, const char* extra) {
   memset(&r, 0, sizeof r);
   const double target = ax == 2 ? -5.0 : 0.0, step = p0[ax] - target;  // +1
   r.trace[0] = d.body.pos[ax];
-  long n = lround(20.0 / m.scn.dt);
+  long n = lround(20.0 / m.scenario.dt);
   for (long i = 1; i <= n; i++) {
     assert_int_equal(qw_step(&m, &d), QW_OK);
     double e = (d.body.pos[ax] - target) / step;  // 1 at the start, 0 on target
@@ -190,7 +190,7 @@ static void test_step_yaw(void** state) {
     if (i == 4999) assert_true(fabs(d.euler[2]) < 0.1 * QWT_DEG);  // measured 0.032 deg
   }
   assert_true(min_yaw > -0.3 * QWT_DEG);  // measured: no overshoot at all
-  for (int k = 0; k < 3; k++) assert_near(d.body.pos[k], m.scn.init_pos[k], 1e-6);
+  for (int k = 0; k < 3; k++) assert_near(d.body.pos[k], m.scenario.init_pos[k], 1e-6);
 }
 
 // flying with the nose east (yaw 90 deg) or south-west (-135 deg) the x step is the
@@ -257,8 +257,8 @@ static void test_single_update_closed_form(void** state) {
   assert_near(d.rate_cmd[1], 5.0 * -p, 1e-12);
   assert_near(d.rate_cmd[2], 0.0, 1e-12);
   // rate PID at its first step: (kp + ki dt) e, e = rate_cmd - 0, times the largest moment
-  assert_rel(d.u[1], (1.0 + 3.0 * dt) * d.rate_cmd[0] * m.der.torque_max[0], 1e-12);
-  assert_rel(d.u[2], (1.0 + 3.0 * dt) * d.rate_cmd[1] * m.der.torque_max[1], 1e-12);
+  assert_rel(d.u[1], (1.0 + 3.0 * dt) * d.rate_cmd[0] * m.derived.torque_max[0], 1e-12);
+  assert_rel(d.u[2], (1.0 + 3.0 * dt) * d.rate_cmd[1] * m.derived.torque_max[1], 1e-12);
   assert_near(d.u[3], 0.0, 1e-15);
   // and the rotor commands are the mixer's answer to that wrench
   double w[4];

@@ -44,14 +44,14 @@ static qw_pid_state* rate_roll_state(qw_data* d) { return &d->rate_pid[0]; }
 // roll rate: level at the command, the rate command is 0, so the error is -p
 static void rate_roll_error(qw_data* d, double e) { d->body.rate[0] = -e; }
 static double rate_roll_output(const qw_model* m, const qw_data* d) {
-  return d->u[1] / m->der.torque_max[0];
+  return d->u[1] / m->derived.torque_max[0];
 }
 
 // drive the integral to i_limit, hold it there, then reverse the error and count the
 // updates until the integral term crosses zero
 static void check_windup(const qw_model* m, const windup_case* c, double e0) {
   const qw_pid* g = c->g;
-  const double dt = m->scn.dt;
+  const double dt = m->scenario.dt;
   assert_true(g->ki > 0.0 && g->i_limit > 0.0);
   assert_lt(g->kp * e0 + g->i_limit, g->out_limit);  // no output saturation
   qw_data d;
@@ -97,9 +97,9 @@ static void test_integral_clamp_windup_and_recovery(void** state) {
   // saturate the output for a few steps, so kd = 0 keeps the count to the integral alone
   const char* extra[] = {"controller.rate_roll.kd=0", NULL};
   qw_model m = calm_model(extra);
-  windup_case vel = {"velocity x", &m.ctrl.vel[0], vel_x_state, vel_x_error, vel_x_output};
+  windup_case vel = {"velocity x", &m.controller.vel[0], vel_x_state, vel_x_error, vel_x_output};
   check_windup(&m, &vel, 0.5);
-  windup_case rate = {"roll rate", &m.ctrl.rate[0], rate_roll_state, rate_roll_error,
+  windup_case rate = {"roll rate", &m.controller.rate[0], rate_roll_state, rate_roll_error,
                       rate_roll_output};
   check_windup(&m, &rate, 0.2);
 }
@@ -109,8 +109,8 @@ static void test_integral_clamp_follows_the_parameter(void** state) {
   (void)state;
   const char* extra[] = {"controller.vel_x.i_limit=4", NULL};
   qw_model m = calm_model(extra);
-  assert_near(m.ctrl.vel[0].i_limit, 4.0, 0.0);
-  windup_case vel = {"velocity x, i_limit 4", &m.ctrl.vel[0], vel_x_state, vel_x_error,
+  assert_near(m.controller.vel[0].i_limit, 4.0, 0.0);
+  windup_case vel = {"velocity x, i_limit 4", &m.controller.vel[0], vel_x_state, vel_x_error,
                      vel_x_output};
   check_windup(&m, &vel, 0.5);
 }
@@ -144,8 +144,8 @@ static void test_windup_in_a_vertical_gust(void** state) {
                          vp, "wind.gust.elevation=90", "wind.gust.hold=15", "wind.gust.decay=3",
                          "aero.drag_moment=none", "controller.vel_z.i_limit=1", NULL};
   qw_model m = calm_model(extra);
-  const qw_pid* g = &m.ctrl.vel[2];
-  const double p = m.ctrl.pos_kp[2], dt = m.scn.dt;
+  const qw_pid* g = &m.controller.vel[2];
+  const double p = m.controller.pos_kp[2], dt = m.scenario.dt;
   const qw_vehicle* v = &m.vehicle;
   const double D = 0.5 * m.env.rho * v->c_drag[2] * v->area[2] * W * W / v->mass;
   assert_gt(D, 5.0 * g->i_limit);
@@ -182,7 +182,7 @@ static void test_windup_in_a_vertical_gust(void** state) {
 static void test_saturated_output_does_not_integrate(void** state) {
   (void)state;
   qw_model m = calm_model(NULL);
-  const qw_pid* g = &m.ctrl.vel[0];
+  const qw_pid* g = &m.controller.vel[0];
   qw_data d;
   qw_reset(&m, &d, 1);
   const double e0 = 4.0;  // kp e0 = 48 deg > 30 deg (tilt_max 30 deg as well)
@@ -209,7 +209,7 @@ static void fly_yaw(double yaw0, double yaw1, double* lo, double* hi, double* fi
   qw_reset(&m, &d, 1);
   double prev = d.euler[2], path = yaw0 * QWT_DEG;
   *lo = *hi = path;
-  long n = lround(8.0 / m.scn.dt);
+  long n = lround(8.0 / m.scenario.dt);
   for (long i = 0; i < n; i++) {
     assert_int_equal(qw_step(&m, &d), QW_OK);
     if (i == 0) *first_rate_cmd = d.rate_cmd[2];
@@ -221,14 +221,14 @@ static void fly_yaw(double yaw0, double yaw1, double* lo, double* hi, double* fi
   *lo /= QWT_DEG;
   *hi /= QWT_DEG;
   *final_err = remainder(d.euler[2] - yaw1 * QWT_DEG, 2.0 * QWT_PI) / QWT_DEG;
-  for (int k = 0; k < 3; k++) assert_near(d.body.pos[k], m.scn.init_pos[k], 1e-3);
+  for (int k = 0; k < 3; k++) assert_near(d.body.pos[k], m.scenario.init_pos[k], 1e-3);
 }
 
 // -179 -> 179 deg is 2 deg anticlockwise seen from above (yaw decreasing), not 358 deg
 // the other way; the mirror 179 -> -179; and the command written as 539 deg (179 + 360)
 static void test_yaw_short_way_across_180(void** state) {
   (void)state;
-  const double att_kp_yaw = qw_model_default().ctrl.att_kp[2];
+  const double att_kp_yaw = qw_model_default().controller.att_kp[2];
   struct {
     double from, to, step;  // deg; step: the short way, signed
   } cases[] = {{-179.0, 179.0, -2.0}, {179.0, -179.0, 2.0}, {-179.0, 539.0, -2.0}};
@@ -264,19 +264,19 @@ static void test_tilt_from_acceleration(void** state) {
     const char* extra[] = {"controller.tilt_unit=accel", "scenario.init_pos=0.2,-0.1,-5", init,
                            cmd, NULL};
     qw_model m = calm_model(extra);
-    assert_int_equal(m.ctrl.tilt_unit, QW_TILT_ACCEL);
-    const double g = m.env.gravity, dt = m.scn.dt;
+    assert_int_equal(m.controller.tilt_unit, QW_TILT_ACCEL);
+    const double g = m.env.gravity, dt = m.scenario.dt;
     qw_data d;
     qw_reset(&m, &d, 1);
     qw_controller_update(&m, &d);
     double a[2];
     for (int i = 0; i < 2; i++) {
-      const qw_pid* p = &m.ctrl.vel[i];
-      double e = -m.ctrl.pos_kp[i] * m.scn.init_pos[i];  // command toward the origin, at rest
+      const qw_pid* p = &m.controller.vel[i];
+      double e = -m.controller.pos_kp[i] * m.scenario.init_pos[i];  // command toward the origin, at rest
       a[i] = (p->kp + p->ki * dt) * e;
     }
     double tilt = sqrt(d.att_cmd[0] * d.att_cmd[0] + d.att_cmd[1] * d.att_cmd[1]);
-    assert_lt(tilt, m.ctrl.tilt_max);  // not clamped
+    assert_lt(tilt, m.controller.tilt_max);  // not clamped
     double q[4], R[3][3];
     qw_quat_from_euler(d.att_cmd[0], d.att_cmd[1], yaws[k] * QWT_DEG, q);
     qw_quat_to_dcm(q, R);
@@ -299,16 +299,16 @@ static void test_tilt_from_acceleration(void** state) {
   qw_reset(&m, &d, 1);
   qw_controller_update(&m, &d);
   double tilt = sqrt(d.att_cmd[0] * d.att_cmd[0] + d.att_cmd[1] * d.att_cmd[1]);
-  assert_near(tilt, m.ctrl.tilt_max, 1e-15);
+  assert_near(tilt, m.controller.tilt_max, 1e-15);
   // unclamped: pitch = atan(-a_x/g), roll = atan(a_y cos(pitch)/g), a = (kp + ki dt) e
-  const double g = m.env.gravity, k = m.ctrl.vel[0].kp + m.ctrl.vel[0].ki * m.scn.dt;
+  const double g = m.env.gravity, k = m.controller.vel[0].kp + m.controller.vel[0].ki * m.scenario.dt;
   double vx = d.vel_cmd[0], vy = d.vel_cmd[1];  // the errors, at rest
   assert_near(vx, -1.0, 0.0);
   assert_near(vy, 0.8, 0.0);
-  assert_lt(k * fabs(vx), m.ctrl.vel[0].out_limit);
+  assert_lt(k * fabs(vx), m.controller.vel[0].out_limit);
   double p0 = atan(-k * vx / g), r0 = atan(k * vy * cos(p0) / g);
-  assert_gt(sqrt(p0 * p0 + r0 * r0), m.ctrl.tilt_max);
-  double s = m.ctrl.tilt_max / sqrt(p0 * p0 + r0 * r0);
+  assert_gt(sqrt(p0 * p0 + r0 * r0), m.controller.tilt_max);
+  double s = m.controller.tilt_max / sqrt(p0 * p0 + r0 * r0);
   assert_near(d.att_cmd[1], p0 * s, 1e-14);
   assert_near(d.att_cmd[0], r0 * s, 1e-14);
 }

@@ -10,7 +10,7 @@ static const double G0 = 9.81;
 static qw_data run_open_loop(const qw_model* m, double t_end) {
   qw_data d;
   qw_reset(m, &d, 1);
-  long n = lround(t_end / m->scn.dt);
+  long n = lround(t_end / m->scenario.dt);
   for (long i = 0; i < n; i++) assert_int_equal(qw_step(m, &d), QW_OK);
   return d;
 }
@@ -194,14 +194,14 @@ static void test_hover_still_air(void** state) {
   const char* sets[] = {"wind.shear.enabled=false", "wind.gust.enabled=false",
                         "wind.turbulence.enabled=false", NULL};
   qw_model m = qwt_model(sets);
-  assert_near(m.scn.duration, 60.0, 0.0);
+  assert_near(m.scenario.duration, 60.0, 0.0);
   qw_data d;
   qw_reset(&m, &d, 1);
   double drift = 0.0, tilt = 0.0;
-  long n = lround(m.scn.duration / m.scn.dt);
+  long n = lround(m.scenario.duration / m.scenario.dt);
   for (long i = 0; i < n; i++) {
     assert_int_equal(qw_step(&m, &d), QW_OK);
-    for (int k = 0; k < 3; k++) drift = fmax(drift, fabs(d.body.pos[k] - m.scn.init_pos[k]));
+    for (int k = 0; k < 3; k++) drift = fmax(drift, fabs(d.body.pos[k] - m.scenario.init_pos[k]));
     tilt = fmax(tilt, fmax(fabs(d.euler[0]), fabs(d.euler[1])));
   }
   print_message("hover still air: max drift %.3g m, max tilt %.3g rad\n", drift, tilt);
@@ -223,7 +223,7 @@ static void test_constant_thrust(void** state) {
   qw_reset(&m, &d, 1);
   double z0 = d.body.pos[2];
   for (int s = 1; s <= 5; s++) {
-    long n = lround(1.0 / m.scn.dt);
+    long n = lround(1.0 / m.scenario.dt);
     for (long i = 0; i < n; i++) assert_int_equal(qw_step(&m, &d), QW_OK);
     double t = d.time;
     assert_rel(z0 - d.body.pos[2], 0.5 * a_up * t * t, 1e-9);
@@ -264,7 +264,7 @@ static void test_quadratic_drag(void** state) {
   qw_data d;
   qw_reset(&m, &d, 1);
   for (int s = 1; s <= 4; s++) {
-    long n = lround(5.0 / m.scn.dt);
+    long n = lround(5.0 / m.scenario.dt);
     for (long i = 0; i < n; i++) assert_int_equal(qw_step(&m, &d), QW_OK);
     double t = d.time;
     double vx = 12.0 / (1.0 + kx * 12.0 * t / mass), x = mass / kx * log(1.0 + kx * 12.0 * t / mass);
@@ -302,9 +302,9 @@ static void test_torque_free_conservation(void** state) {
                         NULL};
   qw_model m = qw_model_default();
   qwt_apply(&m, sets);
-  m.scn.init_rates[0] = 0.2;
-  m.scn.init_rates[1] = 3.0;  // mostly about the intermediate axis: it tumbles
-  m.scn.init_rates[2] = -0.4;
+  m.scenario.init_rates[0] = 0.2;
+  m.scenario.init_rates[1] = 3.0;  // mostly about the intermediate axis: it tumbles
+  m.scenario.init_rates[2] = -0.4;
   qwt_compile(&m);
   qw_data d;
   qw_reset(&m, &d, 1);
@@ -333,9 +333,9 @@ static void test_axisymmetric_precession(void** state) {
                         "scenario.open_loop_omega=0", "scenario.init_pos=0,0,-2000", NULL};
   qw_model m = qw_model_default();
   qwt_apply(&m, sets);
-  m.scn.init_rates[0] = 0.5;
-  m.scn.init_rates[1] = -0.2;
-  m.scn.init_rates[2] = 10.0;
+  m.scenario.init_rates[0] = 0.5;
+  m.scenario.init_rates[1] = -0.2;
+  m.scenario.init_rates[2] = 10.0;
   qwt_compile(&m);
   const double Jx = 0.041, Jz = 0.043, Om = (Jz - Jx) * 10.0 / Jx;
   qw_data d;
@@ -357,7 +357,7 @@ static void test_kinematics_single_axis(void** state) {
   for (int ax = 0; ax < 3; ax++) {
     qw_model m = qw_model_default();
     qwt_apply(&m, sets);
-    m.scn.init_rates[ax] = 0.7;
+    m.scenario.init_rates[ax] = 0.7;
     qwt_compile(&m);
     qw_data d = run_open_loop(&m, 2.0);  // 1.4 rad: pitch stays below 90 deg
     for (int i = 0; i < 3; i++) {

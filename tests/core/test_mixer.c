@@ -17,12 +17,12 @@ static const int preset_n[NPRESET] = {4, 4, 6, 8, 8};
 // from above (spin +1) pushes the body clockwise, i.e. +z_b (FRD)
 static void wrench(const qw_model* m, const double* w, double U[4]) {
   U[0] = U[1] = U[2] = U[3] = 0.0;
-  for (int i = 0; i < m->der.n_rotor; i++) {
+  for (int i = 0; i < m->derived.n_rotor; i++) {
     double T = CT * w[i] * w[i];
     U[0] += T;
-    U[1] += -m->der.rotor_pos[i][1] * T;
-    U[2] += m->der.rotor_pos[i][0] * T;
-    U[3] += m->der.rotor_spin[i] * CQ * w[i] * w[i];
+    U[1] += -m->derived.rotor_pos[i][1] * T;
+    U[2] += m->derived.rotor_pos[i][0] * T;
+    U[3] += m->derived.rotor_spin[i] * CQ * w[i] * w[i];
   }
 }
 
@@ -58,17 +58,17 @@ static void test_preset_geometry(void** state) {
   (void)state;
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = layout(presets[L]);
-    assert_int_equal(m.der.n_rotor, preset_n[L]);
+    assert_int_equal(m.derived.n_rotor, preset_n[L]);
     for (int i = 0; i < preset_n[L]; i++) {
-      assert_near(m.der.rotor_pos[i][0], ARM * hand_xy[L][i][0], 1e-15);
-      assert_near(m.der.rotor_pos[i][1], ARM * hand_xy[L][i][1], 1e-15);
-      assert_true(m.der.rotor_spin[i] == hand_spin[L][i]);
+      assert_near(m.derived.rotor_pos[i][0], ARM * hand_xy[L][i][0], 1e-15);
+      assert_near(m.derived.rotor_pos[i][1], ARM * hand_xy[L][i][1], 1e-15);
+      assert_true(m.derived.rotor_spin[i] == hand_spin[L][i]);
     }
     const double w[8] = {500.0, 600.0, 700.0, 800.0, 550.0, 650.0, 750.0, 850.0};
     double U[4], Um[4] = {0, 0, 0, 0};
     wrench(&m, w, U);
     for (int k = 0; k < 4; k++)
-      for (int i = 0; i < m.der.n_rotor; i++) Um[k] += m.der.mix[k][i] * w[i] * w[i];
+      for (int i = 0; i < m.derived.n_rotor; i++) Um[k] += m.derived.mix[k][i] * w[i] * w[i];
     for (int k = 0; k < 4; k++) assert_near(Um[k], U[k], 1e-12 * (1.0 + fabs(U[k])));
   }
 }
@@ -99,13 +99,13 @@ static void test_preset_allocation(void** state) {
       double want[4] = {1.0 / (n * CT), -ARM * hand_xy[L][i][1] / (CT * sy2),
                         ARM * hand_xy[L][i][0] / (CT * sx2), hand_spin[L][i] / (n * CQ)};
       for (int k = 0; k < 4; k++)
-        assert_near(m.der.unmix[i][k], want[k], 1e-9 * fabs(want[3]));
+        assert_near(m.derived.unmix[i][k], want[k], 1e-9 * fabs(want[3]));
     }
     // B A = I on the four controlled axes
     for (int k = 0; k < 4; k++)
       for (int l = 0; l < 4; l++) {
         double s = 0.0;
-        for (int i = 0; i < n; i++) s += m.der.mix[k][i] * m.der.unmix[i][l];
+        for (int i = 0; i < n; i++) s += m.derived.mix[k][i] * m.derived.unmix[i][l];
         assert_near(s, k == l ? 1.0 : 0.0, 1e-12);
       }
   }
@@ -122,15 +122,15 @@ static void test_custom_pivot_swap(void** state) {
                         "vehicle.rotor4.pos=0,-2,0",  "vehicle.rotor4.spin=cw",
                         "vehicle.inertia=0.4,0.4,0.6", NULL};
   qw_model m = qwt_model(sets);
-  assert_int_equal(m.der.n_rotor, 4);
-  assert_gt(fabs(m.der.mix[2][0]), fabs(m.der.mix[0][0]));  // the swap is needed
+  assert_int_equal(m.derived.n_rotor, 4);
+  assert_gt(fabs(m.derived.mix[2][0]), fabs(m.derived.mix[0][0]));  // the swap is needed
   const double d = 2.0;
   const double want[4][4] = {{1 / (4 * CT), 0, 1 / (2 * d * CT), 1 / (4 * CQ)},
                              {1 / (4 * CT), -1 / (2 * d * CT), 0, -1 / (4 * CQ)},
                              {1 / (4 * CT), 0, -1 / (2 * d * CT), 1 / (4 * CQ)},
                              {1 / (4 * CT), 1 / (2 * d * CT), 0, -1 / (4 * CQ)}};
   for (int i = 0; i < 4; i++)
-    for (int k = 0; k < 4; k++) assert_near(m.der.unmix[i][k], want[i][k], 1e-9 * want[0][3]);
+    for (int k = 0; k < 4; k++) assert_near(m.derived.unmix[i][k], want[i][k], 1e-9 * want[0][3]);
 }
 
 // custom rotors: per-rotor coefficients (0: the vehicle's), and the compile's key-named errors
@@ -143,18 +143,18 @@ static void test_custom_rotors(void** state) {
                         "vehicle.rotor4.pos=-0.2,0.2,0",  "vehicle.rotor4.spin=cw",
                         "vehicle.rotor4.c_thrust=9e-6",   "vehicle.rotor4.omega_max=800", NULL};
   qw_model m = qwt_model(quad);
-  assert_near(m.der.rotor_c_thrust[0], CT, 0.0);
-  assert_near(m.der.rotor_c_thrust[3], 9e-6, 0.0);
-  assert_near(m.der.rotor_w2_hi[2], 914.0 * 914.0, 0.0);
-  assert_near(m.der.rotor_w2_hi[3], 800.0 * 800.0, 0.0);
+  assert_near(m.derived.rotor_c_thrust[0], CT, 0.0);
+  assert_near(m.derived.rotor_c_thrust[3], 9e-6, 0.0);
+  assert_near(m.derived.rotor_w2_hi[2], 914.0 * 914.0, 0.0);
+  assert_near(m.derived.rotor_w2_hi[3], 800.0 * 800.0, 0.0);
   // unequal rotors: the hover speeds still give (m g, 0, 0, 0)
   double T = 0.0, R = 0.0, P = 0.0, Y = 0.0;
   for (int i = 0; i < 4; i++) {
-    double w2 = sq(m.der.omega_hover[i]);
-    T += m.der.rotor_c_thrust[i] * w2;
-    R += -m.der.rotor_pos[i][1] * m.der.rotor_c_thrust[i] * w2;
-    P += m.der.rotor_pos[i][0] * m.der.rotor_c_thrust[i] * w2;
-    Y += m.der.rotor_spin[i] * CQ * w2;
+    double w2 = sq(m.derived.omega_hover[i]);
+    T += m.derived.rotor_c_thrust[i] * w2;
+    R += -m.derived.rotor_pos[i][1] * m.derived.rotor_c_thrust[i] * w2;
+    P += m.derived.rotor_pos[i][0] * m.derived.rotor_c_thrust[i] * w2;
+    Y += m.derived.rotor_spin[i] * CQ * w2;
   }
   assert_near(T, 1.45 * 9.81, 1e-9);
   assert_near(R, 0.0, 1e-10);
@@ -187,7 +187,7 @@ static void test_mixer_inverts_mix(void** state) {
   qw_rng_seed(&r, 17);
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = layout(presets[L]);
-    const int nr = m.der.n_rotor;
+    const int nr = m.derived.n_rotor;
     int checked = 0;
     for (int n = 0; n < 2000; n++) {
       double w[8], U[4], w2[8];
@@ -199,7 +199,7 @@ static void test_mixer_inverts_mix(void** state) {
       int sat = 0;
       for (int i = 0; i < nr; i++) {
         double q = 0.0;
-        for (int k = 0; k < 4; k++) q += m.der.unmix[i][k] * U[k];
+        for (int k = 0; k < 4; k++) q += m.derived.unmix[i][k] * U[k];
         sat |= q < 0.0 || q > 914.0 * 914.0;
       }
       if (nr > 4 && sat) continue;
@@ -220,17 +220,17 @@ static void test_mixer_hover_and_pure_moments(void** state) {
   (void)state;
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = layout(presets[L]);
-    const int nr = m.der.n_rotor;
+    const int nr = m.derived.n_rotor;
     double mg = 1.45 * 9.81, wh = sqrt(mg / (nr * CT)), w[8];
     double U[4] = {mg, 0.0, 0.0, 0.0};
     qw_mixer_solve(&m, U, w);
     for (int i = 0; i < nr; i++) assert_near(w[i], wh, 1e-9 * wh);
-    for (int i = 0; i < nr; i++) assert_near(m.der.omega_hover[i], wh, 1e-12 * wh);
+    for (int i = 0; i < nr; i++) assert_near(m.derived.omega_hover[i], wh, 1e-12 * wh);
     // positive roll moment (right side down): the left rotors (y < 0) speed up
     double Ur[4] = {mg, 0.05, 0.0, 0.0};
     qw_mixer_solve(&m, Ur, w);
     for (int i = 0; i < nr; i++) {
-      double y = m.der.rotor_pos[i][1];
+      double y = m.derived.rotor_pos[i][1];
       if (y < -1e-12) assert_gt(w[i], wh);
       if (y > 1e-12) assert_lt(w[i], wh);
     }
@@ -238,7 +238,7 @@ static void test_mixer_hover_and_pure_moments(void** state) {
     double Up[4] = {mg, 0.0, 0.05, 0.0};
     qw_mixer_solve(&m, Up, w);
     for (int i = 0; i < nr; i++) {
-      double x = m.der.rotor_pos[i][0];
+      double x = m.derived.rotor_pos[i][0];
       if (x > 1e-12) assert_gt(w[i], wh);
       if (x < -1e-12) assert_lt(w[i], wh);
     }
@@ -247,7 +247,7 @@ static void test_mixer_hover_and_pure_moments(void** state) {
     qw_mixer_solve(&m, Uy, w);
     double T = 0.0;
     for (int i = 0; i < nr; i++) {
-      if (m.der.rotor_spin[i] > 0) assert_gt(w[i], wh);
+      if (m.derived.rotor_spin[i] > 0) assert_gt(w[i], wh);
       else assert_lt(w[i], wh);
       T += CT * w[i] * w[i];
     }
@@ -261,7 +261,7 @@ static void test_mixer_through_dynamics(void** state) {
   (void)state;
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = layout(presets[L]);
-    const int nr = m.der.n_rotor;
+    const int nr = m.derived.n_rotor;
     assert_int_equal(qw_aero_set_case(&m.aero, "none"), 0);
     double U[4] = {16.0, 0.03, -0.02, 0.004}, w[8];
     qw_mixer_solve(&m, U, w);
@@ -288,7 +288,7 @@ static qw_model limited(const char* layout_name) {
 
 static int at_bound(const qw_model* m, const double* w) {
   int k = 0;
-  for (int i = 0; i < m->der.n_rotor; i++)
+  for (int i = 0; i < m->derived.n_rotor; i++)
     k += fabs(w[i] - 150.0) < 1e-9 || fabs(w[i] - 900.0) < 1e-9;
   return k;
 }
@@ -298,7 +298,7 @@ static void test_mixer_clamps(void** state) {
   (void)state;
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = limited(presets[L]);
-    const int nr = m.der.n_rotor;
+    const int nr = m.derived.n_rotor;
     double w[8];
     double big[4] = {1000.0, 0.0, 0.0, 0.0};
     qw_mixer_solve(&m, big, w);
@@ -320,13 +320,13 @@ static void test_mixer_yaw_first(void** state) {
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = limited(presets[L]);
     double mg = 1.45 * 9.81, w[8], got[4];
-    double U[4] = {mg, 0.2, -0.15, 0.4 * m.der.torque_max[2] * 3.0};
+    double U[4] = {mg, 0.2, -0.15, 0.4 * m.derived.torque_max[2] * 3.0};
     // unsaturated the yaw would leave the limits, without it the rest fits
     int out = 0, fits = 1;
-    for (int i = 0; i < m.der.n_rotor; i++) {
+    for (int i = 0; i < m.derived.n_rotor; i++) {
       double w2 = 0.0, w2ny = 0.0;
-      for (int k = 0; k < 4; k++) w2 += m.der.unmix[i][k] * U[k];
-      for (int k = 0; k < 3; k++) w2ny += m.der.unmix[i][k] * U[k];
+      for (int k = 0; k < 4; k++) w2 += m.derived.unmix[i][k] * U[k];
+      for (int k = 0; k < 3; k++) w2ny += m.derived.unmix[i][k] * U[k];
       out |= w2 > 810000.0 || w2 < 22500.0;
       fits &= w2ny <= 810000.0 && w2ny >= 22500.0;
     }
@@ -357,7 +357,7 @@ static void test_mixer_roll_pitch_second(void** state) {
     assert_lt(s, 1.0);
     assert_near(got[2], s * U[2], 1e-9);
     assert_true(at_bound(&m, w) >= 1);
-    for (int i = 0; i < m.der.n_rotor; i++) assert_true(w[i] >= 150.0 && w[i] <= 900.0);
+    for (int i = 0; i < m.derived.n_rotor; i++) assert_true(w[i] >= 150.0 && w[i] <= 900.0);
   }
 }
 
@@ -367,14 +367,14 @@ static void test_torque_max(void** state) {
   double dw2 = 914.0 * 914.0;  // omega_min 0
   qw_model p = layout("plus"), x = layout("x");
   // plus: one rotor at full speed, its opposite stopped, lever d
-  assert_near(p.der.torque_max[0], ARM * CT * dw2, 1e-12);
-  assert_near(p.der.torque_max[1], ARM * CT * dw2, 1e-12);
+  assert_near(p.derived.torque_max[0], ARM * CT * dw2, 1e-12);
+  assert_near(p.derived.torque_max[1], ARM * CT * dw2, 1e-12);
   // x: two rotors on one side at full speed, lever d / sqrt(2)
-  assert_near(x.der.torque_max[0], 2.0 * ARM / sqrt(2.0) * CT * dw2, 1e-12);
+  assert_near(x.derived.torque_max[0], 2.0 * ARM / sqrt(2.0) * CT * dw2, 1e-12);
   // yaw: two rotors at full speed
-  assert_near(p.der.torque_max[2], 2.0 * CQ * dw2, 1e-15);
-  assert_near(x.der.torque_max[2], 2.0 * CQ * dw2, 1e-15);
-  assert_near(p.der.thrust_max, 4.0 * CT * dw2, 1e-12);
+  assert_near(p.derived.torque_max[2], 2.0 * CQ * dw2, 1e-15);
+  assert_near(x.derived.torque_max[2], 2.0 * CQ * dw2, 1e-15);
+  assert_near(p.derived.thrust_max, 4.0 * CT * dw2, 1e-12);
 }
 
 int main(void) {

@@ -37,7 +37,7 @@ static void test_one_step_mean_speed_thrust(void** state) {
   for (int c = 0; c < 2; c++) {
     const double w0 = pairs[c][0], wc = pairs[c][1];
     qw_model m = lag_model(wc, 0.001);
-    const double dt = m.scn.dt, g = m.env.gravity, mass = m.vehicle.mass;
+    const double dt = m.scenario.dt, g = m.env.gravity, mass = m.vehicle.mass;
     const double kt = m.vehicle.c_thrust;
     qw_data d;
     qw_reset(&m, &d, 1);
@@ -53,7 +53,7 @@ static void test_one_step_mean_speed_thrust(void** state) {
     print_message("w %g -> %g: dv %.9e (mean speed %.9e, end speed %.9e)\n", w0, wc,
                   d.body.vel[2], acc * dt, acc_end * dt);
     assert_rel(d.body.vel[2], acc * dt, 1e-10);
-    assert_rel(d.body.pos[2] - m.scn.init_pos[2], 0.5 * acc * dt * dt, 1e-8);
+    assert_rel(d.body.pos[2] - m.scenario.init_pos[2], 0.5 * acc * dt * dt, 1e-8);
     assert_near(d.body.vel[0], 0.0, 1e-15);
     assert_near(d.body.vel[1], 0.0, 1e-15);
   }

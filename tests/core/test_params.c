@@ -27,15 +27,15 @@ static void test_param_angle_degrees(void** state) {
   assert_int_equal(apply(&m, "wind.shear.azimuth=90"), 0);
   assert_near(m.wind.shear.azimuth, QWT_PI / 2.0, 1e-15);
   assert_int_equal(apply(&m, "controller.tilt_max=30"), 0);
-  assert_near(m.ctrl.tilt_max, QWT_PI / 6.0, 1e-15);
+  assert_near(m.controller.tilt_max, QWT_PI / 6.0, 1e-15);
   assert_int_equal(apply(&m, "scenario.init_euler=[10, -20, 180]"), 0);
-  assert_near(m.scn.init_euler[0], 10.0 * QWT_DEG, 1e-15);
-  assert_near(m.scn.init_euler[1], -20.0 * QWT_DEG, 1e-15);
-  assert_near(m.scn.init_euler[2], QWT_PI, 1e-15);
+  assert_near(m.scenario.init_euler[0], 10.0 * QWT_DEG, 1e-15);
+  assert_near(m.scenario.init_euler[1], -20.0 * QWT_DEG, 1e-15);
+  assert_near(m.scenario.init_euler[2], QWT_PI, 1e-15);
   // deg/s too
   assert_int_equal(apply(&m, "controller.rate_max=180,90,45"), 0);
-  assert_near(m.ctrl.rate_max[0], QWT_PI, 1e-15);
-  assert_near(m.ctrl.rate_max[2], QWT_PI / 4.0, 1e-15);
+  assert_near(m.controller.rate_max[0], QWT_PI, 1e-15);
+  assert_near(m.controller.rate_max[2], QWT_PI / 4.0, 1e-15);
   // read back in degrees
   const qw_param* p = qw_param_find("wind.shear.azimuth");
   assert_non_null(p);
@@ -70,19 +70,19 @@ static void test_param_enum(void** state) {
   assert_int_equal(apply(&m, "vehicle.layout=plus"), 0);
   assert_int_equal(m.vehicle.layout, QW_LAYOUT_PLUS);
   assert_int_equal(apply(&m, "scenario.kind=open-loop"), 0);
-  assert_int_equal(m.scn.kind, QW_SCN_OPEN_LOOP);
+  assert_int_equal(m.scenario.kind, QW_SCN_OPEN_LOOP);
   assert_int_equal(apply(&m, "scenario.integrator=rk4-richardson"), 0);
-  assert_int_equal(m.scn.integrator, QW_INT_RK4_RICH);
+  assert_int_equal(m.scenario.integrator, QW_INT_RK4_RICH);
   assert_int_equal(apply(&m, "scenario.integrator=euler"), 0);
-  assert_int_equal(m.scn.integrator, QW_INT_EULER);
+  assert_int_equal(m.scenario.integrator, QW_INT_EULER);
   assert_int_equal(apply(&m, "aero.drag_moment=signed"), 0);
   assert_int_equal(m.aero.drag_moment, QW_DRAG_MOMENT_SIGNED);
   assert_int_equal(apply(&m, "wind.turbulence.speed=fixed"), 0);
   assert_int_equal(m.wind.turb.speed, QW_TURB_V_FIXED);
   assert_int_equal(apply(&m, "controller.tilt_unit=accel"), 0);
-  assert_int_equal(m.ctrl.tilt_unit, QW_TILT_ACCEL);
+  assert_int_equal(m.controller.tilt_unit, QW_TILT_ACCEL);
   assert_int_not_equal(apply(&m, "vehicle.layout=hexa"), 0);
-  assert_int_equal(m.ctrl.tilt_unit, QW_TILT_ACCEL);
+  assert_int_equal(m.controller.tilt_unit, QW_TILT_ACCEL);
   assert_int_equal(m.vehicle.layout, QW_LAYOUT_PLUS);  // unchanged by the failure
 }
 
@@ -96,10 +96,10 @@ static void test_param_arrays(void** state) {
   assert_true(m.vehicle.inertia[0] == 0.04 && m.vehicle.inertia[1] == 0.05 &&
               m.vehicle.inertia[2] == 0.06);
   assert_int_equal(apply(&m, "scenario.open_loop_omega=[1,2,3,4]"), 0);
-  for (int i = 0; i < 4; i++) assert_true(m.scn.open_loop_omega[i] == i + 1.0);
+  for (int i = 0; i < 4; i++) assert_true(m.scenario.open_loop_omega[i] == i + 1.0);
   // one value for an array sets every element
   assert_int_equal(apply(&m, "scenario.open_loop_omega=600"), 0);
-  for (int i = 0; i < 4; i++) assert_true(m.scn.open_loop_omega[i] == 600.0);
+  for (int i = 0; i < 4; i++) assert_true(m.scenario.open_loop_omega[i] == 600.0);
   // wrong counts are rejected and leave the model as it was
   assert_int_not_equal(apply(&m, "vehicle.inertia=1,2"), 0);
   assert_int_not_equal(apply(&m, "vehicle.inertia=1,2,3,4"), 0);
@@ -173,7 +173,7 @@ static void test_compile_default_ok(void** state) {
   qw_model m = qw_model_default();
   char key[96] = "", err[256] = "";
   assert_int_equal(qw_model_compile(&m, key, sizeof key, err, sizeof err), 0);
-  assert_true(m.der.compiled);
+  assert_true(m.derived.compiled);
   qw_scenario_set_track(&m);
   assert_int_equal(qw_model_compile(&m, key, sizeof key, err, sizeof err), 0);
 }
@@ -208,13 +208,13 @@ static void test_compile_rejects(void** state) {
   m.wind.turb.sigma[1] = NAN;
   expect_reject(m, "wind.turbulence.sigma");
   m = qw_model_default();
-  m.scn.dt = NAN;
+  m.scenario.dt = NAN;
   expect_reject(m, "scenario.dt");
   m = qw_model_default();
   m.wind.shear.z0 = NAN;
   expect_reject(m, "wind.shear.z0");
   m = qw_model_default();
-  m.ctrl.tilt_max = INFINITY;
+  m.controller.tilt_max = INFINITY;
   expect_reject(m, "controller.tilt_max");
   m = qw_model_default();
   m.vehicle.layout = (qw_layout)7;

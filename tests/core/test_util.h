@@ -84,7 +84,7 @@ static inline qw_model qwt_model(const char* const* sets) {
 static inline int qwt_run(const qw_model* m, uint64_t seed, qw_data* d, qw_stats* st) {
   qw_reset(m, d, seed);
   if (st) qw_stats_init(st);
-  long n = lround(m->scn.duration / m->scn.dt);
+  long n = lround(m->scenario.duration / m->scenario.dt);
   for (long i = 0; i < n; i++) {
     int rc = qw_step(m, d);
     if (rc) return rc;

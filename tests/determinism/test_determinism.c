@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   qw_data d;
   qw_reset(&m, &d, 1);
   uint64_t hs = 0xcbf29ce484222325ull;
-  uint64_t n = (uint64_t)(m.scn.duration / m.scn.dt + 0.5);
+  uint64_t n = (uint64_t)(m.scenario.duration / m.scenario.dt + 0.5);
   for (uint64_t i = 0; i < n; i++) {
     if (qw_step(&m, &d)) {
       fprintf(stderr, "diverged at step %llu\n", (unsigned long long)i);

@@ -23,8 +23,8 @@ int qwc_sample_run(const char* dir, const char* scenario, const char* aero_case,
     snprintf(err, err_sz, "unknown case %s", aero_case);
     return -1;
   }
-  m.scn.duration = duration;
-  if (m.scn.stats_t0 >= duration) m.scn.stats_t0 = duration / 2.0;
+  m.scenario.duration = duration;
+  if (m.scenario.stats_t0 >= duration) m.scenario.stats_t0 = duration / 2.0;
   char key[64];
   if (qw_model_compile(&m, key, sizeof key, err, err_sz) != 0) return -1;
   qwio_result r;

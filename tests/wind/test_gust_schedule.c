@@ -107,11 +107,11 @@ static void test_distance_from_relative_speed(void** st) {
   qw_reset(&m, d, 1);
   double x = 0.0, vel[3] = {15.0, 0.0, 0.0};
   for (int k = 0; k < 6000; k++) {
-    double pos[3] = {15.0 * k * m.scn.dt, 0.0, -5.0};
+    double pos[3] = {15.0 * k * m.scenario.dt, 0.0, -5.0};
     double g = d->wind.gust[1];  // the gust at the step's start
     double v = sqrt(15.0 * 15.0 + g * g);
     wt_wind_step(&m, d, pos, vel);
-    if (d->time > 1.0 + 1e-12) x += v * m.scn.dt;
+    if (d->time > 1.0 + 1e-12) x += v * m.scenario.dt;
     wt_near(d->wind_state.gust_dist[1], x, 1e-9 * (1.0 + x));
     wt_near(d->wind.gust[1], shape(8.0, 40.0, 0.0, 0.0, x), 1e-9);
     wt_near(d->wind.gust[0], 0.0, 1e-15);

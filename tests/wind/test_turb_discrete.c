@@ -242,8 +242,8 @@ static void test_coarse_step_variance(void** st) {
     }
     for (int i = 0; i < 3; i++) {
       printf("  %s %c: V dt/L = 5, variance %.4f, model %.4f\n", models[mi], "uvw"[i], s2[i] / N,
-             m.der.turb_var[i]);
-      wt_rel(s2[i] / N, m.der.turb_var[i], 0.03);
+             m.derived.turb_var[i]);
+      wt_rel(s2[i] / N, m.derived.turb_var[i], 0.03);
     }
     free(d);
   }
@@ -283,11 +283,11 @@ static void test_speed_changing_every_step(void** st) {
         want_lag += exp(-d->wind_state.speed * 0.01 / 5.0);
         prev = u[0];
       }
-      double var0 = m.der.turb_var[0];
+      double var0 = m.derived.turb_var[0];
       for (int i = 0; i < 3; i++) {
         printf("  %s (%s) %c: variance %.4f, model %.4f\n", models[mi], tols[ti], "uvw"[i],
-               s2[i] / N, m.der.turb_var[i]);
-        wt_rel(s2[i] / N, m.der.turb_var[i], 0.03);
+               s2[i] / N, m.derived.turb_var[i]);
+        wt_rel(s2[i] / N, m.derived.turb_var[i], 0.03);
       }
       if (mi != 2) {  // first-order u (the paper's x too)
         printf("  %s lag-one covariance %.4f, expected %.4f\n", models[mi], lag / N,
@@ -321,7 +321,7 @@ static void test_cache_tolerance(void** st) {
            (unsigned long long)d->wind_state.turb.n_discretise);
     assert_in_range(d->wind_state.turb.n_discretise, expect_lo[ti], expect_hi[ti]);
     // at the cached V the step uses V dt within the tolerance
-    double rel = fabs(d->wind_state.turb.ds - d->wind_state.speed * m.scn.dt) / d->wind_state.turb.ds;
+    double rel = fabs(d->wind_state.turb.ds - d->wind_state.speed * m.scenario.dt) / d->wind_state.turb.ds;
     assert_true(rel <= m.wind.turb.v_tol + 1e-15);
     // a constant V: no more discretisations
     uint64_t n0 = d->wind_state.turb.n_discretise;
@@ -342,13 +342,13 @@ static void test_paper_model_is_the_core_step(void** st) {
   qw_rng r;
   qw_rng_seed(&r, 42);
   double x[3];
-  for (int i = 0; i < 3; i++) x[i] = sqrt(m.der.turb_var[i]) * qw_rng_normal(&r);
+  for (int i = 0; i < 3; i++) x[i] = sqrt(m.derived.turb_var[i]) * qw_rng_normal(&r);
   for (int i = 0; i < 3; i++) assert_true(d->wind_state.held[i] == x[i]);
   double pos[3] = {0, 0, -5};
   for (int k = 0; k < 20000; k++) {
     double vel[3] = {3.0 + sin(1e-3 * k), 0.5, -0.2};
     wt_wind_step(&m, d, pos, vel);
-    qw_turb_advance(&m, d->wind_state.speed, m.scn.dt, x, &r);
+    qw_turb_advance(&m, d->wind_state.speed, m.scenario.dt, x, &r);
     for (int i = 0; i < 3; i++) assert_true(d->wind_state.held[i] == x[i]);
   }
   free(d);

@@ -189,7 +189,7 @@ static void test_parameters_follow_height(void** st) {
   qw_reset(&m, d, 1);
   double vel[3] = {0.0, 0.0, -20.0};  // climbing at 20 m/s
   for (int k = 0; k < 30000; k++) {
-    double pos[3] = {0.0, 0.0, -5.0 - 20.0 * k * m.scn.dt};
+    double pos[3] = {0.0, 0.0, -5.0 - 20.0 * k * m.scenario.dt};
     wt_wind_step(&m, d, pos, vel);
     if (k % 5000 == 4999) {
       double s[3], L[3];

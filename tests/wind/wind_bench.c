@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   double sink = 0.0;
   qw_data* d = malloc(sizeof *d);
   if (!d) return 1;
-  uint64_t n = (uint64_t)(m[0].scn.duration / m[0].scn.dt + 0.5);
+  uint64_t n = (uint64_t)(m[0].scenario.duration / m[0].scenario.dt + 0.5);
   for (int r = 0; r < reps; r++)
     for (int k = 0; k < NM; k++) {
       qw_reset(&m[k], d, (uint64_t)r + 1);
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     med[k] = rate[k][reps / 2];
   }
   printf("paper %s, %g s at dt = %g s, shear + gust + turbulence%s, flapping + drag, RK4; "
-         "median of %d\n", track ? "tracking" : "hover", m[0].scn.duration, m[0].scn.dt,
+         "median of %d\n", track ? "tracking" : "hover", m[0].scenario.duration, m[0].scenario.dt,
          rates ? " (with p, q, r)" : "", reps);
   printf("%-26s %14s %10s %12s %14s\n", "model", "steps_per_s", "ns_step", "vs_paper", "discretisations");
   for (int k = 0; k < NM; k++)

@@ -76,7 +76,7 @@ static inline void wt_wind_step(const qw_model* m, qw_data* d, const double pos[
   }
   qw_wind_prepare(m, d);
   d->step++;
-  d->time = (double)d->step * m->scn.dt;
+  d->time = (double)d->step * m->scenario.dt;
   qw_wind_advance(m, d);
   qw_wind_eval(m, d, d->time, pos, &d->wind);
 }

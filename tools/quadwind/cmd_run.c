@@ -32,14 +32,14 @@ int qwc_cmd_run(int argc, char** argv) {
   if (r.diverged) {
     fprintf(stderr, "quadwind run: diverged at t = %.4f s: %s; %s\n", r.t_end,
             qw_divergence_name(r.diverged), r.state);
-    if (m.scn.log_rate > 0.0)
+    if (m.scenario.log_rate > 0.0)
       fprintf(stderr, "quadwind run: the time series up to then is in %s/timeseries.csv\n", a.out);
     return 3;
   }
   printf("%s, case %s, seed %llu: %.0f s in %.3f s; position std x %.4f y %.4f z %.5f m, "
          "pitch std %.4f deg\nresults in %s/\n",
          qwio_scenario_name(&m), qw_aero_case_name(&m.aero), (unsigned long long)a.seed,
-         m.scn.duration, r.wall_s, qw_stat_std(&r.stats.pos_err[0]),
+         m.scenario.duration, r.wall_s, qw_stat_std(&r.stats.pos_err[0]),
          qw_stat_std(&r.stats.pos_err[1]), qw_stat_std(&r.stats.pos_err[2]),
          qw_stat_std(&r.stats.euler[1]) * QWIO_DEG, a.out);
   return 0;

@@ -316,19 +316,19 @@ static int build(const wind_opts* o, qw_model* m, path* p) {
     fprintf(stderr, "quadwind wind: %s\n", err);
     goto done;
   }
-  if (o->dt > 0.0) m->scn.dt = o->dt;
+  if (o->dt > 0.0) m->scenario.dt = o->dt;
   if (o->duration > 0.0)
-    m->scn.duration = o->duration;
-  else if (o->path_file && p->t[p->n - 1] < m->scn.duration)
-    m->scn.duration = p->t[p->n - 1];
-  if (o->rate >= 0.0) m->scn.log_rate = o->rate;
-  m->scn.stats_t0 = m->scn.stats_t1 = 0.0;  // no statistics here
-  if (m->scn.log_rate * m->scn.dt > 1.0) m->scn.log_rate = 0.0;  // every step
+    m->scenario.duration = o->duration;
+  else if (o->path_file && p->t[p->n - 1] < m->scenario.duration)
+    m->scenario.duration = p->t[p->n - 1];
+  if (o->rate >= 0.0) m->scenario.log_rate = o->rate;
+  m->scenario.stats_t0 = m->scenario.stats_t1 = 0.0;  // no statistics here
+  if (m->scenario.log_rate * m->scenario.dt > 1.0) m->scenario.log_rate = 0.0;  // every step
   if (qwio_compile(m, org, err, sizeof err)) {
     fprintf(stderr, "quadwind wind: %s\n", err);
     goto done;
   }
-  if (!(m->scn.duration > 0.0)) {
+  if (!(m->scenario.duration > 0.0)) {
     fprintf(stderr, "quadwind wind: the duration must be above 0 s\n");
     goto done;
   }
@@ -365,18 +365,18 @@ static int fly(const qw_model* m, const path* p, uint64_t seed, FILE* f) {
   if (!d) return -1;
   int hint = 0;
   qw_reset(m, d, seed);
-  uint64_t n = (uint64_t)llround(m->scn.duration / m->scn.dt);
+  uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
   uint64_t every =
-      m->scn.log_rate > 0.0 ? (uint64_t)llround(1.0 / (m->scn.log_rate * m->scn.dt)) : 1;
+      m->scenario.log_rate > 0.0 ? (uint64_t)llround(1.0 / (m->scenario.log_rate * m->scenario.dt)) : 1;
   if (every < 1) every = 1;
   fputs(header, f);
-  write_row(f, d, m->scn.init_pos);
+  write_row(f, d, m->scenario.init_pos);
   for (uint64_t k = 1; k <= n; k++) {
     // the step as qw_step takes it: V at its start, then the wind's state over it
     if (p->n) path_at(p, d->time, &hint, d->body.pos, d->body.vel);
     qw_wind_prepare(m, d);
     d->step = k;
-    d->time = (double)k * m->scn.dt;
+    d->time = (double)k * m->scenario.dt;
     qw_wind_advance(m, d);
     if (p->n) path_at(p, d->time, &hint, d->body.pos, d->body.vel);
     qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
@@ -402,13 +402,13 @@ int qwc_cmd_wind(int argc, char** argv) {
     path_at(&p, 0.0, &hint, pos, v0);
   } else {
     for (int i = 0; i < 3; i++) {
-      pos[i] = o.has_at ? o.at[i] : m.scn.init_pos[i];
+      pos[i] = o.has_at ? o.at[i] : m.scenario.init_pos[i];
       v0[i] = o.vel[i];
     }
   }
   for (int i = 0; i < 3; i++) {
-    m.scn.init_pos[i] = pos[i];
-    m.scn.init_vel[i] = v0[i];
+    m.scenario.init_pos[i] = pos[i];
+    m.scenario.init_vel[i] = v0[i];
   }
   f = open_out(o.a.out);
   if (f && fly(&m, &p, o.a.seed, f) == 0) rc = 0;
