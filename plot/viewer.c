@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "quadwind/io.h"
 #include "qwio_util.h"
 #include "viewer_assets.h"
 
@@ -171,22 +172,24 @@ static int parse_num(const char* s, double* v) {
 
 // ---------------------------------------------------------------- run page
 
-// the vehicle's drawing: vehicle.arm and vehicle.layout from scenario.cfg
-static void read_vehicle(const char* run_dir, double* arm, char* layout, size_t layout_sz) {
-  char p[QWIO_PATH];
-  *arm = 0.225;
-  snprintf(layout, layout_sz, "plus");
-  if (qwio_join(p, sizeof p, run_dir, "scenario.cfg") != 0 || !qwio_file_nonempty(p)) return;
-  char* cfg = read_all(p, NULL, 0);
-  if (!cfg) return;
-  for (char* s = strtok(cfg, "\n"); s; s = strtok(NULL, "\n")) {
-    while (*s == ' ' || *s == '\t') s++;
-    double v;
-    char word[16];
-    if (sscanf(s, "arm = %lf", &v) == 1 && v > 0.0 && v < 100.0) *arm = v;
-    if (sscanf(s, "layout = \"%15[a-z]\"", word) == 1) snprintf(layout, layout_sz, "%s", word);
+// the vehicle of a run folder as JSON for the replay: {"arm_m": d, "rotors": [[x, y, spin],
+// ...]} (body FRD, m; spin +1 counter-clockwise from above) from its scenario.cfg, loaded
+// and compiled by the io library; the paper's quad when the file is missing or unreadable
+static void write_vehicle(FILE* f, const char* run_dir) {
+  char p[QWIO_PATH], err[1024];
+  qw_model m = qw_model_default();
+  if (qwio_join(p, sizeof p, run_dir, "scenario.cfg") != 0 || !qwio_file_nonempty(p) ||
+      qwio_load_file(p, &m, NULL, err, sizeof err) != 0)
+    m = qw_model_default();
+  if (qwio_compile(&m, NULL, err, sizeof err) != 0) {
+    m = qw_model_default();
+    qwio_compile(&m, NULL, err, sizeof err);
   }
-  free(cfg);
+  fprintf(f, "{\"arm_m\": %.6g, \"rotors\": [", m.vehicle.arm);
+  for (int i = 0; i < m.derived.n_rotor; i++)
+    fprintf(f, "%s[%.6g, %.6g, %g]", i ? ", " : "", m.derived.rotor_pos[i][0] + 0.0,
+            m.derived.rotor_pos[i][1] + 0.0, m.derived.rotor_spin[i]);
+  fputs("]}", f);
 }
 
 // the decimated columns of timeseries.csv as JSON: {"cols": [...], "data": [[...], ...]}
@@ -270,9 +273,6 @@ int qwp_viewer_run_page(const char* run_dir, char* err, size_t err_sz) {
     }
   }
   char* sum = qwio_file_nonempty(p_sum) ? read_all(p_sum, NULL, 0) : NULL;
-  double arm;
-  char layout[16];
-  read_vehicle(run_dir, &arm, layout, sizeof layout);
   qwio_atomic out;
   if (qwio_atomic_open(&out, fin, err, err_sz)) {
     csv_free(&c);
@@ -286,8 +286,9 @@ int qwp_viewer_run_page(const char* run_dir, char* err, size_t err_sz) {
   int rc = write_series(f, &c, p_ts, err, err_sz);
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-summary\">\n", f);
   put_script_safe(f, sum ? sum : "null");
-  fprintf(f, "\n</script>\n<script type=\"application/json\" id=\"qw-vehicle\">\n"
-             "{\"arm_m\": %.6g, \"layout\": \"%s\"}\n</script>\n", arm, layout);
+  fputs("\n</script>\n<script type=\"application/json\" id=\"qw-vehicle\">\n", f);
+  write_vehicle(f, run_dir);
+  fputs("\n</script>\n", f);
   page_scripts(f, qwp_asset_run_js, qwp_asset_run_js_len);
   csv_free(&c);
   free(sum);

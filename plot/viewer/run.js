@@ -71,20 +71,17 @@
   app.appendChild(plots);
 
   // ------------------------------------------------------------ replay state
-  var arm = veh.arm_m, rotors = [];
-  var a = veh.layout === "x" ? arm / Math.SQRT2 : arm;
-  rotors = veh.layout === "x" ? [[a, a], [-a, -a], [a, -a], [-a, a]]
-                              : [[arm, 0], [0, arm], [-arm, 0], [0, -arm]];
+  var arm = veh.arm_m, rotors = veh.rotors;  // [x, y, spin], body FRD, m
   var X = need("x_m"), Y = need("y_m"), Z = need("z_m");
   var XC = need("x_cmd_m"), YC = need("y_cmd_m"), ZC = need("z_cmd_m");
   var RO = need("roll_deg"), PI_ = need("pitch_deg"), YA = need("yaw_deg");
-  var W = ["omega1_radps", "omega2_radps", "omega3_radps", "omega4_radps"].map(need);
+  var W = rotors.map(function (rp, r) { return need("omega" + (r + 1) + "_radps"); });
   var parts = ["shear", "gust", "turb"].map(function (p) {
     return ["x", "y", "z"].map(function (ax) { return need(p + "_" + ax + "_mps"); });
   });
   var wmin = Infinity, wmax = -Infinity, vmax = 1e-6;
   for (var i = 0; i < N; i++) {
-    for (var r = 0; r < 4; r++) {
+    for (var r = 0; r < W.length; r++) {
       wmin = Math.min(wmin, W[r][i]);
       wmax = Math.max(wmax, W[r][i]);
     }

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -89,7 +90,12 @@ static void run_page_decimates(void** state) {
   assert_non_null(strstr(page, "{\"stride\": 3, \"rows\": 7001,"));
   assert_null(strstr(page, "\"</script>\""));
   assert_non_null(strstr(page, "<\\/script>"));
-  assert_non_null(strstr(page, "{\"arm_m\": 0.3, \"layout\": \"x\"}"));
+  // the X quad's rotors at (+-d/sqrt 2, +-d/sqrt 2), body FRD, from the compiled scenario.cfg
+  char veh[256];
+  double a = 0.3 / sqrt(2.0);
+  snprintf(veh, sizeof veh, "{\"arm_m\": 0.3, \"rotors\": [[%.6g, %.6g, 1], [%.6g, %.6g, 1], "
+           "[%.6g, %.6g, -1], [%.6g, %.6g, -1]]}", a, a, -a, -a, a, -a, -a, a);
+  assert_non_null(strstr(page, veh));
   const char* t = strstr(page, "\"data\": [[");
   assert_non_null(t);
   int commas = 0;
