@@ -40,7 +40,7 @@ if(WT_FFTW3_INCLUDE_DIR AND WT_FFTW3_LIBRARY)
 endif()
 
 add_executable(wind_bench wind_bench.c)
-target_link_libraries(wind_bench PRIVATE quadwind_static m)
+target_link_libraries(wind_bench PRIVATE quadwind_io quadwind_static m)
 
 # the command-line side: quadwind wind against quadwind run, bad input, the export
 set(QW_WIND_CLI_TESTS agree bad_input export)

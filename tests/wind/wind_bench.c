@@ -5,15 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "quadwind/quadwind.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "qwio_util.h"  // qwio_now_s
 
 static int cmp(const void* a, const void* b) {
   double x = *(const double*)a, y = *(const double*)b;
@@ -73,10 +67,10 @@ int main(int argc, char** argv) {
   for (int r = 0; r < reps; r++)
     for (int k = 0; k < NM; k++) {
       qw_reset(&m[k], d, (uint64_t)r + 1);
-      double t0 = now_s();
+      double t0 = qwio_now_s();
       for (uint64_t i = 0; i < n; i++)
         if (qw_step(&m[k], d)) break;
-      rate[k][r] = (double)d->step / (now_s() - t0);
+      rate[k][r] = (double)d->step / (qwio_now_s() - t0);
       disc[k] = (double)d->wind_state.turb.n_discretise;
       sink += d->body.pos[0];
     }
