@@ -12,6 +12,8 @@ B=${BUILD_LINT:-build-lint}
 # MPI on when OpenMPI is installed, so that campaign/exec_mpi.c is checked too
 mpi=OFF; command -v mpicc >/dev/null && mpi=ON
 cmake -S . -B "$B" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DQUADWIND_TESTS=OFF -DQUADWIND_MPI=$mpi >/dev/null
+# the viewer's embedded scripts (a generated header) must exist before clang-tidy reads viewer.c
+cmake --build "$B" -j"$(nproc)" --target quadwind_plot >/dev/null
 files=$(find "${srcs[@]}" -name '*.c' | sort)
 [ $mpi = ON ] || files=$(echo "$files" | grep -v 'campaign/exec_mpi\.c$')
 # clang-tidy exits non-zero on any finding (WarningsAsErrors: '*')
