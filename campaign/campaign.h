@@ -189,13 +189,17 @@ typedef struct qwc_results {
   size_t line_sz;
   int io_failed;      // appending a row failed: io_err says why
   char io_err[512];
+  int lock_fd;        // DIR/.lock, held (fcntl lock) from open to free, if locked
+  int locked;
 } qwc_results;
 
-// memory for the records of every run of c, results in dir; 0, or -1 with
-// "out of memory for N run records"
+// memory for the records of every run of c, results in dir; 0, -1 with
+// "out of memory for N run records", or -2 if dir is empty or does not fit
+// in dir[] (never cut: the files would go to another folder)
 int qwc_results_init(qwc_results* k, const qwc_campaign* c, const char* dir, char* err,
                      size_t err_sz);
-// open the folder for this invocation: resume (the same campaign's runs.csv
+// open the folder for this invocation, locked (DIR/.lock, held until
+// qwc_results_free; another campaign holding it: 2, naming its pid): resume (the same campaign's runs.csv
 // read back; a half-written last row dropped) or start (campaign.json, base.cfg
 // and a runs.csv with its header; where a campaign is already, only with
 // force). 0; 2 bad input; 1 cannot write. Message in err.

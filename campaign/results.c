@@ -2,6 +2,7 @@
 // runs.csv appended as runs finish, read back on resume, and rewritten in run
 // order with the aggregates when every run is done.
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,15 @@ int qwc_results_init(qwc_results* k, const qwc_campaign* c, const char* dir, cha
                      size_t err_sz) {
   memset(k, 0, sizeof *k);
   k->c = c;
+  size_t dl = strlen(dir);
+  if (dl == 0 || dl >= sizeof k->dir) {
+    if (dl == 0)
+      qwio_set_err(err, err_sz, "the output folder's name is empty");
+    else
+      qwio_set_err(err, err_sz, "the output folder's name is %zu characters long; the most is %zu",
+                   dl, sizeof k->dir - 1);
+    return -2;
+  }
   snprintf(k->dir, sizeof k->dir, "%s", dir);
   qwio_join(k->runs_path, sizeof k->runs_path, dir, "runs.csv");
   int64_t runs = qwc_campaign_runs(c);
@@ -31,6 +41,8 @@ int qwc_results_init(qwc_results* k, const qwc_campaign* c, const char* dir, cha
 void qwc_results_free(qwc_results* k) {
   if (k->runs) fclose(k->runs);
   k->runs = NULL;
+  if (k->locked) close(k->lock_fd);  // releases the lock; the file stays
+  k->locked = 0;
   free(k->recs), free(k->done), free(k->line);
   k->recs = NULL, k->done = NULL, k->line = NULL;
 }
@@ -100,7 +112,11 @@ static int write_file(const qwc_results* k, const char* name, int what, char* er
   return qwio_write_atomic(path, write_part, &w, err, err_sz);
 }
 
-// aggregate.csv and aggregate.json together: both from the same pass
+// aggregate.csv and aggregate.json together, from the same pass: both
+// temporaries written and closed, then aggregate.csv renamed, then
+// aggregate.json. aggregate.json is the mark of a finished campaign: where it
+// is, aggregate.csv is too, and of the same runs; a kill between the two
+// renames leaves aggregate.csv alone (and --resume writes both again)
 static int write_aggregates(const qwc_results* k, char* err, size_t err_sz) {
   char fc[1200], fj[1200];
   qwio_join(fc, sizeof fc, k->dir, "aggregate.csv");
@@ -112,6 +128,7 @@ static int write_aggregates(const qwc_results* k, char* err, size_t err_sz) {
     return -1;
   }
   int bad = qwc_campaign_write_aggregate(k->c, k->recs, a.f, b.f) != 0, e = 0;
+  if (!bad && (qwio_atomic_close(&a) || qwio_atomic_close(&b))) bad = 1;
   if (bad) {
     e = errno;
     qwio_atomic_abort(&a);
@@ -253,10 +270,57 @@ static int load_runs(qwc_results* k, const char* path, char* err, size_t err_sz)
   return rc;
 }
 
+// ---------------------------------------------------------------- the lock
+
+// DIR/.lock: an advisory lock (fcntl) held until qwc_results_free, so that two
+// campaigns never share a folder; the file holds the holder's pid. 0, or 2
+// with a message naming the holder
+static int lock_dir(qwc_results* k, char* err, size_t err_sz) {
+  char p[1200];
+  qwio_join(p, sizeof p, k->dir, ".lock");
+  int fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    qwio_set_err(err, err_sz, "cannot open the lock file '%s': %s", p, strerror(errno));
+    return 2;
+  }
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;  // l_start = l_len = 0: the whole file
+  if (fcntl(fd, F_SETLK, &fl) != 0) {
+    int e = errno, busy = e == EACCES || e == EAGAIN;
+    char pid[32] = "";
+    ssize_t n = busy ? pread(fd, pid, sizeof pid - 1, 0) : -1;
+    pid[n > 0 ? n : 0] = '\0';
+    pid[strcspn(pid, "\n")] = '\0';
+    close(fd);
+    if (busy)
+      qwio_set_err(err, err_sz, "'%s' is in use by another campaign (pid %s, lock file %s): "
+                   "wait for it to end, or use another --out", k->dir, pid[0] ? pid : "unknown", p);
+    else
+      qwio_set_err(err, err_sz, "cannot lock '%s': %s", p, strerror(e));
+    return 2;
+  }
+  char pid[32];
+  int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)n, 0) != n) {
+    qwio_set_err(err, err_sz, "cannot write the lock file '%s': %s", p, strerror(errno));
+    close(fd);
+    return 2;
+  }
+  k->lock_fd = fd;
+  k->locked = 1;
+  return 0;
+}
+
 int qwc_results_open(qwc_results* k, int resume, int force, char* err, size_t err_sz) {
   const qwc_campaign* c = k->c;
   const char* dir = k->dir;
   char p[1200];
+  // the folder (a missing or unwritable one is bad input, exit 2, before any
+  // run), then its lock, then what it holds
+  if (qwio_mkdir_p(dir, err, err_sz)) return 2;
+  if (!k->locked && lock_dir(k, err, err_sz)) return 2;
   int have = qwio_exists(k->runs_path);
   if (have && !resume && !force) {
     qwio_set_err(err, err_sz, "'%s' holds a campaign already (runs.csv): add --resume to "
@@ -275,17 +339,19 @@ int qwc_results_open(qwc_results* k, int resume, int force, char* err, size_t er
     }
     if (load_runs(k, k->runs_path, err, err_sz)) return 2;
   } else {
-    // a missing or unwritable output folder is bad input (exit 2), before any run
-    if (qwio_mkdir_p(dir, err, err_sz) || write_file(k, "campaign.json", W_MANIFEST, err, err_sz) ||
+    if (write_file(k, "campaign.json", W_MANIFEST, err, err_sz) ||
         write_file(k, "base.cfg", W_BASE, err, err_sz) ||
         write_file(k, "runs.csv", W_HEADER, err, err_sz))
       return 2;
   }
-  // aggregates exist only for a finished campaign
-  qwio_join(p, sizeof p, dir, "aggregate.csv");
-  remove(p);
-  qwio_join(p, sizeof p, dir, "aggregate.json");
-  remove(p);
+  // aggregates exist only for a finished campaign: aggregate.json (the mark)
+  // goes first, and the temporaries of a killed invocation with them
+  static const char* const stale[] = {"aggregate.json", "aggregate.csv", "aggregate.json.tmp",
+                                      "aggregate.csv.tmp", "runs.csv.tmp"};
+  for (size_t i = 0; i < sizeof stale / sizeof stale[0]; i++) {
+    qwio_join(p, sizeof p, dir, stale[i]);
+    remove(p);
+  }
   k->runs = fopen(k->runs_path, "a");
   if (!k->runs) {
     qwio_set_err(err, err_sz, "cannot write '%s': %s", k->runs_path, strerror(errno));

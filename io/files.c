@@ -102,11 +102,23 @@ int qwio_atomic_open(qwio_atomic* a, const char* path, char* err, size_t err_sz)
   return 0;
 }
 
-int qwio_atomic_commit(qwio_atomic* a, char* err, size_t err_sz) {
+int qwio_atomic_close(qwio_atomic* a) {
+  if (!a->f) return 0;
   int bad = ferror(a->f) != 0;
   bad |= fclose(a->f) != 0;
   a->f = NULL;
-  int rc = bad ? -1 : rename(a->tmp, a->path) != 0 ? -2 : 0;
+  if (bad) {
+    int e = errno ? errno : EIO;
+    remove(a->tmp);
+    errno = e;
+    return -1;
+  }
+  return 0;
+}
+
+int qwio_atomic_commit(qwio_atomic* a, char* err, size_t err_sz) {
+  errno = 0;
+  int rc = qwio_atomic_close(a) ? -1 : rename(a->tmp, a->path) != 0 ? -2 : 0;
   if (rc) {
     int e = errno ? errno : EIO;
     qwio_set_err(err, err_sz, "cannot write '%s': %s", a->path, strerror(e));

@@ -81,7 +81,11 @@ typedef struct qwio_atomic {
 // open path.tmp for writing; 0, or -1 with "cannot write 'path.tmp': reason"
 int qwio_atomic_open(qwio_atomic* a, const char* path, char* err, size_t err_sz);
 
-// close and rename onto path (the temporary is removed on failure). 0; -1 if
+// close the temporary, complete but not renamed yet (commit renames it);
+// 0, or -1 (errno says why; the temporary removed)
+int qwio_atomic_close(qwio_atomic* a);
+
+// close (if not closed yet) and rename onto path (the temporary is removed on failure). 0; -1 if
 // writing or closing failed, -2 if the rename failed; with err non-NULL the
 // message "cannot write 'path': reason"
 int qwio_atomic_commit(qwio_atomic* a, char* err, size_t err_sz);

@@ -79,17 +79,17 @@ typedef struct series {
   uint64_t every;  // a row every this many steps
 } series;
 
+static int write_scenario_to(const void* m, FILE* f) { return qwio_write_scenario(f, m); }
+
 // out_dir: scenario.cfg now, no stale summary.json, timeseries.csv opened
 static int open_folder(const qw_model* m, const char* out_dir, series* ts, char* err,
                        size_t err_sz) {
   char path[QWIO_PATH];
   if (qwio_mkdir_p(out_dir, err, err_sz)) return -1;
-  qwio_join(path, sizeof path, out_dir, "scenario.cfg");
-  FILE* sc = fopen(path, "w");
-  if (!sc || qwio_write_scenario(sc, m) || fclose(sc)) {
-    qwio_set_err(err, err_sz, "cannot write '%s': %s", path, strerror(errno));
+  // through a temporary: never half a scenario.cfg, even on a full disk
+  if (qwio_join(path, sizeof path, out_dir, "scenario.cfg") ||
+      qwio_write_atomic(path, write_scenario_to, m, err, err_sz))
     return -1;
-  }
   // a stale summary from an earlier run must not outlive this one
   qwio_join(path, sizeof path, out_dir, "summary.json");
   remove(path);

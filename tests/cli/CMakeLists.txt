@@ -18,3 +18,6 @@ add_test(NAME example_load_scenario COMMAND load_scenario WORKING_DIRECTORY ${CM
 set_tests_properties(example_load_scenario PROPERTIES
   PASS_REGULAR_EXPRESSION "^scenarios/paper_hover.cfg: hover, case both, 60 s: position std x 0\\.0[0-9]+ "
   FAIL_REGULAR_EXPRESSION "diverged")
+
+# how the tool writes its files: long names, write errors, atomic files, the campaign lock
+add_test(NAME cli_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh all $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_output)

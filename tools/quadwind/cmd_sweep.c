@@ -32,7 +32,8 @@ static const char* const usage_sweep =
     "               a campaign\n"
     "  --dry-run    check FILE, print the number of runs, fly nothing\n"
     "Exit codes: 0 done (diverged runs are results, not errors), 1 cannot write the\n"
-    "results, 2 bad input, 130/143 stopped by SIGINT/SIGTERM (continue with --resume).\n"
+    "results, 2 bad input (or DIR in use by another campaign), 130/143 stopped by\n"
+    "SIGINT/SIGTERM (continue with --resume).\n"
     "Under mpirun (MPI build), the runs are shared among the ranks.\n";
 
 // set by the signal handler: the signal number
@@ -245,20 +246,25 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
     jobs = qwc_ncores() / (mp->local_size > 0 ? mp->local_size : 1);
     if (jobs < 1) jobs = 1;
   }
-  char dir[1024];
-  if (o.out)
-    snprintf(dir, sizeof dir, "%s", o.out);
-  else
-    snprintf(dir, sizeof dir, "results/sweep/%s", qwc_campaign_name(c));
+  char dir[sizeof ((qwc_results*)NULL)->dir];  // as long as the results keep
+  int dn = o.out ? snprintf(dir, sizeof dir, "%s", o.out)
+                 : snprintf(dir, sizeof dir, "results/sweep/%s", qwc_campaign_name(c));
+  if (dn < 0 || (size_t)dn >= sizeof dir) {
+    // a cut name would put the files in another folder
+    if (root)
+      fprintf(stderr, "quadwind sweep: the output folder's name is %d characters long; the "
+              "most is %zu (use a shorter --out)\n", dn, sizeof dir - 1);
+    qwc_campaign_free(c);
+    return 2;
+  }
   ui u;
   memset(&u, 0, sizeof u);
   u.res.c = c;
   int code = 0;
   if (root) {
-    // out of memory: 1; the folder: 0, 1 or 2
-    code = qwc_results_init(&u.res, c, dir, err, sizeof err)
-               ? 1
-               : qwc_results_open(&u.res, o.resume, o.force, err, sizeof err);
+    // out of memory: 1; a bad folder name: 2; the folder: 0, 1 or 2
+    int ir = qwc_results_init(&u.res, c, dir, err, sizeof err);
+    code = ir == -2 ? 2 : ir ? 1 : qwc_results_open(&u.res, o.resume, o.force, err, sizeof err);
     if (code) fprintf(stderr, "quadwind sweep: %s\n", err);
   }
   qwc_mpi_bcast_int(mp, &code);

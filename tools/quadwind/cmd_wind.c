@@ -381,9 +381,26 @@ static int fly(const qw_model* m, const path* p, uint64_t seed, FILE* f) {
     if (p->n) path_at(p, d->time, &hint, d->body.pos, d->body.vel);
     qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
     if (k % every == 0) write_row(f, d, d->body.pos);
+    if (ferror(f)) break;  // reported by the caller
   }
   free(d);
   return 0;
+}
+
+// every byte written (the buffer flushed, no error on the way; a file closed
+// too): 0, or -1 after a message
+static int close_out(FILE* f, const char* out) {
+  int bad = fflush(f) != 0;
+  int e = errno;
+  bad |= ferror(f) != 0;
+  if (f != stdout) {
+    if (fclose(f) != 0 && !bad) bad = 1, e = errno;
+  }
+  if (!bad) return 0;
+  fprintf(stderr, "quadwind wind: cannot write %s%s%s: %s\n", f == stdout ? "" : "'",
+          f == stdout ? "to standard output" : out, f == stdout ? "" : "'",
+          strerror(e ? e : EIO));
+  return -1;
 }
 
 int qwc_cmd_wind(int argc, char** argv) {
@@ -411,12 +428,12 @@ int qwc_cmd_wind(int argc, char** argv) {
     m.scenario.init_vel[i] = v0[i];
   }
   f = open_out(o.a.out);
-  if (f && fly(&m, &p, o.a.seed, f) == 0) rc = 0;
-done:
-  if (f && f != stdout && fclose(f) != 0 && rc == 0) {
-    fprintf(stderr, "quadwind wind: cannot write '%s': %s\n", o.a.out, strerror(errno));
-    rc = 2;
+  if (f) {
+    errno = 0;
+    if (fly(&m, &p, o.a.seed, f) == 0) rc = 0;
+    if (close_out(f, o.a.out)) rc = 2;
   }
+done:
   path_free(&p);
   return rc;
 }

@@ -1,7 +1,10 @@
 // quadwind: the command-line tool. This file only dispatches: each command is
 // its own file (cmd_*.c, declared in cmd.h).
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cmd.h"
 
@@ -32,7 +35,17 @@ static const struct {
     {"params", qwc_cmd_params},
 };
 
-int main(int argc, char** argv) {
+// a closed standard stream gets /dev/null opened read-only in its place: no
+// output file can land on it, and writing to it still fails (EBADF)
+static void hold_std_fds(void) {
+  for (int fd = 0; fd <= 2; fd++) {
+    if (fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    int n = open("/dev/null", O_RDONLY);
+    if (n >= 0 && n != fd) close(n);  // fd was taken meanwhile: leave it
+  }
+}
+
+static int dispatch(int argc, char** argv) {
   if (argc < 2 || qwc_is_help(argv[1])) {
     printf(usage_main, QW_VERSION_STRING);
     return argc < 2 ? 2 : 0;
@@ -46,4 +59,17 @@ int main(int argc, char** argv) {
   }
   fprintf(stderr, "quadwind: unknown command '%s' (see quadwind --help)\n", c);
   return 2;
+}
+
+int main(int argc, char** argv) {
+  hold_std_fds();
+  int rc = dispatch(argc, argv);
+  // what was printed must have been written (a full disk, a closed stdout)
+  errno = 0;
+  if ((fflush(stdout) != 0 || ferror(stdout)) && rc == 0) {
+    fprintf(stderr, "quadwind: cannot write to standard output: %s\n",
+            strerror(errno ? errno : EIO));
+    rc = 2;
+  }
+  return rc;
 }

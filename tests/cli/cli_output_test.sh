@@ -1,0 +1,139 @@
+#!/usr/bin/env bash
+# cli_output_test.sh TEST QUADWIND SOURCE_DIR WORK_DIR: how the command-line
+# tool writes its files (docs/output.md, docs/campaigns.md): long folder names,
+# write errors, atomic files, the campaign folder's lock. TEST "all" runs each.
+set -u
+T=$1 QW=$2 SRC=$3 W=$4
+rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# expect CODE CMD...: run, keep stdout/stderr in out.txt/err.txt, check the exit code
+expect() {
+  local want=$1; shift
+  "$@" >out.txt 2>err.txt; local got=$?
+  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(head -c 400 err.txt)"
+}
+rows() { if [ -f "$1" ]; then echo $(( $(wc -l < "$1") - 1 )); else echo 0; fi; }
+short="--set scenario.duration=3 --set scenario.stats_t0=2"
+# a campaign of a few short runs
+cat > tiny.cfg <<'EOF'
+name = "tiny";
+seed = 3;
+seeds = 3;
+base = { scenario = { duration = 2.0; stats_t0 = 1.0; }; };
+sweep = ( { key = "wind.shear.v_ref"; values = [2.0, 4.0]; } );
+EOF
+# a campaign long enough to be running while another command tries the folder
+cat > long.cfg <<'EOF'
+name = "long";
+seed = 5;
+seeds = 400;
+base = { scenario = { duration = 20.0; stats_t0 = 1.0; }; };
+EOF
+
+# sweep --out longer than the results keep: refused, nothing created (defect 4)
+t_long_out() {
+  local seg long
+  seg=$(printf 'a%.0s' $(seq 1 220))
+  long="L$seg/$seg/$seg/$seg/$seg"  # 1105 characters, each part under NAME_MAX
+  expect 2 "$QW" sweep tiny.cfg --out "$long"
+  grep -q "characters long" err.txt || fail "sweep: no message for a long --out: $(cat err.txt)"
+  [ ! -e "L$seg" ] || fail "sweep: a cut --out created folders"
+  rm -rf "L$seg"
+  expect 2 "$QW" run $short --out "$long"
+  [ ! -e "L$seg" ] || fail "run: a long --out created folders"
+  # a name that fits still works
+  expect 0 "$QW" sweep tiny.cfg --out "ok/$seg" --jobs 1
+  [ -s "ok/$seg/aggregate.json" ] || fail "sweep: a 223-character --out wrote no aggregate.json"
+}
+
+# every write error is a non-zero exit with a message (defect 6)
+t_write_errors() {
+  local rc
+  "$QW" wind $short --out - >/dev/full 2>err.txt; rc=$?
+  [ $rc -ne 0 ] || fail "wind --out - > /dev/full exited 0"
+  grep -q "cannot write" err.txt || fail "wind > /dev/full: no message: $(cat err.txt)"
+  "$QW" wind $short --out - >&- 2>err.txt; rc=$?
+  [ $rc -ne 0 ] || fail "wind --out - with stdout closed exited 0"
+  grep -q "cannot write" err.txt || fail "wind, stdout closed: no message: $(cat err.txt)"
+  "$QW" wind $short --out /dev/full >out.txt 2>err.txt; rc=$?
+  [ $rc -ne 0 ] || fail "wind --out /dev/full exited 0"
+  # the messages of the other commands too
+  "$QW" version >/dev/full 2>err.txt; rc=$?
+  [ $rc -ne 0 ] || fail "version > /dev/full exited 0"
+  grep -q "cannot write to standard output" err.txt || fail "version > /dev/full: no message"
+  "$QW" run $short --out r >&- 2>err.txt; rc=$?
+  [ $rc -ne 0 ] || fail "run with stdout closed exited 0"
+  [ -s r/summary.json ] || fail "run with stdout closed: no summary.json"
+  head -1 r/timeseries.csv | grep -q '^t_s,' || fail "run with stdout closed: its output landed in timeseries.csv"
+  # and a good stdout still gives 0
+  expect 0 "$QW" wind $short --out -
+  [ "$(wc -l < out.txt)" -gt 2 ] || fail "wind --out -: no rows on standard output"
+}
+
+# scenario.cfg replaced through a rename; the aggregates renamed together (defect 7)
+t_atomic() {
+  expect 0 "$QW" run $short --out r
+  cp r/scenario.cfg old.cfg
+  ln r/scenario.cfg linked.cfg
+  expect 0 "$QW" run $short --set scenario.log_rate=10 --out r
+  cmp -s old.cfg linked.cfg || fail "scenario.cfg was rewritten in place (not through a temporary)"
+  cmp -s old.cfg r/scenario.cfg && fail "scenario.cfg not updated"
+  grep -q "log_rate = 10" r/scenario.cfg || fail "scenario.cfg lacks the new log_rate"
+  [ ! -e r/scenario.cfg.tmp ] || fail "scenario.cfg.tmp left behind"
+  # both temporaries complete before the first rename: nothing written between
+  # the rename of aggregate.csv and that of aggregate.json
+  if strace -o /dev/null true 2>/dev/null; then
+    strace -f -qq -e trace=write,close,rename,renameat,renameat2 -o tr.txt \
+      "$QW" sweep tiny.cfg --jobs 1 --out agg >/dev/null 2>err.txt || fail "sweep under strace: $(cat err.txt)"
+    awk '/rename.*aggregate\.csv\.tmp/ { on = 1; seen = 1; next }
+         /rename.*aggregate\.json\.tmp/ { if (!on) early = 1; on = 0; done = 1; next }
+         on && /write\(|close\(/ { bad = 1; print "between the renames: " $0 }
+         END { exit !(seen && done && !bad && !early) }' tr.txt ||
+      fail "aggregate.csv and aggregate.json not renamed back to back (csv, then json)"
+  else
+    echo "strace cannot trace here: the rename order is not checked"
+  fi
+  expect 0 "$QW" sweep tiny.cfg --jobs 1 --out agg2
+  for f in aggregate.csv aggregate.json runs.csv; do [ -s agg2/$f ] || fail "agg2/$f missing"; done
+  ls agg2 | grep -q '\.tmp$' && fail "temporaries left in agg2: $(ls agg2)"
+  # a resume drops the temporaries and a lone aggregate.csv of a killed finish
+  : > agg2/aggregate.json.tmp
+  rm agg2/aggregate.json
+  expect 0 "$QW" sweep tiny.cfg --jobs 1 --out agg2 --resume
+  [ -s agg2/aggregate.json ] || fail "resume did not write aggregate.json again"
+  ls agg2 | grep -q '\.tmp$' && fail "resume left temporaries: $(ls agg2)"
+  return 0
+}
+
+# two campaigns never share a folder: the second is refused while the first runs (defect 5)
+t_lock() {
+  "$QW" sweep long.cfg --jobs 1 --out L >/dev/null 2>errA.txt &
+  local pid=$! i
+  for i in $(seq 1 2000); do
+    [ "$(rows L/runs.csv)" -ge 1 ] && break
+    kill -0 $pid 2>/dev/null || break
+    sleep 0.01
+  done
+  kill -0 $pid 2>/dev/null || { fail "the long campaign ended early: $(cat errA.txt)"; return; }
+  cp L/base.cfg baseA.cfg
+  expect 2 "$QW" sweep tiny.cfg --out L --force
+  grep -q "in use by another campaign (pid $pid" err.txt || fail "--force: holder not named: $(cat err.txt)"
+  expect 2 "$QW" sweep long.cfg --out L --resume --jobs 1
+  grep -q "pid $pid" err.txt || fail "--resume: holder not named: $(cat err.txt)"
+  grep -q '"campaign": "long"' L/campaign.json || fail "campaign.json was replaced"
+  cmp -s baseA.cfg L/base.cfg || fail "base.cfg was replaced"
+  kill -TERM $pid; wait $pid
+  # the lock goes with its holder
+  expect 0 "$QW" sweep long.cfg --out L --resume --jobs 2 --dry-run
+  expect 0 "$QW" sweep tiny.cfg --out L --force --jobs 1
+  grep -q '"campaign": "tiny"' L/aggregate.json || fail "tiny did not take the folder over"
+}
+
+case $T in
+  long_out | write_errors | atomic | lock) t_$T ;;
+  all) for t in long_out write_errors atomic lock; do echo "== $t"; t_$t; done ;;
+  *) echo "unknown test $T"; exit 1 ;;
+esac
+[ $fails -eq 0 ] || { echo "$fails failure(s) in $T"; exit 1; }
+echo "ok: $T"
