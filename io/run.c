@@ -79,6 +79,12 @@ typedef struct series {
   uint64_t every;  // a row every this many steps
 } series;
 
+// a row every this many steps at scenario.log_rate (> 0)
+static uint64_t log_every(const qw_model* m) {
+  double ev = 1.0 / (m->scenario.log_rate * m->scenario.dt);
+  return ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
+}
+
 static int write_scenario_to(const void* m, FILE* f) { return qwio_write_scenario(f, m); }
 
 // out_dir: scenario.cfg now, no stale summary.json, timeseries.csv opened
@@ -103,8 +109,7 @@ static int open_folder(const qw_model* m, const char* out_dir, series* ts, char*
   ts->buf = malloc(1 << 16);
   if (ts->buf) setvbuf(ts->f, ts->buf, _IOFBF, 1 << 16);
   write_header(ts->f, m);
-  double ev = 1.0 / (m->scenario.log_rate * m->scenario.dt);
-  ts->every = ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
+  ts->every = log_every(m);
   return 0;
 }
 
@@ -120,13 +125,64 @@ static int close_series(series* ts, const char* out_dir, char* err, size_t err_s
   return 0;
 }
 
+// ---------------------------------------------------------------- its size
+
+// most bytes a value takes in a row: "%.9g" (at most 16 characters) and its comma
+#define QWIO_ROW_VALUE_MAX 17
+// the limit on timeseries.csv without QUADWIND_MAX_OUTPUT (docs/output.md)
+#define QWIO_MAX_OUTPUT_DEFAULT 1e9
+
+// QUADWIND_MAX_OUTPUT: bytes, with k, M, G or T (powers of 1000); 0 or none:
+// no limit (+inf). 0, or -1 with a message
+static int output_limit(double* lim, char* err, size_t err_sz) {
+  const char* s = getenv("QUADWIND_MAX_OUTPUT");
+  *lim = QWIO_MAX_OUTPUT_DEFAULT;
+  if (!s || !*s) return 0;
+  if (!strcmp(s, "none")) {
+    *lim = HUGE_VAL;
+    return 0;
+  }
+  char* end = NULL;
+  errno = 0;
+  double v = strtod(s, &end);
+  static const char units[] = "kMGT";
+  const char* u = *end ? strchr(units, *end) : NULL;
+  if (u) v *= pow(1000.0, (double)(u - units + 1)), end++;
+  if (end == s || *end || errno || !(v >= 0.0) || !isfinite(v)) {
+    qwio_set_err(err, err_sz, "QUADWIND_MAX_OUTPUT = '%s': give a size in bytes (e.g. 5e9, "
+                 "500M, 2G) or none", s);
+    return -1;
+  }
+  *lim = v > 0.0 ? v : HUGE_VAL;
+  return 0;
+}
+
+// refuse a time series larger than the limit, before anything is written
+static int check_size(const qw_model* m, char* err, size_t err_sz) {
+  if (!(m->scenario.log_rate > 0.0)) return 0;
+  double lim;
+  if (output_limit(&lim, err, err_sz)) return -1;
+  double steps = nearbyint(m->scenario.duration / m->scenario.dt);
+  double rows = floor(steps / (double)log_every(m)) + 1.0;
+  double cols = 36.0 + (double)m->derived.n_rotor;
+  double bytes = rows * cols * QWIO_ROW_VALUE_MAX;
+  if (bytes <= lim) return 0;
+  qwio_set_err(err, err_sz, "timeseries.csv would take up to %.3g GB (%.4g rows of %.0f columns: "
+               "scenario.log_rate = %g Hz over scenario.duration = %g s), above the limit of "
+               "%.3g GB: lower scenario.log_rate (0: no time series), or raise the limit with "
+               "QUADWIND_MAX_OUTPUT=SIZE (docs/output.md)",
+               bytes / 1e9, rows, cols, m->scenario.log_rate, m->scenario.duration, lim / 1e9);
+  return -1;
+}
+
 // ---------------------------------------------------------------- the flight
 
 int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result* r, char* err,
              size_t err_sz) {
   memset(r, 0, sizeof *r);
   series ts = {NULL, NULL, 0};
-  if (out_dir && open_folder(m, out_dir, &ts, err, err_sz)) return -1;
+  if (out_dir && (check_size(m, err, err_sz) || open_folder(m, out_dir, &ts, err, err_sz)))
+    return -1;
   qw_data d;
   qw_reset(m, &d, seed);
   qw_stats_init(&r->stats);

@@ -19,5 +19,5 @@ set_tests_properties(example_load_scenario PROPERTIES
   PASS_REGULAR_EXPRESSION "^scenarios/paper_hover.cfg: hover, case both, 60 s: position std x 0\\.0[0-9]+ "
   FAIL_REGULAR_EXPRESSION "diverged")
 
-# how the tool writes its files: long names, write errors, atomic files, the campaign lock
+# how the tool writes its files: long names, write errors, atomic files, the campaign lock, size limit
 add_test(NAME cli_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh all $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_output)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # cli_output_test.sh TEST QUADWIND SOURCE_DIR WORK_DIR: how the command-line
 # tool writes its files (docs/output.md, docs/campaigns.md): long folder names,
-# write errors, atomic files, the campaign folder's lock. TEST "all" runs each.
+# write errors, atomic files, the campaign folder's lock, the time series'
+# size limit. TEST "all" runs each.
 set -u
 T=$1 QW=$2 SRC=$3 W=$4
 rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
@@ -130,9 +131,30 @@ t_lock() {
   grep -q '"campaign": "tiny"' L/aggregate.json || fail "tiny did not take the folder over"
 }
 
+# a time series above the limit is refused before anything is written (defect 8)
+t_big_output() {
+  # the issue's case: 1e7 s at 100 Hz, hundreds of GB (timeout: never let it write them)
+  expect 2 timeout 20 "$QW" run --set scenario.duration=1e7 --out big
+  grep -q "timeseries.csv would take up to 680 GB" err.txt || fail "1e7 s: no size in the message: $(cat err.txt)"
+  [ ! -e big ] || fail "1e7 s: the folder was made"
+  # the limit is QUADWIND_MAX_OUTPUT: 60 s at 100 Hz is about 4 MB
+  QUADWIND_MAX_OUTPUT=1M expect 2 "$QW" run --out small
+  grep -q "above the limit of 0.001 GB" err.txt || fail "1M: no limit in the message: $(cat err.txt)"
+  [ ! -e small ] || fail "1M: the folder was made"
+  QUADWIND_MAX_OUTPUT=10M expect 0 "$QW" run --out small
+  [ "$(rows small/timeseries.csv)" -eq 6001 ] || fail "10M: the run was not written whole"
+  QUADWIND_MAX_OUTPUT=1M expect 0 "$QW" run --set scenario.log_rate=10 --out small10
+  QUADWIND_MAX_OUTPUT=none expect 0 "$QW" run $short --out smalln
+  QUADWIND_MAX_OUTPUT=lots expect 2 "$QW" run $short --out bad
+  grep -q "QUADWIND_MAX_OUTPUT = 'lots'" err.txt || fail "a bad limit: no message: $(cat err.txt)"
+  # statistics only: nothing to limit
+  QUADWIND_MAX_OUTPUT=1 expect 0 "$QW" run $short --set scenario.log_rate=0 --out nolog
+  [ ! -e nolog/timeseries.csv ] && [ -s nolog/summary.json ] || fail "log_rate 0: wrong files: $(ls nolog)"
+}
+
 case $T in
-  long_out | write_errors | atomic | lock) t_$T ;;
-  all) for t in long_out write_errors atomic lock; do echo "== $t"; t_$t; done ;;
+  long_out | write_errors | atomic | lock | big_output) t_$T ;;
+  all) for t in long_out write_errors atomic lock big_output; do echo "== $t"; t_$t; done ;;
   *) echo "unknown test $T"; exit 1 ;;
 esac
 [ $fails -eq 0 ] || { echo "$fails failure(s) in $T"; exit 1; }
