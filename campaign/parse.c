@@ -344,6 +344,14 @@ static int check_base(const qwc_campaign* c, const config_setting_t* s_base, con
       qwio_key_msg(km, sizeof km, key, msg);
       return qwio_fail_at(err, err_sz, file, sn->at[i].line, "set: %s", km);
     }
+  // a set entry that makes a default invalid: name the entry
+  qwio_key_msg(km, sizeof km, key, msg);
+  for (int i = sn->n - 1; i >= 0; i--) {
+    qw_model alt = c->base;
+    if (qwio_param_revert(&alt, sn->at[i].key) == 0 && qwio_blames(&alt, key, msg))
+      return qwio_fail_at(err, err_sz, file, sn->at[i].line, "set: %s: %s (%s is the built-in default)",
+                          sn->at[i].key, km, key);
+  }
   char e2[1024];
   qwio_compile(&chk, o, e2, sizeof e2);
   if (s_base && config_setting_type(s_base) == CONFIG_TYPE_STRING)
@@ -515,6 +523,11 @@ static int load_any(const char* path, const char* text, const char* name, const 
   config_init(&cfg);
   if (path && base_dir && base_dir[0]) config_set_include_dir(&cfg, base_dir);
   int rc = qwio_config_read(&cfg, path, text, name, err, err_sz);
+  if (rc == 0 && config_setting_length(config_root_setting(&cfg)) == 0) {
+    // most likely the wrong file: say so rather than fly the defaults
+    qwio_set_err(err, err_sz, "%s:1: the file holds no settings (an empty campaign)", name);
+    rc = -1;
+  }
   if (rc == 0) rc = load(&cfg, name, base_dir, force, c, err, err_sz);
   config_destroy(&cfg);
   if (rc)

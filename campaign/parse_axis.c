@@ -2,6 +2,7 @@
 // values (a list, or a range from/to/step or from/to/count), each kept as the
 // text applied, the text of aggregate.json and the text of the CSV files.
 #include <libconfig.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -303,6 +304,10 @@ static int range_values(qwc_axis* a, const config_setting_t* const r[4], int lin
     return qwio_fail_at(err, err_sz, file, qwc_line_of(from), "%s: from: expected a number", K);
   if (number_of(to, &tv))
     return qwio_fail_at(err, err_sz, file, qwc_line_of(to), "%s: to: expected a number", K);
+  if (!isfinite(tv - f))  // -1e308 to 1e308 would give infinite and not-a-number values
+    return qwio_fail_at(err, err_sz, file, line,
+                        "%s: range from %g to %g spans more than the largest number (%g)", K, f,
+                        tv, DBL_MAX);
   int64_t nv;
   if (step ? step_count(K, step, f, tv, &sv, &nv, file, err, err_sz)
            : given_count(K, count, &nv, file, err, err_sz))

@@ -114,11 +114,20 @@ int qwio_json_token(const char* json, const char* path, char* out, size_t out_sz
 // ---------------------------------------------------------------- libconfig
 
 // read a libconfig text: the file path, or text when path is NULL (name stands
-// for it in messages); 0, or -1 with "NAME: cannot read the file" or
-// "NAME:LINE: syntax error: ..."
+// for it in messages); 0, or -1 with "NAME: cannot read the file: reason" or
+// "NAME:LINE: syntax error[: ...]" (NAME: the @include'd file the error is in)
 struct config_t;
 int qwio_config_read(struct config_t* cfg, const char* path, const char* text, const char* name,
                      char* err, size_t err_sz);
+
+// ---------------------------------------------------------------- blame
+
+// set parameter key of m to its built-in default; 0, or -1 if key is unknown
+int qwio_param_revert(qw_model* m, const char* key);
+
+// 1 if alt compiles, or fails on another key or with another message than
+// (key, msg): what alt changed is to blame for that failure
+int qwio_blames(const qw_model* alt, const char* key, const char* msg);
 
 // ---------------------------------------------------------------- parameter aliases
 // Keys the command line accepts that the library's parameter table does not

@@ -6,6 +6,9 @@ foreach(t ${QW_CLI_TESTS})
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
 endforeach()
+foreach(t blame include messages big_integers range_nan)
+  add_test(NAME cli_input_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_input_test.sh ${t} $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_input_${t})
+endforeach()
 
 # the embedding example: two threads share one const model per case
 add_test(NAME example_embed_hover COMMAND embed_hover)

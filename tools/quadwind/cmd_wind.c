@@ -305,6 +305,34 @@ static int parse_opts(int argc, char** argv, wind_opts* o, int* rc) {
 
 // ---------------------------------------------------------------- the model
 
+// m fails to compile and one of --dt, --duration, --rate is to blame (its value
+// in before would lift the failure): say so and return 1; else 0
+static int blame_options(const wind_opts* o, const qw_model* m, const qw_model* before) {
+  qw_model c = *m;
+  char key[96], msg[384], km[512];
+  if (qw_model_compile(&c, key, sizeof key, msg, sizeof msg) == 0) return 0;
+  qwio_key_msg(km, sizeof km, key, msg);
+  qw_model alt = *m;
+  alt.scenario.duration = before->scenario.duration;
+  if (o->duration > 0.0 && qwio_blames(&alt, key, msg)) {
+    fprintf(stderr, "quadwind wind: --duration %g: %s\n", o->duration, km);
+    return 1;
+  }
+  alt = *m;
+  alt.scenario.dt = before->scenario.dt;
+  if (o->dt > 0.0 && qwio_blames(&alt, key, msg)) {
+    fprintf(stderr, "quadwind wind: --dt %g: %s\n", o->dt, km);
+    return 1;
+  }
+  alt = *m;
+  alt.scenario.log_rate = before->scenario.log_rate;
+  if (o->rate >= 0.0 && qwio_blames(&alt, key, msg)) {
+    fprintf(stderr, "quadwind wind: --rate %g: %s\n", o->rate, km);
+    return 1;
+  }
+  return 0;
+}
+
 // defaults, preset, file, --set, the path, the command's own step; compiled
 static int build(const wind_opts* o, qw_model* m, path* p) {
   char err[1024];
@@ -316,6 +344,7 @@ static int build(const wind_opts* o, qw_model* m, path* p) {
     fprintf(stderr, "quadwind wind: %s\n", err);
     goto done;
   }
+  qw_model before = *m;
   if (o->dt > 0.0) m->scenario.dt = o->dt;
   if (o->duration > 0.0)
     m->scenario.duration = o->duration;
@@ -324,6 +353,7 @@ static int build(const wind_opts* o, qw_model* m, path* p) {
   if (o->rate >= 0.0) m->scenario.log_rate = o->rate;
   m->scenario.stats_t0 = m->scenario.stats_t1 = 0.0;  // no statistics here
   if (m->scenario.log_rate * m->scenario.dt > 1.0) m->scenario.log_rate = 0.0;  // every step
+  if (blame_options(o, m, &before)) goto done;
   if (qwio_compile(m, org, err, sizeof err)) {
     fprintf(stderr, "quadwind wind: %s\n", err);
     goto done;
