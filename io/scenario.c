@@ -222,6 +222,17 @@ static int set_param(qw_model* m, const qw_param* p, const config_setting_t* s, 
   return 0;
 }
 
+// the setting s of p on the built-in defaults must compile; else "file:line: LABELkey: ..."
+static int check_alone(const qw_param* p, const config_setting_t* s, const char* key,
+                       const char* file, int line, const char* label, char* err, size_t err_sz) {
+  qw_model d = qw_model_default();
+  char k2[96], msg[384], km[512];
+  if (set_param(&d, p, s, key, file, line, label, err, err_sz)) return -1;
+  if (qw_model_compile(&d, k2, sizeof k2, msg, sizeof msg) == 0 || strcmp(k2, key) != 0) return 0;
+  qwio_key_msg(km, sizeof km, key, msg);
+  return qwio_fail_at(err, err_sz, file, line, "%s%s", label, km);
+}
+
 static int walk(const config_setting_t* g, const char* prefix, const char* file, const char* label,
                 qw_model* m, qwio_origin* o, char* err, size_t err_sz) {
   int n = config_setting_length(g);
@@ -249,6 +260,8 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
       return qwio_fail_at(err, err_sz, sfile, line,
                           "%s%s: unknown key (quadwind params lists them all)", label, key);
     if (set_param(m, p, s, key, sfile, line, label, err, err_sz)) return -1;
+    // an @include'd file's line is not kept for the compile: check it alone now
+    if (sfile != file && check_alone(p, s, key, sfile, line, label, err, err_sz)) return -1;
     qwio_origin_note(o, key, line);
   }
   return 0;

@@ -52,6 +52,11 @@ include)
   printf 'scenario = { dt = 0.01; };\n@include "keys_inner.cfg"\n' > outer2.cfg
   expect 2 "$QW" check outer2.cfg
   has "keys_inner.cfg:4: wind.shear.zz: unknown key"; lacks "outer2.cfg"
+  # a value out of range in an @include'd file: that file and line
+  printf 'wind = {\n  shear = {\n    z0 = -1.0;\n  };\n};\n' > range_inner.cfg
+  printf 'scenario = { dt = 0.01; };\n\n\n@include "range_inner.cfg"\n' > outer3.cfg
+  expect 2 "$QW" check outer3.cfg
+  has "range_inner.cfg:3: wind.shear.z0"; lacks "outer3.cfg"
   ;;
 messages)
   printf 'vehicle = { mass = 1.45 \n' > syn.cfg
