@@ -9,5 +9,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake pkg-config \
   libconfig-dev libcmocka-dev libfftw3-dev zlib1g-dev \
   gnuplot-nox openmpi-bin libopenmpi-dev \
-  chromium python3 >/dev/null  # chromium, python3: the viewer test (tests/viewer)
+  chromium python3 strace >/dev/null  # chromium, python3: the viewer test (tests/viewer); strace: the write-order check of tests/cli/cli_output_test.sh
 echo "install-deps: done"

@@ -85,7 +85,9 @@ t_atomic() {
   # both temporaries complete before the first rename: nothing written between
   # the rename of aggregate.csv and that of aggregate.json
   if strace -o /dev/null true 2>/dev/null; then
-    strace -f -qq -e trace=write,close,rename,renameat,renameat2 -o tr.txt \
+    # LeakSanitizer cannot run under ptrace: leaks are checked by the run without strace
+    ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+      strace -f -qq -e trace=write,close,rename,renameat,renameat2 -o tr.txt \
       "$QW" sweep tiny.cfg --jobs 1 --out agg >/dev/null 2>err.txt || fail "sweep under strace: $(cat err.txt)"
     awk '/rename.*aggregate\.csv\.tmp/ { on = 1; seen = 1; next }
          /rename.*aggregate\.json\.tmp/ { if (!on) early = 1; on = 0; done = 1; next }
