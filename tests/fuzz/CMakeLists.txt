@@ -5,6 +5,10 @@ add_executable(fuzz_replay replay.c fuzz_scenario.c)
 target_link_libraries(fuzz_replay PRIVATE quadwind_io)
 file(GLOB QW_FUZZ_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/* ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*)
 add_test(NAME fuzz_replay COMMAND fuzz_replay ${QW_FUZZ_INPUTS})
+# libconfig 1.5's known leaks on two malformed inputs (lsan.supp): the test carries its
+# suppressions, so a sanitizer build's plain ctest passes without LSAN_OPTIONS set by hand
+set_tests_properties(fuzz_replay PROPERTIES
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
 if(QUADWIND_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
