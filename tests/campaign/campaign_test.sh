@@ -4,15 +4,7 @@
 set -u
 T=$1 QW=$2 SRC=$3 W=$4 MPI=${5:-OFF} MPIEXEC=${6:-mpirun}
 C=$SRC/tests/campaign
-rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# expect CODE CMD...: run, keep stdout/stderr in out.txt/err.txt, check the exit code
-expect() {
-  local want=$1; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(head -c 600 err.txt)"
-}
+. "$SRC/tests/lib.sh"  # the work folder, fail, expect
 # same A B: the result files of two campaign folders are byte-identical
 same() {
   for f in runs.csv aggregate.csv aggregate.json campaign.json base.cfg; do

@@ -3,15 +3,7 @@
 # the file, line and key the user wrote.
 set -u
 T=$1 QW=$2 SRC=$3 W=$4
-rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# expect CODE CMD...: run, keep stdout/stderr in out.txt/err.txt, check the exit code
-expect() {
-  local want=$1; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(head -c 400 err.txt)"
-}
+. "$SRC/tests/lib.sh"  # the work folder, fail, expect
 # has TEXT: err.txt holds TEXT (fixed string)
 has() { grep -qF -- "$1" err.txt || fail "no '$1' in: $(cat err.txt)"; }
 # lacks TEXT: err.txt does not hold TEXT

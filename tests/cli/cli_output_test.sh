@@ -5,15 +5,7 @@
 # size limit. TEST "all" runs each.
 set -u
 T=$1 QW=$2 SRC=$3 W=$4
-rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# expect CODE CMD...: run, keep stdout/stderr in out.txt/err.txt, check the exit code
-expect() {
-  local want=$1; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(head -c 400 err.txt)"
-}
+. "$SRC/tests/lib.sh"  # the work folder, fail, expect
 rows() { if [ -f "$1" ]; then echo $(( $(wc -l < "$1") - 1 )); else echo 0; fi; }
 short="--set scenario.duration=3 --set scenario.stats_t0=2"
 # a campaign of a few short runs

@@ -2,15 +2,7 @@
 # cli_test.sh TEST QUADWIND SOURCE_DIR WORK_DIR: one test of the command-line tool.
 set -u
 T=$1 QW=$2 SRC=$3 W=$4
-rm -rf "$W" && mkdir -p "$W" && cd "$W" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# expect CODE CMD...: run, keep stdout/stderr in out.txt/err.txt, check the exit code
-expect() {
-  local want=$1; shift
-  "$@" >out.txt 2>err.txt; local got=$?
-  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(head -c 400 err.txt)"
-}
+. "$SRC/tests/lib.sh"  # the work folder, fail, expect
 # json_num FILE KEY [SUBKEY]: a number from summary.json
 json_num() {
   if [ $# -eq 2 ]; then grep -o "\"$2\": [-0-9.eE+]*" "$1" | head -1 | awk '{print $2}'
