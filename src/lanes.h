@@ -1,0 +1,97 @@
+// Lanes: QW_W doubles processed together by the batched step (src/batch_kernel.h) and the
+// vector maths (src/vmath.h). The includer defines QW_W (1, 4 or 8) and compiles with the
+// instruction set the width needs (batch_w4.c: AVX2, batch_w8.c: AVX-512F); the types are
+// GCC/Clang generic vectors, so the same source serves every width and every operation
+// but the few below is plain C arithmetic, rounded as the scalar code rounds it.
+#ifndef QUADWIND_LANES_H
+#define QUADWIND_LANES_H
+
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#ifndef QW_W
+#error "define QW_W (1, 4 or 8) before including lanes.h"
+#endif
+#if QW_W != 1 && QW_W != 2 && QW_W != 4 && QW_W != 8
+#error "QW_W must be 1, 2, 4 or 8"
+#endif
+
+#if defined(__AVX512F__) || defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+typedef double vd __attribute__((vector_size(8 * QW_W)));   // QW_W doubles
+typedef int64_t vi __attribute__((vector_size(8 * QW_W)));  // QW_W integers; masks: -1 or 0
+typedef uint64_t vu __attribute__((vector_size(8 * QW_W)));
+
+static inline vd v1(double x) { return (vd){0} + x; }
+static inline vi vi1(int64_t x) { return (vi){0} + x; }
+static inline vd vload(const double* p) {
+  vd v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void vstore(double* p, vd v) { memcpy(p, &v, sizeof v); }
+static inline vi viload(const int64_t* p) {
+  vi v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+static inline void vistore(int64_t* p, vi v) { memcpy(p, &v, sizeof v); }
+
+// m ? a : b, lane by lane (m from a comparison: -1 or 0)
+static inline vd vsel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
+static inline vi visel(vi m, vi a, vi b) { return (m & a) | (~m & b); }
+static inline int vany(vi m) {
+  int64_t r = 0;
+  for (int i = 0; i < QW_W; i++) r |= m[i];
+  return r != 0;
+}
+static inline int vall(vi m) {
+  int64_t r = -1;
+  for (int i = 0; i < QW_W; i++) r &= m[i];
+  return r != 0;
+}
+
+static inline vd vabs(vd x) { return (vd)((vi)x & vi1(INT64_MAX)); }
+// |a| with the sign of b, as copysign
+static inline vd vcopysign(vd a, vd b) {
+  return (vd)(((vi)a & vi1(INT64_MAX)) | ((vi)b & vi1(INT64_MIN)));
+}
+// as the scalar code's ternaries: a < b ? a : b, a > b ? a : b
+static inline vd vmin(vd a, vd b) { return vsel(a < b, a, b); }
+static inline vd vmax(vd a, vd b) { return vsel(a > b, a, b); }
+// qw_clamp(x, lo, hi): x < lo ? lo : (x > hi ? hi : x)
+static inline vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
+// finite: not NaN, not +-Inf
+static inline vi visfinite(vd x) { return vabs(x) <= v1(1.79769313486231570815e308); }
+
+// correctly rounded square root (IEEE), as sqrt()
+static inline vd vsqrt(vd x) {
+#if QW_W == 8 && defined(__AVX512F__)
+  return (vd)_mm512_sqrt_pd((__m512d)x);
+#elif QW_W == 4 && defined(__AVX__)
+  return (vd)_mm256_sqrt_pd((__m256d)x);
+#else
+  vd r;
+  for (int i = 0; i < QW_W; i++) r[i] = sqrt(x[i]);
+  return r;
+#endif
+}
+
+// round to the nearest integer, ties to even (as rint in the default rounding mode)
+static inline vd vrint(vd x) {
+#if QW_W == 8 && defined(__AVX512F__)
+  return (vd)_mm512_roundscale_pd((__m512d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+#elif QW_W == 4 && defined(__AVX__)
+  return (vd)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+#else
+  // 2^52 trick: exact for |x| < 2^52, x itself beyond
+  const vd big = v1(4503599627370496.0);
+  vd a = vabs(x), r = (a + big) - big;
+  return vsel(a < big, vcopysign(r, x), x);
+#endif
+}
+
+#endif
