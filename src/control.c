@@ -168,3 +168,5 @@ void qw_control_delay(const qw_model* m, qw_data* d) {
   }
   d->delay_head = d->delay_head + 1 == k ? 0 : d->delay_head + 1;
 }
+
+int qw_control_check(const qw_model* m, qw_data* d, qw_command* c) { return check(m, d, c); }

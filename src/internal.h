@@ -78,6 +78,9 @@ void qw_se3_update(const qw_model* m, qw_data* d, double wrench[4]);
 // control interface (src/control.c): at an instant, check cmd and close it to
 // d->omega_ctrl (QW_OK or QW_DIV_COMMAND); then every step, d->omega_cmd through the delay
 int qw_control_apply(const qw_model* m, qw_data* d, const qw_command* cmd);
+// the check of qw_control_apply alone: c's values finite, then within the vehicle's limits
+// (clamped and counted in d, or QW_DIV_COMMAND with the fault in d)
+int qw_control_check(const qw_model* m, qw_data* d, qw_command* c);
 void qw_control_delay(const qw_model* m, qw_data* d);
 
 // sensors (src/sensors.c): reset with the run's seed; d->sensed from the state at d->time;

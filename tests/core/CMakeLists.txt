@@ -16,7 +16,8 @@ set(QW_CORE_TESTS
   control
   sensors
   se3
-  indi)
+  indi
+  batch)
 
 foreach(name IN LISTS QW_CORE_TESTS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.c)

@@ -1,0 +1,96 @@
+// quadwind batched step: many vehicles of one model flown together, in lockstep, as lanes
+// of 8 (AVX-512), 4 (AVX2) or 1 double (portable), the width chosen at run time from what
+// the processor offers (docs/performance.md, "Batched step"). Each vehicle has its own seed
+// and state; every vehicle's flight equals the same seed flown alone with qw_step (to the
+// vector maths' error bound at widths 4 and 8, bit for bit at width 1). A vehicle that
+// diverges stops alone: its result and state are kept and its lane flies on masked.
+// The batch allocates once, in qw_batch_new; nothing is allocated by a step.
+#ifndef QUADWIND_BATCH_H
+#define QUADWIND_BATCH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "quadwind/types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct qw_batch qw_batch;
+
+// lane widths this build and this processor can run, as a bit set (bit w: width w)
+int qw_batch_widths(void);
+// the widest of them
+int qw_batch_best_width(void);
+
+// n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
+// width `width` (0: the best; else 1, 4 or 8, which the processor must support). NULL on
+// failure, with the reason in err (a model feature the batch does not fly, a width the
+// processor lacks, out of memory).
+qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz);
+void qw_batch_free(qw_batch* b);
+
+int qw_batch_size(const qw_batch* b);   // n
+int qw_batch_width(const qw_batch* b);  // the lane width in use
+const qw_model* qw_batch_model(const qw_batch* b);
+
+// every vehicle to its start from seeds[0..n-1] (qw_reset's state for each seed); the
+// statistics restart. QW_OK.
+int qw_batch_reset(qw_batch* b, const uint64_t* seeds);
+
+// one step of every vehicle still flying, with the model's own controller; returns the
+// number still flying after it
+int qw_batch_step(qw_batch* b);
+
+// 1 if the next step is a controller instant (the command given to qw_batch_step_cmd is
+// read only then)
+int qw_batch_ctrl_due(const qw_batch* b);
+
+// one step with the vehicles' own commands at one level (qw_cmd_level): cmd holds n rows of
+// `stride` doubles (stride >= the level's values; QW_CMD_MAX for qw_command.v), read at
+// controller instants, checked as qw_step2 checks a command (a value not finite, or past a
+// limit with controller.on_limit stop, ends that vehicle's flight with QW_DIV_COMMAND).
+// Returns the number still flying.
+int qw_batch_step_cmd(qw_batch* b, qw_cmd_level level, const double* cmd, size_t stride);
+
+// time and steps of the batch (every vehicle still flying is at them)
+double qw_batch_time(const qw_batch* b);
+uint64_t qw_batch_steps(const qw_batch* b);
+
+// the state of vehicle i as a qw_data: its state now, or where it diverged. The fields the
+// step keeps (body, rotors, controller memory, wind state, outputs euler and wind) are
+// filled; d->sensed is the true state. QW_OK, or -1 for an i out of range.
+int qw_batch_get(const qw_batch* b, int i, qw_data* d);
+
+// what one vehicle's flight gave so far
+typedef struct qw_batch_result {
+  int diverged;     // QW_OK, or the QW_DIV_* code that ended its flight
+  uint64_t steps;   // steps flown
+  double time;      // s (where it diverged, for a diverged vehicle)
+  uint64_t n_clamped;  // command values clamped to the vehicle's limits
+  qw_stats stats;   // qw_stats_add after every step, as a campaign's flight adds them
+} qw_batch_result;
+
+int qw_batch_result_of(const qw_batch* b, int i, qw_batch_result* r);
+
+// the state of every vehicle as structure-of-arrays rows of at least n doubles, for
+// readers that want all vehicles at once (the Python package): row k of field f at
+// qw_batch_row(b, f, k). Valid until qw_batch_free; read between steps only.
+typedef enum qw_batch_field {
+  QW_BF_POS = 0,    // 3 rows: earth NED, m
+  QW_BF_VEL,        // 3 rows: earth NED, m/s
+  QW_BF_QUAT,       // 4 rows: body to earth (w, x, y, z)
+  QW_BF_RATE,       // 3 rows: body FRD, rad/s
+  QW_BF_OMEGA,      // n_rotor rows: rad/s
+  QW_BF_EULER,      // 3 rows: roll, pitch, yaw, rad
+  QW_BF_ALIVE,      // 1 row: 1 while flying, 0 once diverged
+  QW_BF_COUNT
+} qw_batch_field;
+
+const double* qw_batch_row(const qw_batch* b, qw_batch_field f, int k);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,436 @@
+// The batched step (include/quadwind/batch.h): the structure of arrays, the choice of lane
+// width, what every vehicle shares (computed here once per step), and the per-vehicle work
+// the kernels hand back to the scalar code. docs/performance.md, "Batched step".
+#include <stdlib.h>
+#include <string.h>
+
+#include "batch_internal.h"
+#include "wind_internal.h"
+
+// ---------------------------------------------------------------- widths
+
+#if defined(QW_BATCH_X86) && (defined(__x86_64__) || defined(__i386__))
+#define QB_HAVE_X86 1
+#else
+#define QB_HAVE_X86 0
+#endif
+
+int qw_batch_widths(void) {
+  int w = 1 << 1;
+#if QB_HAVE_X86
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) w |= 1 << 4;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) w |= 1 << 8;
+#endif
+  // QUADWIND_LANES caps the width (tests force each path; users can pin one)
+  const char* cap = getenv("QUADWIND_LANES");
+  if (cap && *cap) {
+    int c = atoi(cap);
+    for (int k = 2; k <= 8; k++)
+      if (k > c) w &= ~(1 << k);
+  }
+  return w;
+}
+
+int qw_batch_best_width(void) {
+  int w = qw_batch_widths();
+  return w & (1 << 8) ? 8 : w & (1 << 4) ? 4 : 1;
+}
+
+static void kernel(qw_batch* b, const qb_cmd* c) {
+  switch (b->width) {
+#if QB_HAVE_X86
+    case 8: qb_step_w8(b, 0, b->np, c); break;
+    case 4: qb_step_w4(b, 0, b->np, c); break;
+#endif
+    default: qb_step_w1(b, 0, b->np, c); break;
+  }
+}
+
+// ---------------------------------------------------------------- lanes and qw_data
+
+// vehicle j's rows from d
+static void scatter(qw_batch* b, int j, const qw_data* d) {
+  const qw_model* m = &b->m;
+  const double* x = (const double*)&d->body;
+  for (int i = 0; i < 13; i++) qb_row(b, QB_POS + i)[j] = x[i];
+  for (int i = 0; i < QW_ROTOR_MAX; i++) {
+    qb_row(b, QB_OMEGA + i)[j] = d->omega[i];
+    qb_row(b, QB_OMEGA_CMD + i)[j] = d->omega_cmd[i];
+    qb_row(b, QB_OMEGA_CTRL + i)[j] = d->omega_ctrl[i];
+  }
+  for (int i = 0; i < 3; i++) {
+    qb_row(b, QB_EULER + i)[j] = d->euler[i];
+    const qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
+    for (int k = 0; k < 2; k++) {
+      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
+      qb_row(b, f)[j] = p[k]->integ;
+      qb_row(b, f + 1)[j] = p[k]->d_filt;
+      qb_row(b, f + 2)[j] = p[k]->prev;
+    }
+    qb_row(b, QB_VEL_CMD + i)[j] = d->vel_cmd[i];
+    qb_row(b, QB_ATT_CMD + i)[j] = d->att_cmd[i];
+    qb_row(b, QB_RATE_CMD + i)[j] = d->rate_cmd[i];
+    qb_row(b, QB_SHEAR + i)[j] = d->wind.shear[i];
+    qb_row(b, QB_GUST + i)[j] = d->wind.gust[i];
+    qb_row(b, QB_HELD + i)[j] = d->wind_state.held[i];
+    qb_row(b, QB_LOGH + i)[j] = d->wind_state.log_h[i];
+    qb_row(b, QB_TURB + i)[j] = d->wind_state.turb.uvw[i];
+    qb_row(b, QB_TEARTH + i)[j] = d->wind_state.turb.earth[i];
+  }
+  for (int i = 0; i < 4; i++) qb_row(b, QB_U + i)[j] = d->u[i];
+  qb_row(b, QB_SPEED)[j] = d->wind_state.speed;
+  qb_row(b, QB_H)[j] = d->wind_state.h;
+  for (int k = 0; k < QW_GUST_MAX; k++) qb_row(b, QB_GDIST + k)[j] = d->wind_state.gust_dist[k];
+  for (int k = 0; k < m->controller.delay; k++)
+    for (int i = 0; i < QW_ROTOR_MAX; i++) qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j] = d->delay_line[k][i];
+}
+
+// d from vehicle j's rows and what the batch shares (d holds the vehicle's cold state)
+static void gather(const qw_batch* b, int j, qw_data* d) {
+  const qw_model* m = &b->m;
+  double* x = (double*)&d->body;
+  for (int i = 0; i < 13; i++) x[i] = qb_row(b, QB_POS + i)[j];
+  for (int i = 0; i < QW_ROTOR_MAX; i++) {
+    d->omega[i] = qb_row(b, QB_OMEGA + i)[j];
+    d->omega_cmd[i] = qb_row(b, QB_OMEGA_CMD + i)[j];
+    d->omega_ctrl[i] = qb_row(b, QB_OMEGA_CTRL + i)[j];
+  }
+  for (int i = 0; i < 3; i++) {
+    d->euler[i] = qb_row(b, QB_EULER + i)[j];
+    qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
+    for (int k = 0; k < 2; k++) {
+      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
+      p[k]->integ = qb_row(b, f)[j];
+      p[k]->d_filt = qb_row(b, f + 1)[j];
+      p[k]->prev = qb_row(b, f + 2)[j];
+      p[k]->primed = k ? b->rpid_primed : b->vpid_primed;
+    }
+    d->vel_cmd[i] = qb_row(b, QB_VEL_CMD + i)[j];
+    d->att_cmd[i] = qb_row(b, QB_ATT_CMD + i)[j];
+    d->rate_cmd[i] = qb_row(b, QB_RATE_CMD + i)[j];
+    d->wind.shear[i] = qb_row(b, QB_SHEAR + i)[j];
+    d->wind.gust[i] = qb_row(b, QB_GUST + i)[j];
+    d->wind_state.held[i] = qb_row(b, QB_HELD + i)[j];
+    d->wind_state.log_h[i] = qb_row(b, QB_LOGH + i)[j];
+    d->wind_state.turb.uvw[i] = qb_row(b, QB_TURB + i)[j];
+    d->wind_state.turb.earth[i] = qb_row(b, QB_TEARTH + i)[j];
+    d->ref_pos[i] = b->ref_pos[i];
+    d->ref_vel[i] = b->ref_vel[i];
+  }
+  for (int i = 0; i < 4; i++) d->u[i] = qb_row(b, QB_U + i)[j];
+  d->wind_state.speed = qb_row(b, QB_SPEED)[j];
+  d->wind_state.h = qb_row(b, QB_H)[j];
+  for (int k = 0; k < QW_GUST_MAX; k++) d->wind_state.gust_dist[k] = qb_row(b, QB_GDIST + k)[j];
+  for (int k = 0; k < m->controller.delay; k++)
+    for (int i = 0; i < QW_ROTOR_MAX; i++) d->delay_line[k][i] = qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j];
+  d->delay_head = b->delay_head;
+  d->wind_state.held_live = b->held_live;
+  d->wind_state.turb.started = b->turb_started;
+  d->step = b->step;
+  d->time = b->time;
+  d->ctrl_count = b->ctrl_count;
+  d->ctrl_due = b->ctrl_due;
+  // the outputs the batch does not keep, as update_outputs forms them
+  int tu = d->wind_state.turb.started;
+  for (int i = 0; i < 3; i++) {
+    d->wind.turb[i] = tu ? d->wind_state.turb.earth[i] : 0.0;
+    d->wind.turb_uvw[i] = tu ? d->wind_state.turb.uvw[i] : 0.0;
+    d->wind.total[i] = d->wind.shear[i] + d->wind.gust[i] + d->wind.turb[i];
+    d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
+  }
+  d->sensed.body = d->body;
+  for (int i = 0; i < 3; i++) d->sensed.euler[i] = d->euler[i];
+  for (int i = 0; i < QW_ROTOR_MAX; i++) d->sensed.omega[i] = d->omega[i];
+}
+
+static void stats_rows_init(qw_batch* b, int j) {
+  for (int k = 0; k < 7; k++) {
+    qb_row(b, QB_ST + 4 * k)[j] = 0.0;
+    qb_row(b, QB_ST + 4 * k + 1)[j] = 0.0;
+    qb_row(b, QB_ST + 4 * k + 2)[j] = HUGE_VAL;
+    qb_row(b, QB_ST + 4 * k + 3)[j] = -HUGE_VAL;
+  }
+}
+
+// vehicle j's statistics from its rows and the shared sample count
+static void stats_of(const qw_batch* b, int j, qw_stats* s) {
+  qw_stat* st[7] = {&s->pos_err[0], &s->pos_err[1], &s->pos_err[2], &s->euler[0],
+                    &s->euler[1],   &s->euler[2],   &s->err_norm};
+  for (int k = 0; k < 7; k++) {
+    st[k]->n = b->stats_n;
+    st[k]->mean = qb_row(b, QB_ST + 4 * k)[j];
+    st[k]->m2 = qb_row(b, QB_ST + 4 * k + 1)[j];
+    st[k]->min = qb_row(b, QB_ST + 4 * k + 2)[j];
+    st[k]->max = qb_row(b, QB_ST + 4 * k + 3)[j];
+  }
+  s->t0 = b->stats_t0;
+  s->t1 = b->stats_t1;
+}
+
+// ---------------------------------------------------------------- per-vehicle work
+
+void qb_lane_turb(qw_batch* b, int j) {
+  const qw_model* m = &b->m;
+  qw_data* d = &b->lane[j];
+  qw_turb_state* ts = &d->wind_state.turb;
+  if (ts->started) {
+    qw_turb_step(m, ts, qb_row(b, QB_H)[j], qb_row(b, QB_SPEED)[j], m->scenario.dt, &d->rng);
+  } else {
+    qw_turb_start(m, ts, -qb_row(b, QB_POS + 2)[j], &d->rng);
+  }
+  for (int i = 0; i < 3; i++) {
+    qb_row(b, QB_TURB + i)[j] = ts->uvw[i];
+    qb_row(b, QB_TEARTH + i)[j] = ts->earth[i];
+  }
+}
+
+void qb_lane_mixer(const qw_batch* b, const double u[4], double* omega) {
+  qw_mixer_solve(&b->m, u, omega);
+}
+
+int qb_lane_check(qw_batch* b, int j, qw_command* c) {
+  qw_data* d = &b->lane[j];
+  d->step = b->step;
+  return qw_control_check(&b->m, d, c);
+}
+
+void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
+  qw_data* d = &b->lane[j];
+  gather(b, j, d);
+  d->step = steps;
+  d->time = (double)steps * b->m.scenario.dt;
+  d->diverged = code;
+  qw_batch_result* r = &b->res[j];
+  r->diverged = code;
+  r->steps = steps;
+  r->time = d->time;
+  r->n_clamped = d->n_clamped;
+  stats_of(b, j, &r->stats);
+  // the lane flies on from a benign state, masked
+  scatter(b, j, &b->init);
+  stats_rows_init(b, j);
+  qb_row(b, QB_ALIVE)[j] = 0.0;
+}
+
+// ---------------------------------------------------------------- the batch
+
+qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz) {
+#define FAIL(...)                                 \
+  do {                                            \
+    if (err) snprintf(err, err_sz, __VA_ARGS__);  \
+    qw_batch_free(b);                             \
+    return NULL;                                  \
+  } while (0)
+  qw_batch* b = NULL;
+  if (!m || m->derived.compiled != QW_COMPILED) FAIL("the model is not compiled (qw_model_compile)");
+  if (n < 1) FAIL("a batch needs at least one vehicle (got %d)", n);
+  if (m->sensors.enabled) FAIL("sensors.enabled: the batched step flies the true state only (fly with qw_step)");
+  if (m->controller.type != QW_CTRL_CASCADE)
+    FAIL("controller.type %s: the batched step flies the cascade controller only (fly with qw_step)",
+         m->controller.type == QW_CTRL_SE3 ? "se3" : "indi");
+  int widths = qw_batch_widths();
+  if (width == 0) width = qw_batch_best_width();
+  if (width != 1 && width != 4 && width != 8) FAIL("lane width %d: 1, 4 or 8", width);
+  if (!(widths & (1 << width))) FAIL("lane width %d: this processor or build does not run it", width);
+  b = calloc(1, sizeof *b);
+  if (!b) FAIL("out of memory");
+  b->m = *m;
+  b->n = n;
+  b->width = width;
+  b->np = (n + 7) / 8 * 8;  // every width's chunks end at np
+  b->nrows = QB_FIELDS + m->controller.delay * QW_ROTOR_MAX;
+  size_t bytes = (size_t)b->nrows * (size_t)b->np * sizeof(double);
+  b->soa = aligned_alloc(64, (bytes + 63) / 64 * 64);
+  b->lane = calloc((size_t)n, sizeof *b->lane);
+  b->res = calloc((size_t)n, sizeof *b->res);
+  if (!b->soa || !b->lane || !b->res) FAIL("out of memory (%d vehicles)", n);
+  memset(b->soa, 0, bytes);
+  const qw_turbulence* tb = &m->wind.turb;
+  b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
+  qw_reset(&b->m, &b->init, 0);
+  uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
+  if (!seeds) FAIL("out of memory");
+  for (int j = 0; j < n; j++) seeds[j] = (uint64_t)j;
+  qw_batch_reset(b, seeds);
+  free(seeds);
+  return b;
+#undef FAIL
+}
+
+void qw_batch_free(qw_batch* b) {
+  if (!b) return;
+  free(b->soa);
+  free(b->lane);
+  free(b->res);
+  free(b);
+}
+
+int qw_batch_size(const qw_batch* b) { return b->n; }
+int qw_batch_width(const qw_batch* b) { return b->width; }
+const qw_model* qw_batch_model(const qw_batch* b) { return &b->m; }
+double qw_batch_time(const qw_batch* b) { return b->time; }
+uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }
+int qw_batch_ctrl_due(const qw_batch* b) { return b->ctrl_count == 0; }
+
+int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
+  for (int j = 0; j < b->np; j++) {
+    if (j < b->n) {
+      qw_reset(&b->m, &b->lane[j], seeds[j]);
+      scatter(b, j, &b->lane[j]);
+      memset(&b->res[j], 0, sizeof b->res[j]);
+      qw_stats_init(&b->res[j].stats);
+    } else {
+      scatter(b, j, &b->init);
+    }
+    stats_rows_init(b, j);
+    qb_row(b, QB_ALIVE)[j] = j < b->n ? 1.0 : 0.0;
+  }
+  const qw_data* d0 = &b->lane[0];
+  b->step = 0;
+  b->time = 0.0;
+  b->ctrl_count = 0;
+  b->ctrl_due = 0;
+  b->vpid_primed = b->rpid_primed = 0;
+  b->turb_started = d0->wind_state.turb.started;
+  b->held_live = d0->wind_state.held_live;
+  b->delay_head = 0;
+  b->alive = b->n;
+  b->stats_n = b->stats_t0 = b->stats_t1 = 0.0;
+  for (int i = 0; i < 3; i++) {
+    b->ref_pos[i] = d0->ref_pos[i];
+    b->ref_vel[i] = d0->ref_vel[i];
+  }
+  return QW_OK;
+}
+
+// the time-domain gusts' values at t (0 before a gust's start)
+static void gusts_at(const qw_derived* der, double t, double* v) {
+  for (int k = 0; k < der->n_gust_time; k++) {
+    const qw_gust_packed* g = &der->gust_time[k];
+    v[k] = t >= g->t_start ? qw_gust_packed_at(g, t - g->t_start) : 0.0;
+  }
+}
+
+// each rk4 call's stage times t, t + h/2, t + h (src/integrator.c)
+static void stage_gusts(qw_batch* b, int call, double t, double h) {
+  const qw_derived* der = &b->m.derived;
+  gusts_at(der, t, b->gst[call][0]);
+  gusts_at(der, t + 0.5 * h, b->gst[call][1]);
+  gusts_at(der, t + h, b->gst[call][2]);
+}
+
+static int step(qw_batch* b, const qb_cmd* c) {
+  if (b->alive == 0) return 0;
+  const qw_model* m = &b->m;
+  const qw_scenario* s = &m->scenario;
+  const qw_derived* der = &m->derived;
+  // what every vehicle shares this step (src/sim.c, qw_step1; src/wind.c)
+  b->ctrl_due = b->ctrl_count == 0;
+  qw_reference(s, b->time, b->ref_pos, b->ref_vel);
+  double h = s->dt, t = b->time;
+  if (der->n_gust_time > 0) {
+    stage_gusts(b, 0, t, h);
+    if (s->integrator == QW_INT_RK4_RICH) {
+      stage_gusts(b, 1, t, 0.5 * h);
+      stage_gusts(b, 2, t + 0.5 * h, 0.5 * h);
+    }
+  }
+  const double t1 = (double)(b->step + 1) * s->dt;
+  {
+    double gv[QW_GUST_MAX];
+    gusts_at(der, t1, gv);
+    for (int i = 0; i < 3; i++) b->gust_end[i] = 0.0;
+    for (int k = 0; k < der->n_gust_time; k++)
+      if (t1 >= der->gust_time[k].t_start)
+        for (int i = 0; i < 3; i++) b->gust_end[i] += gv[k] * der->gust_time[k].dir[i];
+  }
+  const qw_turbulence* tb = &m->wind.turb;
+  b->turb_live_end = tb->enabled && (b->turb_started || t1 >= tb->t_start - 1e-12);
+  double w0 = s->stats_t0, w1 = s->stats_t1;
+  b->stats_due = !(t1 < w0 - 1e-9 || (w1 > 0.0 && t1 > w1 + 1e-9));
+  if (b->stats_due) {
+    qw_reference(s, t1, b->stats_ref, NULL);
+    b->stats_n_next = b->stats_n + 1.0;
+  }
+
+  kernel(b, c);
+
+  // the shared state after the step
+  if (b->ctrl_due) {
+    qw_cmd_level level = c->v ? c->level : (s->kind == QW_SCN_OPEN_LOOP ? QW_CMD_ROTOR : QW_CMD_POSITION);
+    if (level >= QW_CMD_VELOCITY) b->vpid_primed = 1;
+    if (level >= QW_CMD_RATES) b->rpid_primed = 1;
+    b->ctrl_count = der->ctrl_every;
+  }
+  b->ctrl_count--;
+  int k = m->controller.delay;
+  if (k > 0) b->delay_head = b->delay_head + 1 == k ? 0 : b->delay_head + 1;
+  b->step++;
+  b->time = (double)b->step * s->dt;
+  b->turb_started = b->turb_live_end;
+  if (b->turb_started || der->n_gust_dist > 0) {
+    int live = b->turb_started;
+    for (int g = 0; g < der->n_gust_dist; g++)
+      if (b->time >= der->gust_dist[g].t_start) live = 1;
+    b->held_live = live;
+  }
+  if (b->stats_due) {
+    if (b->stats_n == 0.0) b->stats_t0 = b->time;
+    b->stats_t1 = b->time;
+    b->stats_n = b->stats_n_next;
+  }
+  int alive = 0;
+  const double* a = qb_row(b, QB_ALIVE);
+  for (int j = 0; j < b->n; j++) alive += a[j] != 0.0;
+  b->alive = alive;
+  return alive;
+}
+
+int qw_batch_step(qw_batch* b) {
+  qb_cmd c = {NULL, 0, QW_CMD_POSITION};
+  return step(b, &c);
+}
+
+int qw_batch_step_cmd(qw_batch* b, qw_cmd_level level, const double* cmd, size_t stride) {
+  if (level < 0 || level >= QW_CMD_LEVELS || !cmd) return -1;
+  size_t need = level == QW_CMD_ROTOR ? (size_t)b->m.derived.n_rotor : level == QW_CMD_POSITION ? 7 : 4;
+  if (stride < need) return -1;
+  qb_cmd c = {cmd, stride, level};
+  return step(b, &c);
+}
+
+int qw_batch_get(const qw_batch* b, int i, qw_data* d) {
+  if (i < 0 || i >= b->n) return -1;
+  *d = b->lane[i];
+  if (b->res[i].diverged) return QW_OK;  // where it diverged
+  gather(b, i, d);
+  return QW_OK;
+}
+
+int qw_batch_result_of(const qw_batch* b, int i, qw_batch_result* r) {
+  if (i < 0 || i >= b->n) return -1;
+  if (b->res[i].diverged) {
+    *r = b->res[i];
+    return QW_OK;
+  }
+  r->diverged = QW_OK;
+  r->steps = b->step;
+  r->time = b->time;
+  r->n_clamped = b->lane[i].n_clamped;
+  stats_of(b, i, &r->stats);
+  return QW_OK;
+}
+
+const double* qw_batch_row(const qw_batch* b, qw_batch_field f, int k) {
+  switch (f) {
+    case QW_BF_POS: return k >= 0 && k < 3 ? qb_row(b, QB_POS + k) : NULL;
+    case QW_BF_VEL: return k >= 0 && k < 3 ? qb_row(b, QB_VEL + k) : NULL;
+    case QW_BF_QUAT: return k >= 0 && k < 4 ? qb_row(b, QB_QUAT + k) : NULL;
+    case QW_BF_RATE: return k >= 0 && k < 3 ? qb_row(b, QB_RATE + k) : NULL;
+    case QW_BF_OMEGA: return k >= 0 && k < b->m.derived.n_rotor ? qb_row(b, QB_OMEGA + k) : NULL;
+    case QW_BF_EULER: return k >= 0 && k < 3 ? qb_row(b, QB_EULER + k) : NULL;
+    case QW_BF_ALIVE: return k == 0 ? qb_row(b, QB_ALIVE) : NULL;
+    default: return NULL;
+  }
+}

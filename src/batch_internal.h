@@ -1,0 +1,94 @@
+// The batched step's internals (src/batch.c, src/batch_kernel.h): the structure of arrays
+// and what the kernels of each width share. Not installed.
+#ifndef QUADWIND_BATCH_INTERNAL_H
+#define QUADWIND_BATCH_INTERNAL_H
+
+#include "internal.h"
+#include "quadwind/batch.h"
+
+// rows of the structure of arrays, each b->np doubles (vehicle j at row[j])
+enum {
+  QB_POS = 0,                         // earth NED, m (the four body rows in qw_body order)
+  QB_VEL = 3,                         // earth NED, m/s
+  QB_QUAT = 6,                        // body to earth (w, x, y, z)
+  QB_RATE = 10,                       // body FRD, rad/s
+  QB_OMEGA = 13,                      // rotor speeds applied, rad/s
+  QB_OMEGA_CMD = QB_OMEGA + QW_ROTOR_MAX,     // commanded (after the delay), rad/s
+  QB_OMEGA_CTRL = QB_OMEGA_CMD + QW_ROTOR_MAX,  // the controller's, rad/s
+  QB_EULER = QB_OMEGA_CTRL + QW_ROTOR_MAX,      // roll, pitch, yaw, rad
+  QB_VPID = QB_EULER + 3,             // velocity PIDs: 3 x (integ, d_filt, prev)
+  QB_RPID = QB_VPID + 9,              // rate PIDs: 3 x (integ, d_filt, prev)
+  QB_U = QB_RPID + 9,                 // thrust N, moments N m (as commanded)
+  QB_VEL_CMD = QB_U + 4,              // earth NED, m/s
+  QB_ATT_CMD = QB_VEL_CMD + 3,        // rad
+  QB_RATE_CMD = QB_ATT_CMD + 3,       // rad/s
+  QB_SHEAR = QB_RATE_CMD + 3,         // outputs of the last step: wind shear, earth NED, m/s
+  QB_GUST = QB_SHEAR + 3,             // gusts, earth NED, m/s
+  QB_HELD = QB_GUST + 3,              // the wind held over a step, earth NED, m/s
+  QB_SPEED = QB_HELD + 3,             // V of the turbulence filters this step, m/s
+  QB_H = QB_SPEED + 1,                // height at the step's start, m
+  QB_LOGH = QB_H + 1,                 // shear log cache: h0, 1/h0, ln h0
+  QB_GDIST = QB_LOGH + 3,             // distance flown since each gust of the schedule began, m
+  QB_TURB = QB_GDIST + QW_GUST_MAX,   // turbulence in its axes (u, v, w), m/s
+  QB_TEARTH = QB_TURB + 3,            // turbulence in earth NED, m/s
+  QB_ST = QB_TEARTH + 3,              // statistics: 7 x (mean, m2, min, max): position error
+                                      // x, y, z, roll, pitch, yaw, |position error|
+  QB_ALIVE = QB_ST + 28,              // 1 flying, 0 diverged
+  QB_DELAY = QB_ALIVE + 1,            // delay line: controller.delay x QW_ROTOR_MAX
+  QB_FIELDS = QB_DELAY                // rows without the delay line
+};
+
+// the batch
+struct qw_batch {
+  qw_model m;             // the batch's own copy of the model
+  int n, np, width;       // vehicles, rows' length (n rounded up to the width), lane width
+  int nrows;              // rows allocated
+  double* soa;            // nrows x np
+  qw_data* lane;          // per vehicle: its cold state (generators, turbulence filters,
+                          // counters) and, once it diverged, its state where it did
+  qw_batch_result* res;   // per vehicle
+  qw_data init;           // a benign state a diverged lane flies on from (vehicle 0's start)
+  // shared by every vehicle (lockstep)
+  uint64_t step;
+  double time;
+  int ctrl_count, ctrl_due;
+  int vpid_primed, rpid_primed;  // the velocity and rate PIDs hold a previous measurement
+  int turb_started;       // the turbulence has begun (at the step's start)
+  int turb_live_end;      // it has by the step's end
+  int held_live;          // the held wind is live
+  int vector_turb;        // the paper's Dryden with explicit parameters: in the kernel
+  int delay_head;
+  int alive;              // vehicles still flying
+  double ref_pos[3], ref_vel[3];  // the reference at the step's start, earth NED
+  double gst[3][3][QW_GUST_MAX];  // time-domain gust values at each rk4 call's t, t+h/2, t+h
+  double gust_end[3];     // the time-domain gusts at the step's end, earth NED, m/s
+  // statistics: the window's samples so far (the same for every vehicle flying)
+  double stats_n, stats_t0, stats_t1;
+  int stats_due;          // this step's end is in the window
+  double stats_n_next;    // stats_n after this step's sample
+  double stats_ref[3];    // the reference at the step's end, earth NED, m
+};
+
+static inline double* qb_row(const qw_batch* b, int f) { return b->soa + (size_t)f * (size_t)b->np; }
+
+// what the kernel is asked: the command level and values (NULL: the built-in controller)
+typedef struct qb_cmd {
+  const double* v;
+  size_t stride;
+  qw_cmd_level level;
+} qb_cmd;
+
+// the kernels: one step of vehicles [j0, j1) (multiples of the width); shared state is
+// read from b and updated by the caller (src/batch.c)
+void qb_step_w1(qw_batch* b, int j0, int j1, const qb_cmd* c);
+void qb_step_w4(qw_batch* b, int j0, int j1, const qb_cmd* c);
+void qb_step_w8(qw_batch* b, int j0, int j1, const qb_cmd* c);
+
+// per-vehicle work the kernels hand to scalar code (src/batch.c)
+void qb_lane_turb(qw_batch* b, int j);                        // turbulence step or onset
+void qb_lane_mixer(const qw_batch* b, const double u[4], double* omega);
+int qb_lane_check(qw_batch* b, int j, qw_command* c);         // the command check
+// end vehicle j's flight with code after `steps` steps (its lane then flies on masked)
+void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps);
+
+#endif

@@ -1,0 +1,682 @@
+// The batched step's kernel, written once over lanes of QW_W vehicles (src/lanes.h) and
+// compiled at each width by src/batch_w1.c, batch_w4.c, batch_w8.c. It is qw_step (src/sim.c)
+// lane by lane, in its order and with its arithmetic, operation for operation, so that at
+// width 1 a vehicle's flight is bit-identical to qw_step's; the vector maths (src/vmath.h)
+// is the only difference at widths 4 and 8. What is the same for every vehicle (time,
+// controller instants, reference, time-domain gusts) is computed once by src/batch.c.
+// docs/performance.md, "Batched step".
+#include "batch_internal.h"
+#include "lanes.h"
+#include "vmath.h"
+#include "wind_internal.h"
+
+// the rotor arrays are filled to the model's rotor count, which the compiler cannot see
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#define QB_CAT2(a, b) a##b
+#define QB_CAT(a, b) QB_CAT2(a, b)
+#define QB_STEP QB_CAT(qb_step_w, QW_W)
+
+// one chunk of QW_W vehicles: its rows at column j
+typedef struct chunk {
+  qw_batch* b;
+  const qw_model* m;
+  int j;
+} chunk;
+
+static inline vd ld(const chunk* c, int f) { return vload(qb_row(c->b, f) + c->j); }
+static inline void st(const chunk* c, int f, vd v) { vstore(qb_row(c->b, f) + c->j, v); }
+
+// sgn as src/aero.c: 1, -1 or 0
+static inline vd vsgn(vd x) {
+  return vsel(x > v1(0.0), v1(1.0), vsel(x < v1(0.0), v1(-1.0), v1(0.0)));
+}
+
+// a packed gust's 1-cosine profile at x (wind_internal.h, qw_one_cosine)
+static inline vd qv_one_cosine(const qw_gust_packed* g, vd x) {
+  const double vp = g->v_peak, rise = g->rise, hold = g->hold, decay = g->decay;
+  vi in_rise = (x >= v1(0.0)) & (x <= v1(rise));
+  vd r = vsel(x < v1(0.0), v1(0.0), v1(vp));
+  if (vany(in_rise))
+    r = vsel(in_rise, v1(0.5 * vp) * (v1(1.0) - qv_cos(v1(QW_PI) * x / v1(rise))), r);
+  if (decay > 0.0) {
+    vd y = x - v1(rise) - v1(hold);
+    vi after = x > v1(rise);
+    vi gone = after & (y >= v1(decay));
+    vi fall = after & (y > v1(0.0)) & (y < v1(decay));
+    r = vsel(gone, v1(0.0), r);
+    if (vany(fall)) r = vsel(fall, v1(0.5 * vp) * (v1(1.0) + qv_cos(v1(QW_PI) * y / v1(decay))), r);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------- wind at a stage
+
+// ln h from the step's cache (src/wind.c, cached_log)
+static inline vd cached_log(const vd lc[3], vd h) {
+  vd u = (h - lc[0]) * lc[1];
+  vi ok = (lc[0] > v1(0.0)) & (vabs(u) < v1(1e-4));
+  vd s = lc[2] + u * (v1(1.0) - u * (v1(0.5) - u * (v1(1.0 / 3.0) - u * v1(0.25))));
+  if (vall(ok)) return s;
+  return vsel(ok, s, qv_log(h));
+}
+
+// the shear's horizontal speed at h (wind_internal.h, qw_shear_eval with the cached logs)
+static inline vd shear_speed(const qw_model* m, const vd lc[3], vd h) {
+  const qw_shear* s = &m->wind.shear;
+  if (s->profile == QW_SHEAR_POWER) {
+    vd r = v1(s->v_ref) * qv_exp(v1(s->alpha) * (cached_log(lc, h) - v1(m->derived.ln_h_ref)));
+    return vsel(h <= v1(0.0), v1(0.0), r);
+  }
+  vd r = v1(s->v_ref) * (cached_log(lc, h) - v1(m->derived.ln_z0)) / v1(m->derived.ln_h_ref_z0);
+  return vsel(h <= v1(s->z0), v1(0.0), r);
+}
+
+// the mean wind at stage time t and height h plus the held wind (src/wind.c, qw_wind_stage);
+// gst: the time-domain gusts' values at t (src/batch.c)
+static inline void stage_wind(const chunk* c, double t, const double* gst, vd h, const vd lc[3],
+                              const vd held[3], vd w[3]) {
+  const qw_model* m = c->m;
+  const qw_shear* sh = &m->wind.shear;
+  w[0] = w[1] = w[2] = v1(0.0);
+  if (sh->enabled && t >= sh->t_start) {
+    vd s = shear_speed(m, lc, h);
+    for (int i = 0; i < 3; i++) w[i] = w[i] + s * v1(m->derived.shear_dir[i]);
+    if (sh->v_vertical != 0.0) w[2] = w[2] - v1(sh->v_vertical);
+  }
+  const qw_gust_packed* g = m->derived.gust_time;
+  for (int k = 0; k < m->derived.n_gust_time; k++)
+    if (t >= g[k].t_start)
+      for (int i = 0; i < 3; i++) w[i] = w[i] + v1(gst[k]) * v1(g[k].dir[i]);
+  if (c->b->held_live)
+    for (int i = 0; i < 3; i++) w[i] = w[i] + held[i];
+}
+
+// ---------------------------------------------------------------- dynamics
+
+// U1..U4 from the rotor speeds (src/rigid_body.c, qw_rotor_wrench)
+static inline void rotor_wrench(const qw_model* m, const vd* om, vd U[4]) {
+  const qw_derived* der = &m->derived;
+  const int n = der->n_rotor;
+  vd w2[QW_ROTOR_MAX];
+  for (int i = 0; i < 4; i++) w2[i] = om[i] * om[i];  // n >= 4 (qw_model_compile)
+  for (int i = 4; i < n; i++) w2[i] = om[i] * om[i];
+  for (int k = 0; k < 4; k++) {
+    vd s = v1(der->mix[k][0]) * w2[0];
+    for (int i = 1; i < n; i++) s = s + v1(der->mix[k][i]) * w2[i];
+    U[k] = s;
+  }
+}
+
+// the state derivative (src/rigid_body.c, qw_body_deriv_u, with src/aero.c)
+static inline void body_deriv(const qw_model* m, const vd* x, const vd U[4], const vd w[3],
+                              vd* dx) {
+  const qw_vehicle* v = &m->vehicle;
+  const vd* Q = x + 6;
+  vd qw = Q[0], qx = Q[1], qy = Q[2], qz = Q[3];
+  vd R[3][3];
+  vd one = v1(1.0), two = v1(2.0);
+  R[0][0] = one - two * (qy * qy + qz * qz);
+  R[0][1] = two * (qx * qy - qw * qz);
+  R[0][2] = two * (qx * qz + qw * qy);
+  R[1][0] = two * (qx * qy + qw * qz);
+  R[1][1] = one - two * (qx * qx + qz * qz);
+  R[1][2] = two * (qy * qz - qw * qx);
+  R[2][0] = two * (qx * qz - qw * qy);
+  R[2][1] = two * (qy * qz + qw * qx);
+  R[2][2] = one - two * (qx * qx + qy * qy);
+  vd vk[3] = {x[3] - w[0], x[4] - w[1], x[5] - w[2]};
+  vd fa[3], ma[3];
+  for (int i = 0; i < 3; i++) fa[i] = ma[i] = v1(0.0);
+  if (m->aero.flapping) {
+    vd vkb[3], fhe[3];
+    for (int i = 0; i < 3; i++) vkb[i] = R[0][i] * vk[0] + R[1][i] * vk[1] + R[2][i] * vk[2];
+    vd fhb[3] = {v1(-v->k_flap) * vkb[0], v1(-v->k_flap) * vkb[1], v1(0.0)};
+    for (int i = 0; i < 3; i++) fhe[i] = R[i][0] * fhb[0] + R[i][1] * fhb[1] + R[i][2] * fhb[2];
+    for (int i = 0; i < 3; i++) fa[i] = fa[i] + fhe[i];
+    ma[0] = ma[0] + v1(v->l_flap) * fhb[1];
+    ma[1] = ma[1] + v1(-v->l_flap) * fhb[0];
+  }
+  if (m->aero.drag) {
+    double half_rho = 0.5 * m->env.rho;
+    for (int i = 0; i < 3; i++) {
+      vd q = v1(half_rho * v->c_drag[i] * v->area[i]) * vk[i] * vk[i];
+      fa[i] = fa[i] - q * vsgn(vk[i]);
+      if (m->aero.drag_moment == QW_DRAG_MOMENT_PAPER)
+        ma[i] = ma[i] + q * v1(v->arm);
+      else if (m->aero.drag_moment == QW_DRAG_MOMENT_SIGNED)
+        ma[i] = ma[i] + q * v1(v->arm) * vsgn(vk[i]);
+    }
+  }
+  vd inv_m = v1(m->derived.inv_mass);
+  for (int i = 0; i < 3; i++) {
+    dx[i] = x[3 + i];
+    dx[3 + i] = (-U[0] * R[i][2] + fa[i]) * inv_m;
+  }
+  dx[5] = dx[5] + v1(m->env.gravity);
+  vd p = x[10], q = x[11], r = x[12];
+  const double* J = v->inertia;
+  const double* iJ = m->derived.inv_inertia;
+  dx[10] = (U[1] + ma[0] - v1(J[2] - J[1]) * q * r) * v1(iJ[0]);
+  dx[11] = (U[2] + ma[1] - v1(J[0] - J[2]) * p * r) * v1(iJ[1]);
+  dx[12] = (U[3] + ma[2] - v1(J[1] - J[0]) * p * q) * v1(iJ[2]);
+  vd h = v1(0.5);
+  dx[6] = h * (-Q[1] * p - Q[2] * q - Q[3] * r);
+  dx[7] = h * (Q[0] * p + Q[2] * r - Q[3] * q);
+  dx[8] = h * (Q[0] * q - Q[1] * r + Q[3] * p);
+  dx[9] = h * (Q[0] * r + Q[1] * q - Q[2] * p);
+}
+
+// the integrator's context: the step's wind and wrench
+typedef struct istep {
+  const chunk* c;
+  vd U[4], lc[3], held[3];
+  const double (*gst)[3][QW_GUST_MAX];  // time-domain gusts at each rk4 call's t, t+h/2, t+h
+} istep;
+
+static inline void deriv(const istep* s, double t, const double* gst, const vd* x, vd* dx) {
+  vd w[3];
+  stage_wind(s->c, t, gst, -x[2], s->lc, s->held, w);
+  body_deriv(s->c->m, x, s->U, w, dx);
+}
+
+// src/integrator.c, rk4; call k of the step (its gusts in s->gst[k])
+static inline void rk4(const istep* s, int k, double t, double h, vd* x) {
+  vd k1[13], k2[13], k3[13], k4[13], y[13];
+  const double(*g)[QW_GUST_MAX] = s->gst[k];
+  deriv(s, t, g[0], x, k1);
+  for (int i = 0; i < 13; i++) y[i] = x[i] + v1(0.5 * h) * k1[i];
+  deriv(s, t + 0.5 * h, g[1], y, k2);
+  for (int i = 0; i < 13; i++) y[i] = x[i] + v1(0.5 * h) * k2[i];
+  deriv(s, t + 0.5 * h, g[1], y, k3);
+  for (int i = 0; i < 13; i++) y[i] = x[i] + v1(h) * k3[i];
+  deriv(s, t + h, g[2], y, k4);
+  vd h6 = v1(h / 6.0), two = v1(2.0);
+  for (int i = 0; i < 13; i++) x[i] = x[i] + h6 * (k1[i] + two * k2[i] + two * k3[i] + k4[i]);
+}
+
+static inline void integrate(const istep* s, vd* x) {
+  const qw_model* m = s->c->m;
+  double h = m->scenario.dt, t = s->c->b->time;
+  switch (m->scenario.integrator) {
+    case QW_INT_EULER: {
+      vd dx[13];
+      deriv(s, t, s->gst[0][0], x, dx);
+      for (int i = 0; i < 13; i++) x[i] = x[i] + v1(h) * dx[i];
+      break;
+    }
+    case QW_INT_RK4_RICH: {
+      vd full[13], half[13];
+      for (int i = 0; i < 13; i++) full[i] = half[i] = x[i];
+      rk4(s, 0, t, h, full);
+      rk4(s, 1, t, 0.5 * h, half);
+      rk4(s, 2, t + 0.5 * h, 0.5 * h, half);
+      for (int i = 0; i < 13; i++) x[i] = half[i] + (half[i] - full[i]) / v1(15.0);
+      break;
+    }
+    case QW_INT_RK4:
+    default:
+      rk4(s, 0, t, h, x);
+      break;
+  }
+  vd* q = x + 6;
+  vd nq = v1(1.0) / vsqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int i = 0; i < 4; i++) q[i] = q[i] * nq;
+}
+
+// ---------------------------------------------------------------- controller
+
+// src/controller.c, pid_update; g shared, state rows f (integ, d_filt, prev)
+static inline vd pid(const chunk* c, const qw_pid* g, int f, int primed, vd e, vd y,
+                     double dt, double inv_dt, double alpha) {
+  vd integ = ld(c, f), d_filt = ld(c, f + 1);
+  if (primed) {
+    vd raw = (y - ld(c, f + 2)) * v1(inv_dt);
+    d_filt = d_filt + v1(alpha) * (raw - d_filt);
+    st(c, f + 1, d_filt);
+  }
+  st(c, f + 2, y);
+  vd p = v1(g->kp) * e;
+  vd d = v1(-g->kd) * d_filt;
+  vd i_new = integ + e * v1(dt);
+  vd i_term = v1(g->ki) * i_new;
+  vi over = vabs(i_term) > v1(g->i_limit);
+  if (vany(over)) {
+    vd it = vcopysign(v1(g->i_limit), i_term);
+    i_term = vsel(over, it, i_term);
+    i_new = vsel(over, g->ki != 0.0 ? it / v1(g->ki) : v1(0.0), i_new);
+  }
+  vd u = p + i_term + d;
+  vi sat = (vabs(u) > v1(g->out_limit)) & (u * e > v1(0.0));
+  if (vany(sat)) {
+    vd u2 = p + v1(g->ki) * integ + d;
+    u = vsel(sat, u2, u);
+    st(c, f, vsel(sat, integ, i_new));
+  } else {
+    st(c, f, i_new);
+  }
+  return vclamp(u, v1(-g->out_limit), v1(g->out_limit));
+}
+
+// remainder(a, 2 pi) (src/controller.c, wrap_pi): exact as remainder for |a| <= 5 pi away
+// from the half-way points; elsewhere remainder itself, lane by lane
+static inline vd wrap_pi(vd a) {
+#if QW_W == 1
+  return v1(remainder(a[0], 2.0 * QW_PI));
+#else
+  const double c = 2.0 * QW_PI;
+  vd qn = a / v1(c), n = vrint(qn);
+  vi odd = (vabs(a) > v1(5.0 * QW_PI)) | (vabs(vabs(qn - n) - v1(0.5)) < v1(1e-9));
+  vd r = a - n * v1(c);
+  if (vany(odd))
+    for (int i = 0; i < QW_W; i++)
+      if (odd[i]) r[i] = remainder(a[i], c);
+  return r;
+#endif
+}
+
+// the cascade from `level` down to rotor speeds (src/control.c, lower, and the loops of
+// src/controller.c); v: the command's values
+static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
+  const qw_model* m = c->m;
+  const qw_controller* k = &m->controller;
+  const qw_derived* der = &m->derived;
+  if (level == QW_CMD_POSITION) {
+    for (int i = 0; i < 3; i++) {
+      vd x = v1(k->pos_kp[i]) * (v[i] - ld(c, QB_POS + i)) + v[4 + i];
+      v[i] = vclamp(x, v1(-k->vel_max[i]), v1(k->vel_max[i]));
+    }
+    level = QW_CMD_VELOCITY;
+  }
+  if (level == QW_CMD_VELOCITY) {
+    const double dt = der->ctrl_dt, alpha = der->d_alpha, g = m->env.gravity;
+    vd u[3];
+    for (int i = 0; i < 3; i++) {
+      st(c, QB_VEL_CMD + i, v[i]);
+      vd vel = ld(c, QB_VEL + i);
+      u[i] = pid(c, &k->vel[i], QB_VPID + 3 * i, c->b->vpid_primed, v[i] - vel, vel, dt, der->ctrl_inv_dt, alpha);
+    }
+    vd q0 = ld(c, QB_QUAT), q1 = ld(c, QB_QUAT + 1), q2 = ld(c, QB_QUAT + 2), q3 = ld(c, QB_QUAT + 3);
+    vd hc = v1(1.0) - v1(2.0) * (q2 * q2 + q3 * q3), hs = v1(2.0) * (q0 * q3 + q1 * q2);
+    vd hn = vsqrt(hc * hc + hs * hs);
+    vi pos = hn > v1(0.0);
+    vd cy = vsel(pos, hc / hn, v1(1.0)), sy = vsel(pos, hs / hn, v1(0.0));
+    vd fwd = cy * u[0] + sy * u[1];
+    vd right = -sy * u[0] + cy * u[1];
+    vd pitch, roll;
+    switch (k->tilt_unit) {
+      case QW_TILT_ACCEL:
+        pitch = qv_atan2(-fwd, v1(g));
+        roll = qv_atan2(right * qv_cos(pitch), v1(g));
+        break;
+      case QW_TILT_RAD:
+        pitch = -fwd;
+        roll = right;
+        break;
+      case QW_TILT_DEG:
+      default:
+        pitch = -fwd * v1(QW_DEG);
+        roll = right * v1(QW_DEG);
+        break;
+    }
+    vd tilt = vsqrt(pitch * pitch + roll * roll);
+    vi big = tilt > v1(k->tilt_max);
+    if (vany(big)) {
+      pitch = vsel(big, pitch * (v1(k->tilt_max) / tilt), pitch);
+      roll = vsel(big, roll * (v1(k->tilt_max) / tilt), roll);
+    }
+    vd tc = v1(1.0) - v1(2.0) * (q1 * q1 + q2 * q2);
+    tc = vsel(tc < v1(0.2), v1(0.2), tc);
+    vd thrust = v1(m->vehicle.mass) * (v1(g) - u[2]) / tc;
+    v[0] = vclamp(thrust, v1(0.0), v1(der->thrust_max));
+    v[1] = roll;
+    v[2] = pitch;
+    level = QW_CMD_ATTITUDE;
+  }
+  if (level == QW_CMD_ATTITUDE) {
+    st(c, QB_U, v[0]);
+    for (int i = 0; i < 3; i++) st(c, QB_ATT_CMD + i, v[i + 1]);
+    vd e[3] = {v[1] - ld(c, QB_EULER), v[2] - ld(c, QB_EULER + 1), wrap_pi(v[3] - ld(c, QB_EULER + 2))};
+    for (int i = 0; i < 3; i++) {
+      vd r = v1(k->att_kp[i]) * e[i];
+      v[i + 1] = vclamp(r, v1(-k->rate_max[i]), v1(k->rate_max[i]));
+    }
+    level = QW_CMD_RATES;
+  }
+  if (level == QW_CMD_RATES) {
+    for (int i = 0; i < 3; i++) {
+      st(c, QB_RATE_CMD + i, v[i + 1]);
+      vd rate = ld(c, QB_RATE + i);
+      vd f = pid(c, &k->rate[i], QB_RPID + 3 * i, c->b->rpid_primed, v[i + 1] - rate, rate, der->ctrl_dt,
+                 der->ctrl_inv_dt, der->d_alpha);
+      v[i + 1] = f * v1(der->torque_max[i]);
+    }
+    level = QW_CMD_WRENCH;
+  }
+  const int n = der->n_rotor;
+  if (level == QW_CMD_WRENCH) {
+    for (int i = 0; i < 4; i++) st(c, QB_U + i, v[i]);
+    // the mixer (src/mixer.c): unsaturated lanes here, the others by qw_mixer_solve
+    const double(*A)[4] = (const double(*)[4])der->unmix;
+    vd w2[QW_ROTOR_MAX];
+    vi ok = vi1(-1);
+    for (int i = 0; i < n; i++) {
+      w2[i] = v1(A[i][0]) * v[0] + v1(A[i][1]) * v[1] + v1(A[i][2]) * v[2] + v1(A[i][3]) * v[3];
+      ok &= (w2[i] >= v1(der->rotor_w2_lo[i])) & (w2[i] <= v1(der->rotor_w2_hi[i]));
+    }
+    for (int i = 0; i < n; i++) om[i] = vsqrt(w2[i]);
+    if (!vall(ok))
+      for (int l = 0; l < QW_W; l++)
+        if (!ok[l]) {
+          double u4[4] = {v[0][l], v[1][l], v[2][l], v[3][l]}, o[QW_ROTOR_MAX];
+          qb_lane_mixer(c->b, u4, o);
+          for (int i = 0; i < n; i++) om[i][l] = o[i];
+        }
+    return;
+  }
+  // rotor level: the command is the rotor speeds
+  for (int i = 0; i < n; i++) om[i] = v[i];
+  vd U[4];
+  rotor_wrench(m, om, U);
+  for (int i = 0; i < 4; i++) st(c, QB_U + i, U[i]);
+}
+
+// a benign command at `level` for a lane that does not fly (diverged, or padding)
+static inline void benign(const qw_batch* b, qw_cmd_level level, qw_command* q) {
+  const qw_model* m = &b->m;
+  memset(q, 0, sizeof *q);
+  q->level = level;
+  switch (level) {
+    case QW_CMD_ROTOR:
+      for (int i = 0; i < m->derived.n_rotor; i++) q->v[i] = m->derived.omega_hover[i];
+      break;
+    case QW_CMD_POSITION:
+      for (int i = 0; i < 3; i++) q->v[i] = b->ref_pos[i];
+      break;
+    case QW_CMD_VELOCITY:
+      break;
+    default:
+      q->v[0] = m->vehicle.mass * m->env.gravity;
+      break;
+  }
+}
+
+// a controller instant: the command of each vehicle (built-in or given), checked, closed to
+// rotor speeds in QB_OMEGA_CTRL (src/control.c, qw_control_apply)
+static inline void control(const chunk* c, const qb_cmd* cmd) {
+  const qw_model* m = c->m;
+  qw_batch* b = c->b;
+  const int n = m->derived.n_rotor;
+  vd v[QW_CMD_MAX];
+  qw_cmd_level level;
+  if (!cmd->v && m->scenario.kind != QW_SCN_OPEN_LOOP) {
+    // the built-in cascade's command (qw_control_builtin): finite, no limits at its level
+    level = QW_CMD_POSITION;
+    for (int i = 0; i < 3; i++) {
+      v[i] = v1(b->ref_pos[i]);
+      v[4 + i] = v1(m->controller.ff_velocity * b->ref_vel[i]);
+    }
+    v[3] = v1(m->scenario.yaw_cmd);
+    v[7] = v1(0.0);
+  } else {
+    // given commands, or the open loop's rotor speeds: checked vehicle by vehicle
+    level = cmd->v ? cmd->level : QW_CMD_ROTOR;
+    for (int l = 0; l < QW_W; l++) {
+      int j = c->j + l;
+      qw_command q;
+      if (j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0) {
+        memset(&q, 0, sizeof q);
+        q.level = level;
+        if (cmd->v) {
+          const double* row = cmd->v + (size_t)j * cmd->stride;
+          size_t nv = cmd->stride < QW_CMD_MAX ? cmd->stride : QW_CMD_MAX;
+          for (size_t i = 0; i < nv; i++) q.v[i] = row[i];
+        } else {
+          for (int i = 0; i < n; i++) q.v[i] = m->scenario.open_loop_omega[i];
+        }
+        int r = qb_lane_check(b, j, &q);
+        if (r) {
+          qb_lane_diverged(b, j, r, b->step);
+          benign(b, level, &q);
+        }
+      } else {
+        benign(b, level, &q);
+      }
+      for (int i = 0; i < QW_CMD_MAX; i++) v[i][l] = q.v[i];
+    }
+  }
+  vd om[QW_ROTOR_MAX];
+  lower(c, level, v, om);
+  for (int i = 0; i < n; i++) st(c, QB_OMEGA_CTRL + i, om[i]);
+}
+
+// ---------------------------------------------------------------- the step
+
+// nr: the rotor count, a constant in the quadrotor's copy
+static inline __attribute__((always_inline)) void chunk_step(const chunk* c, const qb_cmd* cmd,
+                                                             const int nr) {
+  qw_batch* b = c->b;
+  const qw_model* m = c->m;
+  const qw_scenario* s = &m->scenario;
+  const qw_derived* der = &m->derived;
+  const int n = nr;
+  if (b->ctrl_due) control(c, cmd);
+  // the delay (src/control.c, qw_control_delay)
+  vd ocmd[QW_ROTOR_MAX];
+  if (m->controller.delay == 0) {
+    for (int i = 0; i < n; i++) ocmd[i] = ld(c, QB_OMEGA_CTRL + i);
+  } else {
+    int slot = QB_DELAY + b->delay_head * QW_ROTOR_MAX;
+    for (int i = 0; i < n; i++) {
+      ocmd[i] = ld(c, slot + i);
+      st(c, slot + i, ld(c, QB_OMEGA_CTRL + i));
+    }
+  }
+  for (int i = 0; i < n; i++) st(c, QB_OMEGA_CMD + i, ocmd[i]);
+  // rotors (src/sim.c)
+  vd om[QW_ROTOR_MAX], wf[QW_ROTOR_MAX];
+  if (m->vehicle.motor_tau > 0.0) {
+    double r = s->dt / m->vehicle.motor_tau, a = exp(-r), mean = (1.0 - a) / r;
+    for (int i = 0; i < n; i++) {
+      vd e = ld(c, QB_OMEGA + i) - ocmd[i];
+      wf[i] = ocmd[i] + e * v1(mean);
+      om[i] = ocmd[i] + e * v1(a);
+    }
+  } else {
+    for (int i = 0; i < n; i++) wf[i] = om[i] = ocmd[i];
+  }
+  for (int i = 0; i < n; i++) st(c, QB_OMEGA + i, om[i]);
+
+  vd x[13];
+  for (int i = 0; i < 13; i++) x[i] = ld(c, QB_POS + i);
+  // the wind's V and the log cache at the step's start (src/wind.c, qw_wind_prepare)
+  istep is;
+  is.c = c;
+  is.gst = (const double(*)[3][QW_GUST_MAX])b->gst;
+  vd h0 = -x[2];
+  st(c, QB_H, h0);
+  if (m->wind.shear.enabled) {
+    vi pos = h0 > v1(0.0);
+    is.lc[0] = h0;
+    is.lc[1] = vsel(pos, v1(1.0) / h0, v1(0.0));
+    is.lc[2] = vsel(pos, qv_log(h0), v1(0.0));
+    for (int i = 0; i < 3; i++) st(c, QB_LOGH + i, is.lc[i]);
+  } else {
+    for (int i = 0; i < 3; i++) is.lc[i] = ld(c, QB_LOGH + i);
+  }
+  vd speed = ld(c, QB_SPEED);
+  if (b->turb_started || (der->n_gust_dist > 0 && b->time + s->dt > der->gust_dist_t0)) {
+    vd vr2 = v1(0.0);
+    for (int i = 0; i < 3; i++) {
+      vd dv = x[3 + i] - ld(c, QB_SHEAR + i) - ld(c, QB_GUST + i);
+      vr2 = vr2 + dv * dv;
+    }
+    const qw_turbulence* tb = &m->wind.turb;
+    if (tb->speed == QW_TURB_V_FIXED) {
+      speed = v1(tb->v_fixed);
+    } else {
+      vd vr = vsqrt(vr2);
+      speed = vsel(vr > v1(tb->v_floor), vr, v1(tb->v_floor));
+    }
+    st(c, QB_SPEED, speed);
+  }
+  for (int i = 0; i < 3; i++) is.held[i] = ld(c, QB_HELD + i);
+  rotor_wrench(m, wf, is.U);
+  integrate(&is, x);
+  for (int i = 0; i < 13; i++) st(c, QB_POS + i, x[i]);
+  const double t1 = (double)(b->step + 1) * s->dt, t0 = t1 - s->dt;  // the step's end
+
+  // the step's end (src/wind.c, qw_wind_advance): distance gusts, turbulence, the held wind
+  for (int k = 0; k < der->n_gust_dist; k++) {
+    double ts = der->gust_dist[k].t_start;
+    if (t1 > ts) {
+      int f = QB_GDIST + der->gust_dist[k].index;
+      st(c, f, ld(c, f) + speed * v1(t1 - (t0 > ts ? t0 : ts)));
+    }
+  }
+  if (b->vector_turb && b->turb_started) {
+    // the paper's Dryden, explicit parameters (src/dryden_paper.c, qw_turb_advance)
+    vd eta[3];
+    for (int l = 0; l < QW_W; l++) {
+      int j = c->j + l;
+      int fly = j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0;
+      for (int i = 0; i < 3; i++) eta[i][l] = fly ? qw_rng_normal(&b->lane[j].rng) : 0.0;
+    }
+    const qw_turbulence* tb = &m->wind.turb;
+    vd u[3];
+    for (int i = 0; i < 3; i++) {
+      vd tau = v1((i == 0 ? 1.0 : 2.0 / 3.0) * tb->length[i]) / speed;
+      vd a = qv_exp(v1(-s->dt) / tau);
+      vd var = v1(der->turb_var[i]);
+      u[i] = a * ld(c, QB_TURB + i) + vsqrt(var * (v1(1.0) - a * a)) * eta[i];
+      st(c, QB_TURB + i, u[i]);
+    }
+    if (der->turb_axes_identity) {
+      for (int i = 0; i < 3; i++) st(c, QB_TEARTH + i, u[i]);
+    } else {
+      const double(*A)[3] = der->turb_axes;
+      for (int i = 0; i < 3; i++)
+        st(c, QB_TEARTH + i, v1(A[i][0]) * u[0] + v1(A[i][1]) * u[1] + v1(A[i][2]) * u[2]);
+    }
+  } else if (b->turb_live_end) {
+    // the other models, every onset, and the paper's with MIL parameters: vehicle by vehicle
+    for (int l = 0; l < QW_W; l++) {
+      int j = c->j + l;
+      if (j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0) {
+        qb_row(b, QB_H)[j] = h0[l];
+        qb_row(b, QB_SPEED)[j] = speed[l];
+        qb_lane_turb(b, j);
+      }
+    }
+  }
+  // the distance-domain gusts begun by t1 (src/wind.c, dist_gusts), each added in turn
+  vd gv[QW_GUST_MAX];
+  const qw_gust_packed* gdp[QW_GUST_MAX];
+  int ng = 0;
+  for (int k = 0; k < der->n_gust_dist; k++) {
+    const qw_gust_packed* g = &der->gust_dist[k];
+    if (t1 < g->t_start) continue;
+    gv[ng] = qv_one_cosine(g, ld(c, QB_GDIST + g->index));
+    gdp[ng++] = g;
+  }
+  // the held wind (src/wind.c, hold)
+  const int live = b->turb_live_end;
+  if (live || der->n_gust_dist > 0)
+    for (int i = 0; i < 3; i++) {
+      vd hv = live ? ld(c, QB_TEARTH + i) : v1(0.0);
+      for (int k = 0; k < ng; k++) hv = hv + gv[k] * v1(gdp[k]->dir[i]);
+      st(c, QB_HELD + i, hv);
+    }
+
+  // outputs (src/sim.c, update_outputs): Euler angles, the wind at t1
+  const vd* q = x + 6;
+  vd eu[3];
+  eu[0] = qv_atan2(v1(2.0) * (q[0] * q[1] + q[2] * q[3]), v1(1.0) - v1(2.0) * (q[1] * q[1] + q[2] * q[2]));
+  eu[1] = qv_asin(vclamp(v1(2.0) * (q[0] * q[2] - q[3] * q[1]), v1(-1.0), v1(1.0)));
+  eu[2] = qv_atan2(v1(2.0) * (q[0] * q[3] + q[1] * q[2]), v1(1.0) - v1(2.0) * (q[2] * q[2] + q[3] * q[3]));
+  for (int i = 0; i < 3; i++) st(c, QB_EULER + i, eu[i]);
+  {
+    const qw_shear* sh = &m->wind.shear;
+    vd sw[3] = {v1(0.0), v1(0.0), v1(0.0)};
+    if (sh->enabled && t1 >= sh->t_start) {
+      vd sp = shear_speed(m, is.lc, -x[2]);
+      for (int i = 0; i < 3; i++) sw[i] = sw[i] + sp * v1(der->shear_dir[i]);
+      if (sh->v_vertical != 0.0) sw[2] = sw[2] - v1(sh->v_vertical);
+    }
+    for (int i = 0; i < 3; i++) {
+      st(c, QB_SHEAR + i, sw[i]);
+      vd gw = v1(b->gust_end[i]);
+      for (int k = 0; k < ng; k++) gw = gw + gv[k] * v1(gdp[k]->dir[i]);
+      st(c, QB_GUST + i, gw);
+    }
+  }
+
+  // divergence checks (src/sim.c, check)
+  vi fin = vi1(-1);
+  for (int i = 0; i < 13; i++) fin &= visfinite(x[i]);
+  vd ct = v1(1.0) - v1(2.0) * (q[1] * q[1] + q[2] * q[2]);
+  vd err2 = v1(0.0);
+  for (int i = 0; i < 3; i++) {
+    vd e = x[i] - v1(b->ref_pos[i]);
+    err2 = err2 + e * e;
+  }
+  vi rate_bad = vi1(0);
+  for (int i = 0; i < 3; i++) rate_bad |= vabs(x[10 + i]) > v1(s->max_rate);
+  vi tilt_bad = ct < v1(der->cos_max_tilt);
+  vi pos_bad = s->kind != QW_SCN_OPEN_LOOP ? err2 > v1(s->max_pos_error * s->max_pos_error) : vi1(0);
+  vi ground = -x[2] <= v1(s->ground_h);
+  vi bad = ~fin | tilt_bad | pos_bad | rate_bad | ground;
+  vd alive = ld(c, QB_ALIVE);
+  if (vany(bad & (alive != v1(0.0)))) {
+    for (int l = 0; l < QW_W; l++) {
+      int j = c->j + l;
+      if (j >= b->n || alive[l] == 0.0 || !bad[l]) continue;
+      int code = !fin[l]       ? QW_DIV_NONFINITE
+                 : tilt_bad[l] ? QW_DIV_TILT
+                 : pos_bad[l]  ? QW_DIV_POSITION
+                 : rate_bad[l] ? QW_DIV_RATE
+                               : QW_DIV_GROUND;
+      qb_lane_diverged(b, j, code, b->step + 1);
+    }
+    alive = ld(c, QB_ALIVE);
+    for (int i = 0; i < 13; i++) x[i] = ld(c, QB_POS + i);
+    for (int i = 0; i < 3; i++) eu[i] = ld(c, QB_EULER + i);
+  }
+
+  // statistics of the vehicles flying (src/stats.c, qw_stats_add)
+  if (b->stats_due) {
+    const vd n_new = v1(b->stats_n_next);
+    const vi fly = alive != v1(0.0);
+    vd xs[7], e2 = v1(0.0);
+    for (int i = 0; i < 3; i++) {
+      vd e = x[i] - v1(b->stats_ref[i]);
+      xs[i] = e;
+      xs[3 + i] = eu[i];
+      e2 = e2 + e * e;
+    }
+    xs[6] = vsqrt(e2);
+    for (int k = 0; k < 7; k++) {
+      int f = QB_ST + 4 * k;
+      vd mean = ld(c, f), m2 = ld(c, f + 1), mn = ld(c, f + 2), mx = ld(c, f + 3);
+      vd dlt = xs[k] - mean;
+      vd nmean = mean + dlt / n_new;
+      vd nm2 = m2 + dlt * (xs[k] - nmean);
+      st(c, f, vsel(fly, nmean, mean));
+      st(c, f + 1, vsel(fly, nm2, m2));
+      st(c, f + 2, vsel(fly & (xs[k] < mn), xs[k], mn));
+      st(c, f + 3, vsel(fly & (xs[k] > mx), xs[k], mx));
+    }
+  }
+}
+
+void QB_STEP(qw_batch* b, int j0, int j1, const qb_cmd* cmd) {
+  chunk c = {b, &b->m, 0};
+  const int n = b->m.derived.n_rotor;
+  for (int j = j0; j < j1; j += QW_W) {
+    c.j = j;
+    if (n == 4)
+      chunk_step(&c, cmd, 4);
+    else
+      chunk_step(&c, cmd, n);
+  }
+}
