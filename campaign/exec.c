@@ -1,5 +1,7 @@
-// quadwind campaign: running the flights. Worker threads take runs one at a
-// time and push each finished record into a bounded queue; the main thread
+// quadwind campaign: running the flights. Worker threads take blocks of up to
+// QWC_BLOCK runs, fly each block's runs of one parameter point together as one batch
+// (the vector lanes of include/quadwind/batch.h) and push each finished record into a
+// bounded queue; the main thread
 // drains it. Without MPI (or on rank 0) the workers share an atomic counter
 // over the list of pending runs. In an MPI build rank 0 also hands out blocks
 // of that list on request (exec_mpi.c: smaller blocks as the end nears, so
@@ -42,53 +44,99 @@ void qwc_pool_check_stop(qwc_pool* sh) {
   if (sh->stop && atomic_load(sh->stop) && !atomic_load(&sh->halt)) qwc_pool_halt(sh);
 }
 
-// the next position of list to fly, or -1 when there is none (or we stop)
-static int64_t take(qwc_pool* sh) {
-  if (qwc_pool_stopping(sh)) return -1;
+// up to max consecutive positions of list to fly, from *first; 0 when there are none (or
+// we stop)
+static int take(qwc_pool* sh, int max, int64_t* pos) {
+  if (qwc_pool_stopping(sh)) return 0;
   if (sh->local) {
-    int64_t j = atomic_fetch_add(&sh->next, 1);
-    return j < sh->nlist ? j : -1;
+    int64_t j = atomic_fetch_add(&sh->next, max);
+    int k = 0;
+    for (; k < max && j + k < sh->nlist; k++) pos[k] = j + k;
+    return k;
   }
   pthread_mutex_lock(&sh->mu);
   while (sh->taken >= sh->avail && !sh->exhausted && !qwc_pool_stopping(sh))
     pthread_cond_wait(&sh->more, &sh->mu);
-  int64_t j = sh->taken < sh->avail && !qwc_pool_stopping(sh) ? sh->mine[sh->taken++] : -1;
+  int k = 0;
+  while (k < max && sh->taken < sh->avail && !qwc_pool_stopping(sh)) pos[k++] = sh->mine[sh->taken++];
   pthread_mutex_unlock(&sh->mu);
-  return j;
+  return k;
 }
 
+static void fail(qwc_pool* sh, const char* err) {
+  pthread_mutex_lock(&sh->mu);
+  if (!sh->failed) snprintf(sh->err, sizeof sh->err, "%s", err);
+  sh->failed = 1;
+  pthread_mutex_unlock(&sh->mu);
+  qwc_pool_halt(sh);
+}
+
+static void push(qwc_pool* sh, const qwc_rec* r) {
+  pthread_mutex_lock(&sh->mu);
+  while (sh->count == QWC_QCAP) pthread_cond_wait(&sh->not_full, &sh->mu);
+  sh->ring[(sh->head + sh->count) % QWC_QCAP] = *r;
+  sh->count++;
+  pthread_cond_signal(&sh->not_empty);
+  pthread_mutex_unlock(&sh->mu);
+}
+
+// a worker: blocks of up to QWC_BLOCK pending runs; the runs of one parameter point in a
+// block fly together as one batch (include/quadwind/batch.h), or one by one where the
+// model has what the batch does not fly (QUADWIND_LANES=0: always one by one)
 static void* worker(void* arg) {
   qwc_pool* sh = arg;
   qw_model m;
   int64_t cur = -1;
-  for (;;) {
-    int64_t j = take(sh);
-    if (j < 0) break;
-    int64_t run = sh->list[j];
-    int64_t point = run / sh->c->seeds;
-    if (point != cur) {
-      char err[512];
-      if (qwc_campaign_model(sh->c, point, &m, err, sizeof err)) {
-        pthread_mutex_lock(&sh->mu);
-        if (!sh->failed) snprintf(sh->err, sizeof sh->err, "%s", err);
-        sh->failed = 1;
-        pthread_mutex_unlock(&sh->mu);
-        qwc_pool_halt(sh);
-        break;
+  int batched = 0;  // the current point flies as a batch
+  const char* lanes_env = getenv("QUADWIND_LANES");
+  int lanes_off = lanes_env && *lanes_env && atoi(lanes_env) <= 0;
+  qw_batch* bt = NULL;
+  int64_t pos[QWC_BLOCK];
+  uint64_t seeds[QWC_BLOCK];
+  qwc_rec recs[QWC_BLOCK];
+  for (int halted = 0; !halted;) {
+    int k = take(sh, QWC_BLOCK, pos);
+    if (k == 0) break;
+    for (int a = 0; a < k && !halted;) {
+      int64_t point = sh->list[pos[a]] / sh->c->seeds;
+      int e = a + 1;  // [a, e): the block's runs of this point
+      while (e < k && sh->list[pos[e]] / sh->c->seeds == point) e++;
+      if (point != cur) {
+        char err[512];
+        if (qwc_campaign_model(sh->c, point, &m, err, sizeof err)) {
+          fail(sh, err);
+          halted = 1;
+          break;
+        }
+        cur = point;
+        qw_batch_free(bt);
+        bt = NULL;
+        batched = !lanes_off;
       }
-      cur = point;
+      int n = e - a;
+      if (batched && (!bt || qw_batch_size(bt) != n)) {
+        qw_batch_free(bt);
+        bt = qw_batch_new(&m, n, 0, NULL, 0);
+        if (!bt) batched = 0;  // a model the batch does not fly: one by one
+      }
+      for (int i = 0; i < n; i++) {
+        memset(&recs[i], 0, sizeof recs[i]);
+        recs[i].run = sh->list[pos[a + i]];
+        seeds[i] = qwc_campaign_seed_of(sh->c, recs[i].run);
+      }
+      if (batched) {
+        if (qwc_campaign_fly_batch(bt, seeds, &sh->halt, recs)) halted = 1;
+        for (int i = 0; i < n && !halted; i++) recs[i].run = sh->list[pos[a + i]];
+      } else {
+        for (int i = 0; i < n && !halted; i++)
+          if (qwc_campaign_fly(&m, seeds[i], &sh->halt, &recs[i])) halted = 1;
+      }
+      if (halted) break;
+      for (int i = 0; i < n; i++) push(sh, &recs[i]);
+      a = e;
     }
-    qwc_rec r;
-    memset(&r, 0, sizeof r);
-    r.run = run;
-    if (qwc_campaign_fly(&m, qwc_campaign_seed_of(sh->c, run), &sh->halt, &r)) break;
-    pthread_mutex_lock(&sh->mu);
-    while (sh->count == QWC_QCAP) pthread_cond_wait(&sh->not_full, &sh->mu);
-    sh->ring[(sh->head + sh->count) % QWC_QCAP] = r;
-    sh->count++;
-    pthread_cond_signal(&sh->not_empty);
-    pthread_mutex_unlock(&sh->mu);
   }
+  qw_batch_free(bt);
   pthread_mutex_lock(&sh->mu);
   sh->alive--;
   pthread_cond_signal(&sh->not_empty);

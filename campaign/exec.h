@@ -11,6 +11,7 @@
 
 #define QWC_QCAP 1024  // finished records queued between the workers and the main thread
 #define QWC_BATCH 256  // records taken from the queue (and sent to rank 0) at once
+#define QWC_BLOCK 64   // consecutive pending runs a worker takes at once (flown as one batch)
 
 // the runs of one execution and the queue of finished records
 typedef struct qwc_pool {

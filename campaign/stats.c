@@ -41,6 +41,22 @@ uint64_t qwc_derive_seed(uint64_t s, uint64_t i) {
 // -0.0 and +0.0 print differently; keep one of them
 static double clean(double v) { return v + 0.0; }
 
+// a flight's record from its outcome and statistics
+static void rec_fill(qwc_rec* r, uint64_t steps, int rc, double time, const qw_stats* s) {
+  r->steps = steps;
+  r->diverged = rc;
+  r->pad_ = 0;
+  r->t_div = rc ? clean(time) : NAN;
+  for (int i = 0; i < 3; i++) {
+    int has = s->pos_err[i].n > 0.0;
+    r->v[QWC_ST_POS_STD_X + i] = has ? clean(qw_stat_std(&s->pos_err[i])) : NAN;
+    r->v[QWC_ST_POS_MEAN_X + i] = has ? clean(s->pos_err[i].mean) : NAN;
+    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s->euler[i].mean * QWIO_DEG) : NAN;
+    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s->euler[i]) * QWIO_DEG) : NAN;
+  }
+  r->v[QWC_ST_MAX_POS_ERR] = s->err_norm.n > 0.0 ? clean(s->err_norm.max) : NAN;
+}
+
 int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec* r) {
   qw_data d;
   qw_stats s;
@@ -56,18 +72,24 @@ int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec
     if (rc) break;
     qw_stats_add(m, &d, &s);
   }
-  r->steps = d.step;
-  r->diverged = rc;
-  r->pad_ = 0;
-  r->t_div = rc ? clean(d.time) : NAN;
-  for (int i = 0; i < 3; i++) {
-    int has = s.pos_err[i].n > 0.0;
-    r->v[QWC_ST_POS_STD_X + i] = has ? clean(qw_stat_std(&s.pos_err[i])) : NAN;
-    r->v[QWC_ST_POS_MEAN_X + i] = has ? clean(s.pos_err[i].mean) : NAN;
-    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s.euler[i].mean * QWIO_DEG) : NAN;
-    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s.euler[i]) * QWIO_DEG) : NAN;
+  rec_fill(r, d.step, rc, d.time, &s);
+  return 0;
+}
+
+int qwc_campaign_fly_batch(qw_batch* b, const uint64_t* seeds, atomic_int* stop, qwc_rec* r) {
+  const qw_model* m = qw_batch_model(b);
+  qw_batch_reset(b, seeds);
+  // the step count of qwc_campaign_fly; each vehicle's statistics as it adds them
+  uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
+  for (uint64_t i = 1; i <= n; i++) {
+    if ((i & 4095u) == 0 && stop && atomic_load_explicit(stop, memory_order_relaxed)) return 1;
+    if (qw_batch_step(b) == 0) break;
   }
-  r->v[QWC_ST_MAX_POS_ERR] = s.err_norm.n > 0.0 ? clean(s.err_norm.max) : NAN;
+  for (int j = 0; j < qw_batch_size(b); j++) {
+    qw_batch_result res;
+    qw_batch_result_of(b, j, &res);
+    rec_fill(&r[j], res.steps, res.diverged, res.time, &res.stats);
+  }
   return 0;
 }
 

@@ -25,8 +25,29 @@ typedef double vd __attribute__((vector_size(8 * QW_W)));   // QW_W doubles
 typedef int64_t vi __attribute__((vector_size(8 * QW_W)));  // QW_W integers; masks: -1 or 0
 typedef uint64_t vu __attribute__((vector_size(8 * QW_W)));
 
-static inline vd v1(double x) { return (vd){0} + x; }
-static inline vi vi1(int64_t x) { return (vi){0} + x; }
+// every lane x (a broadcast; `(vd){0} + x` would also add, as -0 + 0 is not -0)
+static inline vd v1(double x) {
+#if QW_W == 8 && defined(__AVX512F__)
+  return (vd)_mm512_set1_pd(x);
+#elif QW_W == 4 && defined(__AVX__)
+  return (vd)_mm256_set1_pd(x);
+#else
+  vd r;
+  for (int i = 0; i < QW_W; i++) r[i] = x;
+  return r;
+#endif
+}
+static inline vi vi1(int64_t x) {
+#if QW_W == 8 && defined(__AVX512F__)
+  return (vi)_mm512_set1_epi64(x);
+#elif QW_W == 4 && defined(__AVX__)
+  return (vi)_mm256_set1_epi64x(x);
+#else
+  vi r;
+  for (int i = 0; i < QW_W; i++) r[i] = x;
+  return r;
+#endif
+}
 static inline vd vload(const double* p) {
   vd v;
   memcpy(&v, p, sizeof v);
@@ -43,15 +64,28 @@ static inline void vistore(int64_t* p, vi v) { memcpy(p, &v, sizeof v); }
 // m ? a : b, lane by lane (m from a comparison: -1 or 0)
 static inline vd vsel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
 static inline vi visel(vi m, vi a, vi b) { return (m & a) | (~m & b); }
+// some lane's mask set; every lane's
 static inline int vany(vi m) {
+#if QW_W == 8 && defined(__AVX512F__)
+  return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0;
+#elif QW_W == 4 && defined(__AVX__)
+  return _mm256_movemask_pd((__m256d)m) != 0;
+#else
   int64_t r = 0;
   for (int i = 0; i < QW_W; i++) r |= m[i];
   return r != 0;
+#endif
 }
 static inline int vall(vi m) {
+#if QW_W == 8 && defined(__AVX512F__)
+  return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) == 0xFF;
+#elif QW_W == 4 && defined(__AVX__)
+  return _mm256_movemask_pd((__m256d)m) == 0xF;
+#else
   int64_t r = -1;
   for (int i = 0; i < QW_W; i++) r &= m[i];
   return r != 0;
+#endif
 }
 
 static inline vd vabs(vd x) { return (vd)((vi)x & vi1(INT64_MAX)); }
