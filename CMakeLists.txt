@@ -47,16 +47,9 @@ set(QW_CORE_SOURCES
   src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c src/reference.c
   src/linalg.c src/model.c src/params.c src/sim.c src/stats.c
   src/control.c src/control_se3.c src/control_indi.c src/sensors.c
-  src/batch.c src/batch_w1.c)
-
-# the batched step's wider kernels (src/batch_kernel.h): compiled for AVX2 and AVX-512 on
-# x86-64 and chosen at run time (qw_batch_widths), so the library still runs without them
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  list(APPEND QW_CORE_SOURCES src/batch_w4.c src/batch_w8.c)
-  set_source_files_properties(src/batch_w4.c PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(src/batch_w8.c PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq")
-  set_source_files_properties(src/batch.c PROPERTIES COMPILE_DEFINITIONS QW_BATCH_X86)
-endif()
+  src/batch.c src/batch_w1.c src/batch_w4.c src/batch_w8.c)
+# (src/batch_w4.c and batch_w8.c set their own targets, AVX2 and AVX-512, on x86-64 only;
+# src/batch.c picks the width at run time, so the library runs where they are absent)
 
 include(CheckIPOSupported)
 check_ipo_supported(RESULT QW_IPO OUTPUT QW_IPO_MSG LANGUAGES C)

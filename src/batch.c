@@ -9,7 +9,7 @@
 
 // ---------------------------------------------------------------- widths
 
-#if defined(QW_BATCH_X86) && (defined(__x86_64__) || defined(__i386__))
+#if defined(__x86_64__) || defined(_M_X64)
 #define QB_HAVE_X86 1
 #else
 #define QB_HAVE_X86 0
@@ -431,6 +431,9 @@ const double* qw_batch_row(const qw_batch* b, qw_batch_field f, int k) {
     case QW_BF_OMEGA: return k >= 0 && k < b->m.derived.n_rotor ? qb_row(b, QB_OMEGA + k) : NULL;
     case QW_BF_EULER: return k >= 0 && k < 3 ? qb_row(b, QB_EULER + k) : NULL;
     case QW_BF_ALIVE: return k == 0 ? qb_row(b, QB_ALIVE) : NULL;
+    case QW_BF_SHEAR: return k >= 0 && k < 3 ? qb_row(b, QB_SHEAR + k) : NULL;
+    case QW_BF_GUST: return k >= 0 && k < 3 ? qb_row(b, QB_GUST + k) : NULL;
+    case QW_BF_TURB: return k >= 0 && k < 3 ? qb_row(b, QB_TEARTH + k) : NULL;
     default: return NULL;
   }
 }

@@ -17,7 +17,15 @@
 #error "QW_W must be 1, 2, 4 or 8"
 #endif
 
-#if defined(__AVX512F__) || defined(__AVX__)
+// the instruction set: the compiler's (-m flags, #pragma GCC target) or the includer's
+// QW_ISA_AVX512 / QW_ISA_AVX (src/batch_w8.c, batch_w4.c: clang's target attribute sets no macro)
+#if defined(__AVX512F__) || defined(QW_ISA_AVX512)
+#define QW_AVX512 1
+#endif
+#if defined(__AVX__) || defined(QW_ISA_AVX) || defined(QW_AVX512)
+#define QW_AVX 1
+#endif
+#if defined(QW_AVX)
 #include <immintrin.h>
 #endif
 
@@ -27,9 +35,9 @@ typedef uint64_t vu __attribute__((vector_size(8 * QW_W)));
 
 // every lane x (a broadcast; `(vd){0} + x` would also add, as -0 + 0 is not -0)
 static inline vd v1(double x) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return (vd)_mm512_set1_pd(x);
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_set1_pd(x);
 #else
   vd r;
@@ -38,9 +46,9 @@ static inline vd v1(double x) {
 #endif
 }
 static inline vi vi1(int64_t x) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return (vi)_mm512_set1_epi64(x);
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return (vi)_mm256_set1_epi64x(x);
 #else
   vi r;
@@ -66,9 +74,9 @@ static inline vd vsel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)
 static inline vi visel(vi m, vi a, vi b) { return (m & a) | (~m & b); }
 // some lane's mask set; every lane's
 static inline int vany(vi m) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0;
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return _mm256_movemask_pd((__m256d)m) != 0;
 #else
   int64_t r = 0;
@@ -77,9 +85,9 @@ static inline int vany(vi m) {
 #endif
 }
 static inline int vall(vi m) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) == 0xFF;
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return _mm256_movemask_pd((__m256d)m) == 0xF;
 #else
   int64_t r = -1;
@@ -103,9 +111,9 @@ static inline vi visfinite(vd x) { return vabs(x) <= v1(1.79769313486231570815e3
 
 // correctly rounded square root (IEEE), as sqrt()
 static inline vd vsqrt(vd x) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return (vd)_mm512_sqrt_pd((__m512d)x);
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_sqrt_pd((__m256d)x);
 #else
   vd r;
@@ -116,9 +124,9 @@ static inline vd vsqrt(vd x) {
 
 // round to the nearest integer, ties to even (as rint in the default rounding mode)
 static inline vd vrint(vd x) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return (vd)_mm512_roundscale_pd((__m512d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
 #else
   // 2^52 trick: exact for |x| < 2^52, x itself beyond

@@ -76,7 +76,8 @@ int qw_batch_result_of(const qw_batch* b, int i, qw_batch_result* r);
 
 // the state of every vehicle as structure-of-arrays rows of at least n doubles, for
 // readers that want all vehicles at once (the Python package): row k of field f at
-// qw_batch_row(b, f, k). Valid until qw_batch_free; read between steps only.
+// qw_batch_row(b, f, k), NULL for a k out of range. Valid until qw_batch_free; read between
+// steps only. A diverged vehicle's entries are its lane's, not its state (qw_batch_get).
 typedef enum qw_batch_field {
   QW_BF_POS = 0,    // 3 rows: earth NED, m
   QW_BF_VEL,        // 3 rows: earth NED, m/s
@@ -85,6 +86,10 @@ typedef enum qw_batch_field {
   QW_BF_OMEGA,      // n_rotor rows: rad/s
   QW_BF_EULER,      // 3 rows: roll, pitch, yaw, rad
   QW_BF_ALIVE,      // 1 row: 1 while flying, 0 once diverged
+  QW_BF_SHEAR,      // 3 rows: wind shear at the last step's end, earth NED, m/s
+  QW_BF_GUST,       // 3 rows: gusts, earth NED, m/s
+  QW_BF_TURB,       // 3 rows: turbulence, earth NED, m/s (0 before its onset); the wind is
+                    // shear + gust + turb, added in that order
   QW_BF_COUNT
 } qw_batch_field;
 

@@ -14,6 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "quadwind/batch.h"
 #include "quadwind/io.h"
 #include "quadwind/quadwind.h"
 #include "quadwind/wind.h"
@@ -1086,6 +1087,13 @@ typedef struct {
   int threads;
   struct pool* pool;   // threads - 1 workers, started at the first step on threads
   int n_rotor;         // common rotor count (0: differs)
+  // the batched step (include/quadwind/batch.h): one engine per thread over consecutive
+  // vehicles, used while every vehicle is at the same step of one model
+  int lanes;           // lane width asked (-1: the best; 0: never batched)
+  int neng;            // engines (0: none)
+  qw_batch* eng[QWPY_MAX_THREADS];
+  int eng_lo[QWPY_MAX_THREADS + 1];  // engine w flies vehicles [eng_lo[w], eng_lo[w + 1])
+  int sync;            // the vehicles' state is in the engines (data[] and stats[] are not)
   // owned arrays, read-only to Python, filled after each step
   PyArrayObject *state, *wind, *obs, *time, *code, *ended, *seeds, *steps, *ref;
 } BatchObject;
@@ -1094,7 +1102,14 @@ static PyTypeObject BatchType;
 
 static void pool_free(struct pool* p);
 
+static void eng_free(BatchObject* b) {
+  for (int w = 0; w < b->neng; w++) qw_batch_free(b->eng[w]);
+  b->neng = 0;
+  b->sync = 0;
+}
+
 static void Batch_dealloc(BatchObject* b) {
+  eng_free(b);
   pool_free(b->pool);
   PyMem_RawFree(b->models);
   PyMem_RawFree(b->model_of);
@@ -1113,9 +1128,8 @@ static void Batch_dealloc(BatchObject* b) {
   Py_TYPE(b)->tp_free((PyObject*)b);
 }
 
-// vehicle i's arrays from its data
-static void batch_out(BatchObject* b, int i) {
-  const qw_data* d = &b->data[i];
+// vehicle i's arrays from d
+static void out_from(BatchObject* b, int i, const qw_data* d) {
   memcpy((double*)PyArray_DATA(b->state) + (size_t)i * QWPY_STATE, &d->body, sizeof d->body);
   memcpy((double*)PyArray_DATA(b->wind) + (size_t)i * 3, d->wind.total, 3 * sizeof(double));
   memcpy((double*)PyArray_DATA(b->ref) + (size_t)i * 3, d->ref_pos, 3 * sizeof(double));
@@ -1124,6 +1138,103 @@ static void batch_out(BatchObject* b, int i) {
   ((int32_t*)PyArray_DATA(b->code))[i] = d->diverged;
   ((uint64_t*)PyArray_DATA(b->steps))[i] = d->step;
   ((npy_bool*)PyArray_DATA(b->ended))[i] = d->diverged != 0 || d->step >= b->end[i];
+}
+
+static void batch_out(BatchObject* b, int i) { out_from(b, i, &b->data[i]); }
+
+// the arrays from the engines' rows (a diverged vehicle: from its state where it diverged)
+static void eng_out(BatchObject* b) {
+  const qw_model* m = &b->models[0];
+  double* state = PyArray_DATA(b->state);
+  double* wind = PyArray_DATA(b->wind);
+  double* ref = PyArray_DATA(b->ref);
+  double* obs = PyArray_DATA(b->obs);
+  for (int w = 0; w < b->neng; w++) {
+    const qw_batch* e = b->eng[w];
+    double t = qw_batch_time(e), rp[3], rv[3];
+    uint64_t steps = qw_batch_steps(e);
+    qw_reference(&m->scenario, t, rp, rv);  // as qw_step1 leaves a vehicle's reference
+    const double* row[QWPY_STATE];
+    for (int k = 0; k < 3; k++) {
+      row[k] = qw_batch_row(e, QW_BF_POS, k);
+      row[3 + k] = qw_batch_row(e, QW_BF_VEL, k);
+      row[10 + k] = qw_batch_row(e, QW_BF_RATE, k);
+    }
+    for (int k = 0; k < 4; k++) row[6 + k] = qw_batch_row(e, QW_BF_QUAT, k);
+    const double* alive = qw_batch_row(e, QW_BF_ALIVE, 0);
+    for (int j = 0, i = b->eng_lo[w]; i < b->eng_lo[w + 1]; j++, i++) {
+      if (alive[j] == 0.0) {
+        qw_data d;
+        qw_batch_get(e, j, &d);
+        out_from(b, i, &d);
+        continue;
+      }
+      double* x = state + (size_t)i * QWPY_STATE;
+      for (int k = 0; k < QWPY_STATE; k++) x[k] = row[k][j];
+      for (int k = 0; k < 3; k++) {
+        wind[i * 3 + k] = qw_batch_row(e, QW_BF_SHEAR, k)[j] + qw_batch_row(e, QW_BF_GUST, k)[j] +
+                          qw_batch_row(e, QW_BF_TURB, k)[j];
+        ref[i * 3 + k] = rp[k];
+        obs[(size_t)i * QWPY_OBS + k] = x[k] - rp[k];
+        obs[(size_t)i * QWPY_OBS + 3 + k] = x[3 + k] - rv[k];
+        obs[(size_t)i * QWPY_OBS + 10 + k] = x[10 + k];
+      }
+      for (int k = 0; k < 4; k++) obs[(size_t)i * QWPY_OBS + 6 + k] = x[6 + k];
+      ((double*)PyArray_DATA(b->time))[i] = t;
+      ((int32_t*)PyArray_DATA(b->code))[i] = 0;
+      ((uint64_t*)PyArray_DATA(b->steps))[i] = steps;
+      ((npy_bool*)PyArray_DATA(b->ended))[i] = steps >= b->end[i];
+    }
+  }
+}
+
+// data[] and stats[] from the engines, each vehicle as the per-vehicle path leaves it
+// (after qw_step1 while it flies); the engines keep flying them
+static void eng_pull(BatchObject* b) {
+  const qw_model* m = &b->models[0];
+  for (int w = 0; w < b->neng; w++)
+    for (int j = 0, i = b->eng_lo[w]; i < b->eng_lo[w + 1]; j++, i++) {
+      qw_batch_result r;
+      qw_batch_get(b->eng[w], j, &b->data[i]);
+      qw_batch_result_of(b->eng[w], j, &r);
+      b->stats[i] = r.stats;
+      b->data[i].diverged = r.diverged;
+      if (!r.diverged) qw_step1(m, &b->data[i]);
+    }
+}
+
+// from here on the per-vehicle path flies them
+static void eng_leave(BatchObject* b) {
+  if (!b->sync) return;
+  eng_pull(b);
+  b->sync = 0;
+}
+
+// (re)start the engines from seeds, every vehicle at its start; 0 without them (the
+// per-vehicle path flies: lanes 0, several models, or a model the batch does not fly)
+static int eng_start(BatchObject* b, const uint64_t* seeds) {
+  b->sync = 0;
+  if (b->lanes == 0 || b->n_model != 1) return 0;
+  int t = b->threads < b->n ? b->threads : b->n;
+  if (b->neng != t) {
+    eng_free(b);
+    for (int w = 0; w < t; w++) {
+      b->eng_lo[w] = (int)((long long)b->n * w / t);
+      b->eng_lo[w + 1] = (int)((long long)b->n * (w + 1) / t);
+      b->eng[w] = qw_batch_new(&b->models[0], b->eng_lo[w + 1] - b->eng_lo[w],
+                               b->lanes < 0 ? 0 : b->lanes, NULL, 0);
+      if (!b->eng[w]) {
+        b->neng = w;
+        eng_free(b);
+        return 0;
+      }
+      b->neng = w + 1;
+    }
+  }
+  for (int w = 0; w < b->neng; w++) qw_batch_reset(b->eng[w], seeds + b->eng_lo[w]);
+  b->sync = 1;
+  eng_out(b);
+  return 1;
 }
 
 static void batch_reset_one(BatchObject* b, int i, uint64_t seed) {
@@ -1177,10 +1288,26 @@ static int threads_arg(int t) {
 }
 
 static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
-  static char* kwlist[] = {"models", "n", "seeds", "threads", NULL};
-  PyObject *mo, *so = NULL;
+  static char* kwlist[] = {"models", "n", "seeds", "threads", "lanes", NULL};
+  PyObject *mo, *so = NULL, *lo = Py_None;
   int n = -1, threads = 1;
-  if (!PyArg_ParseTupleAndKeywords(args, kw, "O|iOi", kwlist, &mo, &n, &so, &threads)) return -1;
+  if (!PyArg_ParseTupleAndKeywords(args, kw, "O|iOiO", kwlist, &mo, &n, &so, &threads, &lo)) return -1;
+  int lanes = -1;
+  if (lo != Py_None) {
+    long l = PyLong_Check(lo) ? PyLong_AsLong(lo) : -2;
+    if (l != 0 && l != 1 && l != 4 && l != 8) {
+      PyErr_SetString(PyExc_ValueError, "lanes must be None (the best), 0 (no batched step), 1, 4 or 8");
+      return -1;
+    }
+    if (l > 0 && !(qw_batch_widths() & (1 << l))) {
+      PyErr_Format(PyExc_ValueError, "lanes = %ld: this processor does not run that width", l);
+      return -1;
+    }
+    lanes = (int)l;
+  } else {
+    const char* env = getenv("QUADWIND_LANES");
+    if (env && *env && atoi(env) <= 0) lanes = 0;
+  }
   if (self->data) {
     PyErr_SetString(PyExc_RuntimeError, "Batch is already initialised");
     return -1;
@@ -1212,6 +1339,7 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
   self->n = n;
   self->n_model = n_model;
   self->threads = threads;
+  self->lanes = lanes;
   self->models = PyMem_RawCalloc((size_t)n_model, sizeof(qw_model));
   self->model_of = PyMem_RawCalloc((size_t)n, sizeof(int));
   self->data = PyMem_RawCalloc((size_t)n, sizeof(qw_data));
@@ -1271,6 +1399,7 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
     return -1;
   }
   for (int i = 0; i < n; i++) batch_reset_one(self, i, seeds[i]);
+  eng_start(self, seeds);
   PyMem_RawFree(seeds);
   return 0;
 }
@@ -1282,11 +1411,21 @@ typedef struct job {
   long long nsteps;
   const double* act;  // n x k, or NULL: the models' own controllers
   int level, k;
+  int eng;            // -1, or the engine that flies [lo, hi)
 } job;
 
 static void* job_run(void* arg) {
   job* j = arg;
   BatchObject* b = j->b;
+  if (j->eng >= 0) {
+    qw_batch* e = b->eng[j->eng];
+    const uint64_t end = b->end[j->lo];  // one model: one end
+    const double* act = j->act ? j->act + (size_t)j->lo * (size_t)j->k : NULL;
+    for (long long s = 0; s < j->nsteps && qw_batch_steps(e) < end; s++)
+      if ((act ? qw_batch_step_cmd(e, (qw_cmd_level)j->level, act, (size_t)j->k) : qw_batch_step(e)) == 0)
+        break;
+    return NULL;
+  }
   for (int i = j->lo; i < j->hi; i++) {
     const qw_model* m = &b->models[b->model_of[i]];
     qw_data* d = &b->data[i];
@@ -1392,9 +1531,11 @@ static int batch_go(BatchObject* b, long long nsteps, const double* act, int lev
   job local[1];
   job* jobs = p ? p->jobs : local;
   if (!p) t = 1;
+  if (b->sync && b->neng != t) eng_leave(b);  // engines of another thread count: one by one
   for (int w = 0; w < t; w++)
-    jobs[w] = (job){b, (int)((long long)b->n * w / t), (int)((long long)b->n * (w + 1) / t),
-                    nsteps, act, level, k};
+    jobs[w] = b->sync ? (job){b, b->eng_lo[w], b->eng_lo[w + 1], nsteps, act, level, k, w}
+                      : (job){b, (int)((long long)b->n * w / t), (int)((long long)b->n * (w + 1) / t),
+                              nsteps, act, level, k, -1};
   Py_BEGIN_ALLOW_THREADS
   if (p) {
     pthread_mutex_lock(&p->mu);
@@ -1410,6 +1551,7 @@ static int batch_go(BatchObject* b, long long nsteps, const double* act, int lev
     pthread_mutex_unlock(&p->mu);
   }
   Py_END_ALLOW_THREADS
+  if (b->sync) eng_out(b);
   return 0;
 }
 
@@ -1494,8 +1636,12 @@ static PyObject* Batch_reset(BatchObject* self, PyObject* args, PyObject* kw) {
     PyMem_RawFree(seeds);
     return NULL;
   }
+  int all = 1;
+  for (int i = 0; mask && i < self->n; i++) all &= mask[i] != 0;
+  if (!all) eng_leave(self);  // some vehicles only: they leave the lockstep
   for (int i = 0; i < self->n; i++)
     if (!mask || mask[i]) batch_reset_one(self, i, seeds[i]);
+  if (all) eng_start(self, seeds);
   PyMem_RawFree(seeds);
   Py_RETURN_NONE;
 }
@@ -1503,6 +1649,7 @@ static PyObject* Batch_reset(BatchObject* self, PyObject* args, PyObject* kw) {
 // the statistics of every vehicle as arrays (the runs table of a sweep)
 static PyObject* Batch_table(BatchObject* self, PyObject* noargs) {
   (void)noargs;
+  if (self->sync) eng_pull(self);
   int n = self->n;
   npy_intp d1 = n, d2[2] = {n, 3};
   PyArrayObject* std = (PyArrayObject*)PyArray_ZEROS(2, d2, NPY_DOUBLE, 0);
@@ -1547,6 +1694,7 @@ static PyObject* Batch_summary(BatchObject* self, PyObject* args) {
     PyErr_Format(PyExc_IndexError, "vehicle %d out of range 0..%d", i, self->n - 1);
     return NULL;
   }
+  if (self->sync) eng_pull(self);
   const qw_data* d = &self->data[i];
   return summary_dict(&self->models[self->model_of[i]], &self->stats[i], d->seed, d->diverged,
                       d->time, d->step);
@@ -1580,6 +1728,11 @@ static int Batch_set_threads(BatchObject* self, PyObject* v, void* c) {
   return 0;
 }
 
+static PyObject* Batch_get_lanes(BatchObject* self, void* c) {
+  (void)c;
+  return PyLong_FromLong(self->sync && self->neng > 0 ? qw_batch_width(self->eng[0]) : 0);
+}
+
 static PyObject* Batch_get_end(BatchObject* self, void* c) {
   (void)c;
   npy_intp n = self->n;
@@ -1602,6 +1755,7 @@ static PyGetSetDef Batch_getset[] = {
     {"n", (getter)Batch_get_n, NULL, "vehicles", NULL},
     {"end_step", (getter)Batch_get_end, NULL, "(n,) steps of each scenario", NULL},
     {"threads", (getter)Batch_get_threads, (setter)Batch_set_threads, "threads stepping", NULL},
+    {"lanes", (getter)Batch_get_lanes, NULL, "lane width of the batched step in use (0: vehicle by vehicle)", NULL},
     {NULL, NULL, NULL, NULL, NULL}};
 
 static PyMethodDef Batch_methods[] = {
