@@ -90,7 +90,7 @@ add_subdirectory(campaign)  # quadwind_campaign: sweeps and Monte Carlo on threa
 add_subdirectory(plot)      # quadwind_plot: gnuplot figures and the report
 add_subdirectory(tools/quadwind)
 
-add_executable(quadwind-bench bench/bench.c bench/bench_campaign.c)
+add_executable(quadwind-bench bench/bench.c bench/bench_campaign.c bench/bench_batch.c)
 # quadwind-bench --campaign: campaign throughput on 1 and on all cores
 target_link_libraries(quadwind-bench PRIVATE quadwind_campaign quadwind_static)
 # instructions per step under callgrind (scripts/instr-per-step.sh)

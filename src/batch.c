@@ -269,6 +269,9 @@ void qw_batch_free(qw_batch* b) {
 int qw_batch_size(const qw_batch* b) { return b->n; }
 int qw_batch_width(const qw_batch* b) { return b->width; }
 const qw_model* qw_batch_model(const qw_batch* b) { return &b->m; }
+size_t qw_batch_bytes_per_vehicle(const qw_batch* b) {
+  return (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result);
+}
 double qw_batch_time(const qw_batch* b) { return b->time; }
 uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }
 int qw_batch_ctrl_due(const qw_batch* b) { return b->ctrl_count == 0; }

@@ -34,6 +34,9 @@ void qw_batch_free(qw_batch* b);
 int qw_batch_size(const qw_batch* b);   // n
 int qw_batch_width(const qw_batch* b);  // the lane width in use
 const qw_model* qw_batch_model(const qw_batch* b);
+// memory per vehicle: its rows, its cold state (a qw_data) and its result, bytes; constant in
+// the flight's duration
+size_t qw_batch_bytes_per_vehicle(const qw_batch* b);
 
 // every vehicle to its start from seeds[0..n-1] (qw_reset's state for each seed); the
 // statistics restart. QW_OK.

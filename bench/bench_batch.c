@@ -1,0 +1,127 @@
+// quadwind-bench --batch: the batched step's vehicle-steps per second at each lane width the
+// processor has, and on 1 .. all cores, beside the single-vehicle qw_step, in one run
+// (rounds interleaved, medians), so that the machine's load falls on all alike.
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "quadwind/batch.h"
+#include "quadwind/quadwind.h"
+#include "qwio_util.h"
+
+int qwc_ncores(void);  // campaign/exec.c
+
+static int cmpd(const void* a, const void* b) {
+  double x = *(const double*)a, y = *(const double*)b;
+  return (x > y) - (x < y);
+}
+
+// vehicle-steps per second of `steps` steps of a batch of n at width w (0: qw_step one by one)
+typedef struct bjob {
+  const qw_model* m;
+  int n, width;
+  long steps;
+  double rate;
+  double sink;
+} bjob;
+
+static void* bjob_run(void* arg) {
+  bjob* j = arg;
+  uint64_t* seeds = malloc((size_t)j->n * sizeof *seeds);
+  if (!seeds) return NULL;
+  for (int i = 0; i < j->n; i++) seeds[i] = (uint64_t)i + 1;
+  double t0, t1;
+  if (j->width == 0) {
+    qw_data d;
+    long per = j->steps / 8 > 0 ? j->steps / 8 : 1;  // 8 flights of the same total length
+    t0 = qwio_now_s();
+    for (int k = 0; k < 8; k++) {
+      qw_reset(j->m, &d, seeds[k % j->n]);
+      for (long i = 0; i < per * j->n / 8; i++) qw_step(j->m, &d);
+      j->sink += d.body.pos[0];
+    }
+    t1 = qwio_now_s();
+    j->rate = (double)(per * j->n / 8) * 8.0 / (t1 - t0);
+  } else {
+    qw_batch* b = qw_batch_new(j->m, j->n, j->width, NULL, 0);
+    if (!b) {
+      free(seeds);
+      j->rate = 0.0;
+      return NULL;
+    }
+    qw_batch_reset(b, seeds);
+    t0 = qwio_now_s();
+    for (long i = 0; i < j->steps; i++) qw_batch_step(b);
+    t1 = qwio_now_s();
+    j->rate = (double)j->steps * j->n / (t1 - t0);
+    j->sink += qw_batch_row(b, QW_BF_POS, 0)[0];
+    qw_batch_free(b);
+  }
+  free(seeds);
+  return NULL;
+}
+
+// one measurement on `threads` threads, each its own batch (or its own vehicles one by one)
+static double measure(const qw_model* m, int n, int width, long steps, int threads, double* sink) {
+  bjob j[64];
+  pthread_t th[64];
+  for (int t = 0; t < threads; t++) j[t] = (bjob){m, n, width, steps, 0.0, 0.0};
+  for (int t = 1; t < threads; t++) pthread_create(&th[t], NULL, bjob_run, &j[t]);
+  bjob_run(&j[0]);
+  double sum = j[0].rate;
+  for (int t = 1; t < threads; t++) {
+    pthread_join(th[t], NULL);
+    sum += j[t].rate;
+  }
+  for (int t = 0; t < threads; t++) *sink += j[t].sink;
+  return sum;
+}
+
+int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
+  qw_model m = qw_model_default();
+  char key[64], err[256];
+  if (qw_model_compile(&m, key, sizeof key, err, sizeof err)) {
+    fprintf(stderr, "quadwind-bench: %s\n", err);
+    return 1;
+  }
+  long steps = (long)(seconds / m.scenario.dt + 0.5);
+  int have = qw_batch_widths(), cores = qwc_ncores();
+  if (cores > 64) cores = 64;
+  enum { MAXR = 32, MAXV = 4 + 64 };
+  if (reps > MAXR) reps = MAXR;
+  if (reps < 1) reps = 1;
+  // variants: qw_step, widths 1, 4, 8 on one core; the best width on 2 .. cores cores
+  int width[MAXV], threads[MAXV], nv = 0;
+  width[nv] = 0, threads[nv++] = 1;
+  for (int w = 1; w <= 8; w *= 2)
+    if (w != 2 && (have & (1 << w))) width[nv] = w, threads[nv++] = 1;
+  int best = qw_batch_best_width();
+  for (int c = 2; c <= cores; c++) width[nv] = best, threads[nv++] = c;
+  static double r[MAXV][MAXR];
+  double sink = 0.0;
+  for (int k = 0; k < reps; k++)
+    for (int v = 0; v < nv; v++) r[v][k] = measure(&m, n, width[v], steps, threads[v], &sink);
+  double med[MAXV];
+  for (int v = 0; v < nv; v++) {
+    qsort(r[v], (size_t)reps, sizeof r[v][0], cmpd);
+    med[v] = r[v][reps / 2];
+  }
+  fprintf(out, "model: paper hover, everything on (as quadwind-bench); batches of %d vehicles, "
+               "%g s of flight per measurement, median of %d rounds\n", n, seconds, reps);
+  fprintf(out, "single_vehicle_steps_per_second: %.0f (qw_step, one core)\n", med[0]);
+  for (int v = 1; v < nv; v++) {
+    if (threads[v] == 1)
+      fprintf(out, "batch_width_%d_vehicle_steps_per_second: %.0f (one core; %.2f x single)\n",
+              width[v], med[v], med[v] / med[0]);
+    else
+      fprintf(out, "batch_width_%d_cores_%d_vehicle_steps_per_second: %.0f (%.2f x single on one core)\n",
+              width[v], threads[v], med[v], med[v] / med[0]);
+  }
+  qw_batch* b = qw_batch_new(&m, 1, 1, NULL, 0);
+  if (b) fprintf(out, "bytes_per_vehicle: %zu (rows, cold state, result; constant in the flight)\n",
+                 qw_batch_bytes_per_vehicle(b));
+  qw_batch_free(b);
+  if (sink == 12345.678) fprintf(out, "%g\n", sink);
+  return 0;
+}
