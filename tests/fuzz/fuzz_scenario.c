@@ -5,7 +5,34 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "quadwind/batch.h"
 #include "quadwind/io.h"
+
+// the batched step on the same model (when it flies it): at width 1 every vehicle equals
+// qw_step bit for bit, at the other widths it must not crash
+static void fly_batch(const qw_model* m) {
+  enum { N = 3, STEPS = 20 };
+  uint64_t seeds[N] = {1, 2, 3};
+  int have = qw_batch_widths();
+  for (int w = 1; w <= 8; w *= 2) {
+    if (w == 2 || !(have & (1 << w))) continue;
+    qw_batch* b = qw_batch_new(m, N, w, NULL, 0);
+    if (!b) return;  // a model the batch does not fly
+    qw_batch_reset(b, seeds);
+    for (int i = 0; i < STEPS; i++)
+      if (qw_batch_step(b) == 0) break;
+    if (w == 1)
+      for (int j = 0; j < N; j++) {
+        qw_data d, e;
+        qw_reset(m, &d, seeds[j]);
+        for (int i = 0; i < STEPS; i++)
+          if (qw_step(m, &d)) break;
+        qw_batch_get(b, j, &e);
+        if (memcmp(&d.body, &e.body, sizeof d.body) != 0 || d.step != e.step) abort();
+      }
+    qw_batch_free(b);
+  }
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   char* text = malloc(size + 1);
@@ -23,6 +50,7 @@ int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       qw_reset(&m, &d, 1);
       for (int i = 0; i < 20; i++)
         if (qw_step(&m, &d)) break;
+      fly_batch(&m);
     }
   }
 
