@@ -30,3 +30,9 @@ foreach(t threads mpi resume diverge bad_input progress examples)
 endforeach()
 # about 7 s in Release, a minute under ThreadSanitizer (scripts/hardening.sh tsan)
 set_tests_properties(campaign_resume campaign_mpi PROPERTIES TIMEOUT ${QW_T300})
+
+# the lane width forced to each path (tests/campaign/lanes_test.sh)
+add_test(NAME campaign_lanes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_test.sh $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/work_lanes)
+set_tests_properties(campaign_lanes PROPERTIES TIMEOUT ${QW_T120} LABELS campaign)
