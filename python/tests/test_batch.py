@@ -21,10 +21,13 @@ def one_by_one(models, seeds):
 
 
 @pytest.mark.parametrize("threads", [1, 2, 3])
-def test_batch_run_equals_one_by_one(threads):
+@pytest.mark.parametrize("lanes", [0, 1])
+def test_batch_run_equals_one_by_one(threads, lanes):
+    """One by one (lanes 0) and the batched step's width 1: bit for bit Sim."""
     m = short()
     n = 7
-    b = qw.Batch(m, n, seeds=10, threads=threads)
+    b = qw.Batch(m, n, seeds=10, threads=threads, lanes=lanes)
+    assert b.lanes == lanes
     b.run()
     ref = one_by_one([m] * n, range(10, 10 + n))
     for i, (state, t, code, summ) in enumerate(ref):
@@ -32,6 +35,46 @@ def test_batch_run_equals_one_by_one(threads):
         assert b.time[i] == t and b.code[i] == code
         assert b.summary(i) == summ
     assert b.ended.all()
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_batch_best_width_near_one_by_one(threads):
+    """The widest lanes the processor has: every vehicle within 1e-9 of Sim (the vector
+    maths' bound), the same steps and codes; the same bits whatever the thread count."""
+    m = short()
+    n = 11
+    b = qw.Batch(m, n, seeds=10, threads=threads)
+    assert b.lanes in (1, 4, 8)
+    b.run()
+    ref = one_by_one([m] * n, range(10, 10 + n))
+    for i, (state, t, code, summ) in enumerate(ref):
+        assert np.allclose(b.state[i][:3], state[:3], rtol=0, atol=1e-9 * max(1.0, abs(state[:3]).max()))
+        assert np.allclose(b.state[i][6:10], state[6:10], rtol=0, atol=1e-9)
+        assert b.time[i] == t and b.code[i] == code
+        assert b.summary(i)["samples"] == summ["samples"]
+    one = qw.Batch(m, n, seeds=10, threads=1)
+    one.run()
+    assert np.array_equal(one.state, b.state)
+
+
+def test_batch_partial_reset_leaves_the_lockstep():
+    """A reset of some vehicles: those fly again from their start, the others go on, on
+    the one-by-one path, exactly as a batch that never was batched."""
+    m = short(duration=3.0)
+    m["scenario.stats_t0"] = 0.0
+    mask = np.array([True, False, True, False, False])
+    runs = []
+    for lanes in (0, 1):
+        b = qw.Batch(m, 5, seeds=4, lanes=lanes)
+        b.step(n=700)
+        b.reset(mask=mask, seeds=np.arange(5, dtype=np.uint64) + 40)
+        assert b.lanes == 0
+        b.step(n=500)
+        runs.append((b.state.copy(), b.steps.copy(), b.table(pandas=False)["max_position_error_m"]))
+    assert np.array_equal(runs[0][0], runs[1][0])
+    assert np.array_equal(runs[0][1], runs[1][1])
+    assert np.array_equal(runs[0][2], runs[1][2])
+    assert list(runs[0][1]) == [500, 1200, 500, 1200, 1200]
 
 
 @pytest.mark.parametrize("threads", [1, 2, 3])
