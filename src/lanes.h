@@ -70,7 +70,15 @@ static inline vi viload(const int64_t* p) {
 static inline void vistore(int64_t* p, vi v) { memcpy(p, &v, sizeof v); }
 
 // m ? a : b, lane by lane (m from a comparison: -1 or 0)
-static inline vd vsel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
+static inline vd vsel(vi m, vd a, vd b) {
+#if QW_W == 8 && defined(QW_AVX512)
+  return (vd)_mm512_mask_blend_pd(_mm512_movepi64_mask((__m512i)m), (__m512d)b, (__m512d)a);
+#elif QW_W == 4 && defined(QW_AVX)
+  return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)m);
+#else
+  return (vd)((m & (vi)a) | (~m & (vi)b));
+#endif
+}
 static inline vi visel(vi m, vi a, vi b) { return (m & a) | (~m & b); }
 // some lane's mask set; every lane's
 static inline int vany(vi m) {
