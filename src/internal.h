@@ -41,6 +41,20 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
   y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
 }
 
+// R_e^b of the unit quaternion q (w, x, y, z): qw_quat_to_dcm, inline for the stages
+static inline void qw_dcm_of_quat(const double q[4], double R[3][3]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  R[0][0] = 1.0 - 2.0 * (y * y + z * z);
+  R[0][1] = 2.0 * (x * y - w * z);
+  R[0][2] = 2.0 * (x * z + w * y);
+  R[1][0] = 2.0 * (x * y + w * z);
+  R[1][1] = 1.0 - 2.0 * (x * x + z * z);
+  R[1][2] = 2.0 * (y * z - w * x);
+  R[2][0] = 2.0 * (x * z - w * y);
+  R[2][1] = 2.0 * (y * z + w * x);
+  R[2][2] = 1.0 - 2.0 * (x * x + y * y);
+}
+
 // ---------------------------------------------------------------- engine stages
 // (called in the order of qw_step, src/sim.c; tests call them one by one)
 
@@ -51,6 +65,9 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
 // forces (earth NED, N) and moments (body FRD, N m) of flapping and drag
 void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
                     double force_e[3], double moment_b[3]);
+// the same with the drag constants of the compiled model (derived.drag_k): the stages'
+void qw_aero_stage(const qw_model* m, const double R_be[3][3], const double airspeed[3],
+                   double force_e[3], double moment_b[3]);
 
 // derived.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
 // (saturation: yaw given up first, then roll/pitch; docs/model.md, "Rotors and mixer")

@@ -407,6 +407,16 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
       QW_FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above rotor %d's "
            "omega_max (%g)", i, s->open_loop_omega[i], i + 1, sqrt(der->rotor_w2_hi[i]));
   der->inv_dt = 1.0 / s->dt;
+  for (int i = 0; i < 3; i++) der->drag_k[i] = 0.5 * m->env.rho * v->c_drag[i] * v->area[i];
+  der->inertia_diff[0] = v->inertia[2] - v->inertia[1];
+  der->inertia_diff[1] = v->inertia[0] - v->inertia[2];
+  der->inertia_diff[2] = v->inertia[1] - v->inertia[0];
+  der->motor_a = der->motor_mean = 0.0;
+  if (v->motor_tau > 0.0) {
+    double r = s->dt / v->motor_tau;
+    der->motor_a = exp(-r);
+    der->motor_mean = (1.0 - der->motor_a) / r;
+  }
   der->cos_max_tilt = cos(s->max_tilt);
   if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
     QW_FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (the rotors "

@@ -31,29 +31,30 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
 
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db) {
-  const qw_vehicle* v = &m->vehicle;
+  const qw_derived* der = &m->derived;
   double R[3][3];
-  qw_quat_to_dcm(b->quat, R);
+  qw_dcm_of_quat(b->quat, R);  // shared by the aerodynamics and the dynamics
 
   double vk[3] = {b->vel[0] - wind[0], b->vel[1] - wind[1], b->vel[2] - wind[2]};
   double fa[3], ma[3];
-  qw_aero_forces(m, (const double(*)[3])R, vk, fa, ma);
+  qw_aero_stage(m, (const double(*)[3])R, vk, fa, ma);
 
   // m dV_e/dt = R_e^b F_T + G + F_he + F_we, F_T = (0, 0, -U1)
-  double inv_m = m->derived.inv_mass;
-  for (int i = 0; i < 3; i++) {
-    db->pos[i] = b->vel[i];
-    db->vel[i] = (-U[0] * R[i][2] + fa[i]) * inv_m;
-  }
-  db->vel[2] += m->env.gravity;
+  const double inv_m = der->inv_mass, nu = -U[0];
+  db->pos[0] = b->vel[0];
+  db->pos[1] = b->vel[1];
+  db->pos[2] = b->vel[2];
+  db->vel[0] = (nu * R[0][2] + fa[0]) * inv_m;
+  db->vel[1] = (nu * R[1][2] + fa[1]) * inv_m;
+  db->vel[2] = (nu * R[2][2] + fa[2]) * inv_m + m->env.gravity;
 
   // J dw/dt = U + M_aero - w x (J w)
   double p = b->rate[0], q = b->rate[1], r = b->rate[2];
-  const double* J = v->inertia;
-  const double* iJ = m->derived.inv_inertia;
-  db->rate[0] = (U[1] + ma[0] - (J[2] - J[1]) * q * r) * iJ[0];
-  db->rate[1] = (U[2] + ma[1] - (J[0] - J[2]) * p * r) * iJ[1];
-  db->rate[2] = (U[3] + ma[2] - (J[1] - J[0]) * p * q) * iJ[2];
+  const double* dJ = der->inertia_diff;
+  const double* iJ = der->inv_inertia;
+  db->rate[0] = (U[1] + ma[0] - dJ[0] * q * r) * iJ[0];
+  db->rate[1] = (U[2] + ma[1] - dJ[1] * p * r) * iJ[1];
+  db->rate[2] = (U[3] + ma[2] - dJ[2] * p * q) * iJ[2];
 
   // dq/dt = q (x) (0, w) / 2
   const double* Q = b->quat;

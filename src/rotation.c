@@ -36,15 +36,4 @@ void qw_quat_to_euler(const double q[4], double e[3]) {
   e[2] = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
 }
 
-void qw_quat_to_dcm(const double q[4], double R[3][3]) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0][0] = 1.0 - 2.0 * (y * y + z * z);
-  R[0][1] = 2.0 * (x * y - w * z);
-  R[0][2] = 2.0 * (x * z + w * y);
-  R[1][0] = 2.0 * (x * y + w * z);
-  R[1][1] = 1.0 - 2.0 * (x * x + z * z);
-  R[1][2] = 2.0 * (y * z - w * x);
-  R[2][0] = 2.0 * (x * z - w * y);
-  R[2][1] = 2.0 * (y * z + w * x);
-  R[2][2] = 1.0 - 2.0 * (x * x + y * y);
-}
+void qw_quat_to_dcm(const double q[4], double R[3][3]) { qw_dcm_of_quat(q, R); }

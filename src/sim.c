@@ -93,7 +93,7 @@ int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
   double w_step[QW_ROTOR_MAX];
   const double* w_fly = d->omega;  // the speeds the step is flown on
   if (m->vehicle.motor_tau > 0.0) {
-    double r = s->dt / m->vehicle.motor_tau, a = exp(-r), mean = (1.0 - a) / r;
+    const double a = m->derived.motor_a, mean = m->derived.motor_mean;
     for (int i = 0; i < n; i++) {
       double e = d->omega[i] - d->omega_cmd[i];
       w_step[i] = d->omega_cmd[i] + e * mean;

@@ -385,6 +385,10 @@ typedef struct qw_derived {
   double inv_mass;          // 1/m, 1/kg
   double inv_inertia[3];    // 1/J_x, 1/J_y, 1/J_z
   double inv_dt;            // 1/dt, 1/s
+  double drag_k[3];         // 1/2 rho c_drag area per earth axis, kg/m
+  double inertia_diff[3];   // J_z - J_y, J_x - J_z, J_y - J_x, kg m^2
+  double motor_a;           // rotor lag over a step: exp(-dt/tau) (motor_tau > 0)
+  double motor_mean;        // the lag's mean over the step, (1 - motor_a) tau/dt
   int ctrl_every;           // steps between controller instants (controller.frequency)
   double ctrl_dt;           // controller period, s
   double ctrl_inv_dt;       // 1/ctrl_dt, 1/s
