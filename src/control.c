@@ -105,12 +105,16 @@ static int check(const qw_model* m, qw_data* d, qw_command* c) {
     return QW_DIV_COMMAND;
   }
   const int n = level_count(m, c->level);
-  for (int i = 0; i < n; i++)
-    if (!isfinite(c->v[i])) {
-      d->fault_index = i;
-      d->fault_value = c->v[i];
-      return QW_DIV_COMMAND;
-    }
+  // v 0.0 is NaN exactly when v is not finite: one test for the whole command
+  double z = 0.0;
+  for (int i = 0; i < n; i++) z += c->v[i] * 0.0;
+  if (z != z)
+    for (int i = 0; i < n; i++)
+      if (!isfinite(c->v[i])) {
+        d->fault_index = i;
+        d->fault_value = c->v[i];
+        return QW_DIV_COMMAND;
+      }
   int r = 0;
   switch (c->level) {
     case QW_CMD_ROTOR:
@@ -146,11 +150,14 @@ int qw_control_apply(const qw_model* m, qw_data* d, const qw_command* cmd) {
   if (cmd != &d->cmd) d->cmd = *cmd;
   int r = check(m, d, &d->cmd);
   if (r) return r;
-  double v[QW_CMD_MAX];
-  for (int i = 0; i < QW_CMD_MAX; i++) v[i] = d->cmd.v[i];
-  lower(m, d, d->cmd.level, QW_CMD_ROTOR, v);
-  if (d->cmd.level == QW_CMD_ROTOR) qw_rotor_wrench(m, v, d->u);
-  for (int i = 0; i < m->derived.n_rotor; i++) d->omega_ctrl[i] = v[i];
+  qw_command c = d->cmd;  // a fixed-size copy (no call)
+  double* v = c.v;
+  lower(m, d, c.level, QW_CMD_ROTOR, v);
+  if (c.level == QW_CMD_ROTOR) qw_rotor_wrench(m, v, d->u);
+  if (m->derived.n_rotor == 4)  // fixed trip count: the quad's copy unrolled
+    for (int i = 0; i < 4; i++) d->omega_ctrl[i] = v[i];
+  else
+    for (int i = 0; i < m->derived.n_rotor; i++) d->omega_ctrl[i] = v[i];
   return QW_OK;
 }
 
@@ -158,7 +165,10 @@ int qw_control_apply(const qw_model* m, qw_data* d, const qw_command* cmd) {
 void qw_control_delay(const qw_model* m, qw_data* d) {
   const int n = m->derived.n_rotor, k = m->controller.delay;
   if (k == 0) {
-    for (int i = 0; i < n; i++) d->omega_cmd[i] = d->omega_ctrl[i];
+    if (n == 4)  // fixed trip count: the quad's copy unrolled
+      for (int i = 0; i < 4; i++) d->omega_cmd[i] = d->omega_ctrl[i];
+    else
+      for (int i = 0; i < n; i++) d->omega_cmd[i] = d->omega_ctrl[i];
     return;
   }
   double* slot = d->delay_line[d->delay_head];

@@ -6,7 +6,7 @@
 
 // PID with derivative on the measurement y through a first-order low-pass,
 // conditional integration and clamping of the integral and the output
-static double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, double dt,
+static inline double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, double dt,
                          double inv_dt, double alpha) {
   if (s->primed) {
     double raw = (y - s->prev) * inv_dt;
@@ -33,7 +33,8 @@ static double pid_update(const qw_pid* g, qw_pid_state* s, double e, double y, d
   return qw_clamp(u, -g->out_limit, g->out_limit);
 }
 
-static double wrap_pi(double a) { return remainder(a, 2.0 * QW_PI); }
+// within [-pi, pi] remainder returns its argument exactly (the quotient rounds to 0)
+static double wrap_pi(double a) { return fabs(a) <= QW_PI ? a : remainder(a, 2.0 * QW_PI); }
 
 // position P: in = position (earth NED, m), yaw (rad), velocity feed-forward (m/s);
 // out = velocity command (m/s), yaw

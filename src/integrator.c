@@ -12,26 +12,41 @@ typedef union state {
   double x[NS];
 } state;
 
-// derivative with the wind at stage time t and the stage's height
-static inline void deriv(const qw_model* m, const qw_data* d, double t, const state* x,
-                         const double U[4], state* dx) {
+// derivative with the wind at stage time t and the stage's height (the step's wind plan
+// p, where it holds, in place of the time)
+QW_ALWAYS_INLINE static inline void deriv(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double t,
+                         const state* x, const double U[4], state* dx) {
   double w[3];
-  qw_wind_stage(m, d, t, -x->b.pos[2], w);  // src/wind.c
+  if (p && p->fixed)
+    qw_wind_stage_planned(m, d, p, -x->b.pos[2], w);  // src/wind.c
+  else
+    qw_wind_stage(m, d, t, -x->b.pos[2], w);
   qw_body_deriv_u(m, &x->b, U, w, &dx->b);
 }
 
-static void rk4(const qw_model* m, const qw_data* d, double t, double h, state* x,
-                const double U[4]) {
-  state k1, k2, k3, k4, y;
-  deriv(m, d, t, x, U, &k1);
-  for (int i = 0; i < NS; i++) y.x[i] = x->x[i] + 0.5 * h * k1.x[i];
-  deriv(m, d, t + 0.5 * h, &y, U, &k2);
-  for (int i = 0; i < NS; i++) y.x[i] = x->x[i] + 0.5 * h * k2.x[i];
-  deriv(m, d, t + 0.5 * h, &y, U, &k3);
-  for (int i = 0; i < NS; i++) y.x[i] = x->x[i] + h * k3.x[i];
-  deriv(m, d, t + h, &y, U, &k4);
-  for (int i = 0; i < NS; i++)
-    x->x[i] += h / 6.0 * (k1.x[i] + 2.0 * k2.x[i] + 2.0 * k3.x[i] + k4.x[i]);
+static void rk4(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double t, double h,
+                state* x, const double U[4]) {
+  // k1 + 2 k2 + 2 k3 + k4 summed as the stages come, in that order
+  state k, y, s;
+  const double hh = 0.5 * h;
+  deriv(m, d, p, t, x, U, &k);
+  for (int i = 0; i < NS; i++) {
+    s.x[i] = k.x[i];
+    y.x[i] = x->x[i] + hh * k.x[i];
+  }
+  deriv(m, d, p, t + hh, &y, U, &k);
+  for (int i = 0; i < NS; i++) {
+    s.x[i] += 2.0 * k.x[i];
+    y.x[i] = x->x[i] + hh * k.x[i];
+  }
+  deriv(m, d, p, t + hh, &y, U, &k);
+  for (int i = 0; i < NS; i++) {
+    s.x[i] += 2.0 * k.x[i];
+    y.x[i] = x->x[i] + h * k.x[i];
+  }
+  deriv(m, d, p, t + h, &y, U, &k);
+  const double h6 = h / 6.0;
+  for (int i = 0; i < NS; i++) x->x[i] += h6 * (s.x[i] + k.x[i]);
 }
 
 static void normalize_quat(double* q) {
@@ -45,24 +60,27 @@ void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_b
   double h = m->scenario.dt, t = d->time;
   state x;
   x.b = *b;
+  qw_wind_plan p;
   switch (m->scenario.integrator) {
     case QW_INT_EULER: {
       state dx;
-      deriv(m, d, t, &x, U, &dx);
+      qw_wind_plan_step(m, t, t, &p);
+      deriv(m, d, &p, t, &x, U, &dx);
       for (int i = 0; i < NS; i++) x.x[i] += h * dx.x[i];
       break;
     }
     case QW_INT_RK4_RICH: {
       state full = x, half = x;
-      rk4(m, d, t, h, &full, U);
-      rk4(m, d, t, 0.5 * h, &half, U);
-      rk4(m, d, t + 0.5 * h, 0.5 * h, &half, U);
+      rk4(m, d, NULL, t, h, &full, U);
+      rk4(m, d, NULL, t, 0.5 * h, &half, U);
+      rk4(m, d, NULL, t + 0.5 * h, 0.5 * h, &half, U);
       for (int i = 0; i < NS; i++) x.x[i] = half.x[i] + (half.x[i] - full.x[i]) / 15.0;
       break;
     }
     case QW_INT_RK4:
     default:
-      rk4(m, d, t, h, &x, U);
+      qw_wind_plan_step(m, t, t + h, &p);  // the stages' times: t, t + h/2, t + h
+      rk4(m, d, &p, t, h, &x, U);
       break;
   }
   normalize_quat(x.b.quat);

@@ -18,6 +18,13 @@
     return -1;                                             \
   } while (0)
 
+// a hot helper inlined at every call (the stages of a step)
+#if defined(__GNUC__) || defined(__clang__)
+#define QW_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define QW_ALWAYS_INLINE
+#endif
+
 #define QW_PI 3.14159265358979323846
 #define QW_DEG (QW_PI / 180.0)
 
@@ -109,6 +116,20 @@ void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);
 // qw_body_deriv with the rotor wrench U given
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db);
+
+// the mean wind's time-dependent parts over stage times t0..t1 of one step, when none of
+// them changes inside (src/wind.c): the shear on or off, each started time-domain gust's
+// v dir (its value the same at every stage time)
+typedef struct qw_wind_plan {
+  int fixed;                    // 1: what follows holds at every time in [t0, t1]
+  int shear;                    // the shear blows
+  int n_gust;                   // started time-domain gusts
+  double gust[QW_GUST_MAX][3];  // their v dir, in schedule order
+} qw_wind_plan;
+void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p);
+// qw_wind_stage at a time the plan covers (p->fixed), bit for bit
+void qw_wind_stage_planned(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double h,
+                           double out[3]);
 
 // integrate the rigid body over one step of m->scenario.dt with the derived.n_rotor rotor speeds omega
 void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b);

@@ -32,34 +32,47 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db) {
   const qw_derived* der = &m->derived;
+  // the inputs read before db is written (db might alias them)
+  const double v0 = b->vel[0], v1 = b->vel[1], v2 = b->vel[2];
+  const double Q0 = b->quat[0], Q1 = b->quat[1], Q2 = b->quat[2], Q3 = b->quat[3];
+  const double p = b->rate[0], q = b->rate[1], r = b->rate[2];
   double R[3][3];
   qw_dcm_of_quat(b->quat, R);  // shared by the aerodynamics and the dynamics
 
-  double vk[3] = {b->vel[0] - wind[0], b->vel[1] - wind[1], b->vel[2] - wind[2]};
+  double vk[3] = {v0 - wind[0], v1 - wind[1], v2 - wind[2]};
   double fa[3], ma[3];
   qw_aero_stage(m, (const double(*)[3])R, vk, fa, ma);
 
   // m dV_e/dt = R_e^b F_T + G + F_he + F_we, F_T = (0, 0, -U1)
   const double inv_m = der->inv_mass, nu = -U[0];
-  db->pos[0] = b->vel[0];
-  db->pos[1] = b->vel[1];
-  db->pos[2] = b->vel[2];
-  db->vel[0] = (nu * R[0][2] + fa[0]) * inv_m;
-  db->vel[1] = (nu * R[1][2] + fa[1]) * inv_m;
-  db->vel[2] = (nu * R[2][2] + fa[2]) * inv_m + m->env.gravity;
+  const double a0 = (nu * R[0][2] + fa[0]) * inv_m;
+  const double a1 = (nu * R[1][2] + fa[1]) * inv_m;
+  const double a2 = (nu * R[2][2] + fa[2]) * inv_m + m->env.gravity;
 
   // J dw/dt = U + M_aero - w x (J w)
-  double p = b->rate[0], q = b->rate[1], r = b->rate[2];
   const double* dJ = der->inertia_diff;
   const double* iJ = der->inv_inertia;
-  db->rate[0] = (U[1] + ma[0] - dJ[0] * q * r) * iJ[0];
-  db->rate[1] = (U[2] + ma[1] - dJ[1] * p * r) * iJ[1];
-  db->rate[2] = (U[3] + ma[2] - dJ[2] * p * q) * iJ[2];
+  const double e0 = (U[1] + ma[0] - dJ[0] * q * r) * iJ[0];
+  const double e1 = (U[2] + ma[1] - dJ[1] * p * r) * iJ[1];
+  const double e2 = (U[3] + ma[2] - dJ[2] * p * q) * iJ[2];
 
   // dq/dt = q (x) (0, w) / 2
-  const double* Q = b->quat;
-  db->quat[0] = 0.5 * (-Q[1] * p - Q[2] * q - Q[3] * r);
-  db->quat[1] = 0.5 * (Q[0] * p + Q[2] * r - Q[3] * q);
-  db->quat[2] = 0.5 * (Q[0] * q - Q[1] * r + Q[3] * p);
-  db->quat[3] = 0.5 * (Q[0] * r + Q[1] * q - Q[2] * p);
+  const double d0 = 0.5 * (-Q1 * p - Q2 * q - Q3 * r);
+  const double d1 = 0.5 * (Q0 * p + Q2 * r - Q3 * q);
+  const double d2 = 0.5 * (Q0 * q - Q1 * r + Q3 * p);
+  const double d3 = 0.5 * (Q0 * r + Q1 * q - Q2 * p);
+
+  db->pos[0] = v0;
+  db->pos[1] = v1;
+  db->pos[2] = v2;
+  db->vel[0] = a0;
+  db->vel[1] = a1;
+  db->vel[2] = a2;
+  db->quat[0] = d0;
+  db->quat[1] = d1;
+  db->quat[2] = d2;
+  db->quat[3] = d3;
+  db->rate[0] = e0;
+  db->rate[1] = e1;
+  db->rate[2] = e2;
 }

@@ -98,6 +98,64 @@ void qw_wind_stage(const qw_model* m, const qw_data* d, double t, double h, doub
     for (int i = 0; i < 3; i++) out[i] += ws->held[i];
 }
 
+// a gust's value is the same at every x in [x0, x1]: not begun, or past the rise and held
+// or ended (qw_one_cosine's branches; x - rise - hold is monotonic in x)
+static int gust_fixed(const qw_gust_packed* g, double x0, double x1, double* v) {
+  if (x1 < 0.0) return *v = 0.0, 1;
+  if (!(x0 > g->rise)) return 0;
+  double y0 = x0 - g->rise - g->hold, y1 = x1 - g->rise - g->hold;
+  if (g->decay <= 0.0 || y1 <= 0.0) return *v = g->v_peak, 1;
+  if (y0 >= g->decay) return *v = 0.0, 1;
+  return 0;
+}
+
+void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p) {
+  const qw_shear* sh = &m->wind.shear;
+  const qw_derived* der = &m->derived;
+  p->fixed = 0;
+  p->n_gust = 0;
+  if (sh->enabled && t0 < sh->t_start && t1 >= sh->t_start) return;
+  p->shear = sh->enabled && t0 >= sh->t_start;
+  for (int k = 0; k < der->n_gust_time; k++) {
+    const qw_gust_packed* g = &der->gust_time[k];
+    if (t1 < g->t_start) continue;  // not begun at any stage: nothing added
+    if (t0 < g->t_start) return;
+    double v;
+    if (!gust_fixed(g, t0 - g->t_start, t1 - g->t_start, &v)) return;
+    for (int i = 0; i < 3; i++) p->gust[p->n_gust][i] = v * g->dir[i];
+    p->n_gust++;
+  }
+  p->fixed = 1;
+}
+
+void qw_wind_stage_planned(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double h,
+                           double out[3]) {
+  double w0 = 0.0, w1 = 0.0, w2 = 0.0;  // out written once (it might alias the inputs)
+  if (p->shear) {
+    const qw_shear* sh = &m->wind.shear;
+    const double* dir = m->derived.shear_dir;
+    double s = shear_at(m, d, h);
+    w0 += s * dir[0];
+    w1 += s * dir[1];
+    w2 += s * dir[2];
+    if (sh->v_vertical != 0.0) w2 -= sh->v_vertical;
+  }
+  for (int k = 0; k < p->n_gust; k++) {
+    w0 += p->gust[k][0];
+    w1 += p->gust[k][1];
+    w2 += p->gust[k][2];
+  }
+  const qw_wind_state* ws = &d->wind_state;
+  if (ws->held_live) {
+    w0 += ws->held[0];
+    w1 += ws->held[1];
+    w2 += ws->held[2];
+  }
+  out[0] = w0;
+  out[1] = w1;
+  out[2] = w2;
+}
+
 // ---------------------------------------------------------------- per-step state
 
 // the wind held over the next step: turbulence plus the distance-domain gusts at d->time
