@@ -58,9 +58,16 @@ void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_b
   double U[4];
   qw_rotor_wrench(m, omega, U);
   double h = m->scenario.dt, t = d->time;
+  qw_wind_plan p;
+  if (m->scenario.integrator == QW_INT_RK4) {  // the default: the state stepped in place
+    qw_wind_plan_step(m, t, t + h, &p);  // the stages' times: t, t + h/2, t + h
+    state* xs = (state*)b;
+    rk4(m, d, &p, t, h, xs, U);
+    normalize_quat(xs->b.quat);
+    return;
+  }
   state x;
   x.b = *b;
-  qw_wind_plan p;
   switch (m->scenario.integrator) {
     case QW_INT_EULER: {
       state dx;

@@ -411,6 +411,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   der->inertia_diff[0] = v->inertia[2] - v->inertia[1];
   der->inertia_diff[1] = v->inertia[0] - v->inertia[2];
   der->inertia_diff[2] = v->inertia[1] - v->inertia[0];
+  der->ref_still = s->ref_amp[0] == 0.0 && s->ref_amp[1] == 0.0 && s->ref_amp[2] == 0.0;
   der->motor_a = der->motor_mean = 0.0;
   if (v->motor_tau > 0.0) {
     double r = s->dt / v->motor_tau;

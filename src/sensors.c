@@ -28,7 +28,10 @@ void qw_sensors_truth(const qw_model* m, qw_data* d) {
   const qw_body* b = &d->body;
   y->body = *b;
   for (int i = 0; i < 3; i++) y->euler[i] = d->euler[i];
-  for (int i = 0; i < m->derived.n_rotor; i++) y->omega[i] = d->omega[i];
+  if (m->derived.n_rotor == 4)  // fixed trip count: the quad's copy unrolled
+    for (int i = 0; i < 4; i++) y->omega[i] = d->omega[i];
+  else
+    for (int i = 0; i < m->derived.n_rotor; i++) y->omega[i] = d->omega[i];
   // specific force over the last step, earth NED, into body FRD: a_b = conj(q) a_e q
   const double* q = b->quat;
   double a0 = (b->vel[0] - d->sensor.vel_prev[0]) * m->derived.inv_dt;

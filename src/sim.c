@@ -49,9 +49,11 @@ int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
 
 static int check(const qw_model* m, const qw_data* d) {
   const qw_scenario* s = &m->scenario;
+  // x 0.0 is NaN exactly when x is not finite: one test for the state
   const double* x = (const double*)&d->body;
-  for (int i = 0; i < 13; i++)
-    if (!isfinite(x[i])) return QW_DIV_NONFINITE;
+  double z = x[0] * 0.0;
+  for (int i = 1; i < 13; i++) z += x[i] * 0.0;
+  if (z != z) return QW_DIV_NONFINITE;
   // tilt of the body z axis from the vertical: cos = R[2][2] = 1 - 2(x^2 + y^2)
   const double* q = d->body.quat;
   double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
@@ -69,7 +71,14 @@ int qw_step1(const qw_model* m, qw_data* d) {
   if (d->diverged) return d->diverged;
   d->ctrl_due = d->ctrl_count == 0;
   qw_sensors_update(m, d);
-  qw_reference(&m->scenario, d->time, d->ref_pos, d->ref_vel);
+  if (m->derived.ref_still) {  // qw_reference of a reference without a sine
+    for (int i = 0; i < 3; i++) {
+      d->ref_pos[i] = m->scenario.ref_offset[i];
+      d->ref_vel[i] = 0.0;
+    }
+  } else {
+    qw_reference(&m->scenario, d->time, d->ref_pos, d->ref_vel);
+  }
   return QW_OK;
 }
 

@@ -109,7 +109,7 @@ static int gust_fixed(const qw_gust_packed* g, double x0, double x1, double* v) 
   return 0;
 }
 
-void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p) {
+QW_HOT_EXTERN inline void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p) {
   const qw_shear* sh = &m->wind.shear;
   const qw_derived* der = &m->derived;
   p->fixed = 0;
@@ -128,7 +128,7 @@ void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p)
   p->fixed = 1;
 }
 
-void qw_wind_stage_planned(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double h,
+QW_HOT_EXTERN inline void qw_wind_stage_planned(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double h,
                            double out[3]) {
   double w0 = 0.0, w1 = 0.0, w2 = 0.0;  // out written once (it might alias the inputs)
   if (p->shear) {
@@ -214,14 +214,17 @@ void qw_wind_advance(const qw_model* m, qw_data* d) {
 void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double pos[3],
                   qw_wind_sample* w) {
   const qw_wind_state* ws = &d->wind_state;
-  for (int i = 0; i < 3; i++) w->shear[i] = w->gust[i] = 0.0;
-  mean_wind(m, d, t, -pos[2], w->shear, w->gust);
-  dist_gusts(&m->derived, ws, t, w->gust);
-  int tu = ws->turb.started;
+  double sh[3] = {0.0, 0.0, 0.0}, gu[3] = {0.0, 0.0, 0.0};  // w written once, at the end
+  mean_wind(m, d, t, -pos[2], sh, gu);
+  if (m->derived.n_gust_dist > 0) dist_gusts(&m->derived, ws, t, gu);
+  const int tu = ws->turb.started;
   for (int i = 0; i < 3; i++) {
-    w->turb[i] = tu ? ws->turb.earth[i] : 0.0;
+    double tb = tu ? ws->turb.earth[i] : 0.0;
+    w->shear[i] = sh[i];
+    w->gust[i] = gu[i];
+    w->turb[i] = tb;
     w->turb_uvw[i] = tu ? ws->turb.uvw[i] : 0.0;
     w->turb_pqr[i] = tu ? ws->turb.pqr[i] : 0.0;
-    w->total[i] = w->shear[i] + w->gust[i] + w->turb[i];
+    w->total[i] = sh[i] + gu[i] + tb;
   }
 }

@@ -389,6 +389,7 @@ typedef struct qw_derived {
   double inertia_diff[3];   // J_z - J_y, J_x - J_z, J_y - J_x, kg m^2
   double motor_a;           // rotor lag over a step: exp(-dt/tau) (motor_tau > 0)
   double motor_mean;        // the lag's mean over the step, (1 - motor_a) tau/dt
+  int ref_still;            // the reference has no sine (scenario.ref_amp all 0)
   int ctrl_every;           // steps between controller instants (controller.frequency)
   double ctrl_dt;           // controller period, s
   double ctrl_inv_dt;       // 1/ctrl_dt, 1/s
