@@ -140,10 +140,15 @@ QW_HOT_EXTERN inline void qw_wind_stage_planned(const qw_model* m, const qw_data
     w2 += s * dir[2];
     if (sh->v_vertical != 0.0) w2 -= sh->v_vertical;
   }
-  for (int k = 0; k < p->n_gust; k++) {
-    w0 += p->gust[k][0];
-    w1 += p->gust[k][1];
-    w2 += p->gust[k][2];
+  if (p->n_gust > 0) {  // the first apart: the one-gust case without a loop
+    w0 += p->gust[0][0];
+    w1 += p->gust[0][1];
+    w2 += p->gust[0][2];
+    for (int k = 1; k < p->n_gust; k++) {
+      w0 += p->gust[k][0];
+      w1 += p->gust[k][1];
+      w2 += p->gust[k][2];
+    }
   }
   const qw_wind_state* ws = &d->wind_state;
   if (ws->held_live) {
