@@ -54,7 +54,7 @@ void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double vk[
   aero(m, k, R_be, vk, force_e, moment_b);
 }
 
-QW_HOT_EXTERN inline void qw_aero_stage(const qw_model* m, const double R_be[3][3], const double vk[3],
+QW_HOT_EXTERN void qw_aero_stage(const qw_model* m, const double R_be[3][3], const double vk[3],
                    double force_e[3], double moment_b[3]) {
   aero(m, m->derived.drag_k, R_be, vk, force_e, moment_b);
 }

@@ -14,8 +14,9 @@ typedef union state {
 
 // derivative with the wind at stage time t and the stage's height (the step's wind plan
 // p, where it holds, in place of the time)
-QW_ALWAYS_INLINE static inline void deriv(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double t,
-                         const state* x, const double U[4], state* dx) {
+QW_ALWAYS_INLINE static inline void deriv(const qw_model* m, const qw_data* d,
+                                          const qw_wind_plan* p, double t, const state* x,
+                                          const double U[4], state* dx) {
   double w[3];
   if (p && p->fixed)
     qw_wind_stage_planned(m, d, p, -x->b.pos[2], w);  // src/wind.c

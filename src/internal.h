@@ -21,9 +21,12 @@
 // a hot helper inlined at every call (the stages of a step)
 // (a function of another file too: then hidden, so that the shared library's copy cannot
 // be replaced at link time, and inlined by the link-time optimiser)
-#if defined(__GNUC__) || defined(__clang__)
+#if defined(__clang__)
 #define QW_ALWAYS_INLINE __attribute__((always_inline))
 #define QW_HOT_EXTERN __attribute__((always_inline, visibility("hidden")))
+#elif defined(__GNUC__)  // gcc wants always_inline on an inline definition (here external)
+#define QW_ALWAYS_INLINE __attribute__((always_inline))
+#define QW_HOT_EXTERN __attribute__((always_inline, visibility("hidden"))) inline
 #else
 #define QW_ALWAYS_INLINE
 #define QW_HOT_EXTERN

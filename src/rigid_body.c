@@ -1,7 +1,7 @@
 // Newton-Euler rigid body (docs/model.md, "Dynamics").
 #include "internal.h"
 
-QW_HOT_EXTERN inline void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]) {
+QW_HOT_EXTERN void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]) {
   const qw_derived* der = &m->derived;
   const int n = der->n_rotor;
   if (n == 4) {  // fixed trip counts: the quad's loops unrolled
@@ -29,7 +29,7 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
   qw_body_deriv_u(m, b, U, wind, db);
 }
 
-QW_HOT_EXTERN inline void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
+QW_HOT_EXTERN void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db) {
   const qw_derived* der = &m->derived;
   // the inputs read before db is written (db might alias them)

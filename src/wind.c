@@ -109,7 +109,7 @@ static int gust_fixed(const qw_gust_packed* g, double x0, double x1, double* v) 
   return 0;
 }
 
-QW_HOT_EXTERN inline void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p) {
+QW_HOT_EXTERN void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p) {
   const qw_shear* sh = &m->wind.shear;
   const qw_derived* der = &m->derived;
   p->fixed = 0;
@@ -128,8 +128,8 @@ QW_HOT_EXTERN inline void qw_wind_plan_step(const qw_model* m, double t0, double
   p->fixed = 1;
 }
 
-QW_HOT_EXTERN inline void qw_wind_stage_planned(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double h,
-                           double out[3]) {
+QW_HOT_EXTERN void qw_wind_stage_planned(const qw_model* m, const qw_data* d,
+                                         const qw_wind_plan* p, double h, double out[3]) {
   double w0 = 0.0, w1 = 0.0, w2 = 0.0;  // out written once (it might alias the inputs)
   if (p->shear) {
     const qw_shear* sh = &m->wind.shear;
