@@ -18,6 +18,20 @@
     return -1;                                             \
   } while (0)
 
+// a hot helper inlined at every call (the stages of a step)
+// (a function of another file too: then hidden, so that the shared library's copy cannot
+// be replaced at link time, and inlined by the link-time optimiser)
+#if defined(__clang__)
+#define QW_ALWAYS_INLINE __attribute__((always_inline))
+#define QW_HOT_EXTERN __attribute__((always_inline, visibility("hidden")))
+#elif defined(__GNUC__)  // gcc wants always_inline on an inline definition (here external)
+#define QW_ALWAYS_INLINE __attribute__((always_inline))
+#define QW_HOT_EXTERN __attribute__((always_inline, visibility("hidden"))) inline
+#else
+#define QW_ALWAYS_INLINE
+#define QW_HOT_EXTERN
+#endif
+
 #define QW_PI 3.14159265358979323846
 #define QW_DEG (QW_PI / 180.0)
 
@@ -41,6 +55,20 @@ static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y
   y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
 }
 
+// R_e^b of the unit quaternion q (w, x, y, z): qw_quat_to_dcm, inline for the stages
+static inline void qw_dcm_of_quat(const double q[4], double R[3][3]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  R[0][0] = 1.0 - 2.0 * (y * y + z * z);
+  R[0][1] = 2.0 * (x * y - w * z);
+  R[0][2] = 2.0 * (x * z + w * y);
+  R[1][0] = 2.0 * (x * y + w * z);
+  R[1][1] = 1.0 - 2.0 * (x * x + z * z);
+  R[1][2] = 2.0 * (y * z - w * x);
+  R[2][0] = 2.0 * (x * z - w * y);
+  R[2][1] = 2.0 * (y * z + w * x);
+  R[2][2] = 1.0 - 2.0 * (x * x + y * y);
+}
+
 // ---------------------------------------------------------------- engine stages
 // (called in the order of qw_step, src/sim.c; tests call them one by one)
 
@@ -51,6 +79,9 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
 // forces (earth NED, N) and moments (body FRD, N m) of flapping and drag
 void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
                     double force_e[3], double moment_b[3]);
+// the same with the drag constants of the compiled model (derived.drag_k): the stages'
+void qw_aero_stage(const qw_model* m, const double R_be[3][3], const double airspeed[3],
+                   double force_e[3], double moment_b[3]);
 
 // derived.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
 // (saturation: yaw given up first, then roll/pitch; docs/model.md, "Rotors and mixer")
@@ -95,6 +126,20 @@ void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);
 // qw_body_deriv with the rotor wrench U given
 void qw_body_deriv_u(const qw_model* m, const qw_body* b, const double U[4],
                      const double wind[3], qw_body* db);
+
+// the mean wind's time-dependent parts over stage times t0..t1 of one step, when none of
+// them changes inside (src/wind.c): the shear on or off, each started time-domain gust's
+// v dir (its value the same at every stage time)
+typedef struct qw_wind_plan {
+  int fixed;                    // 1: what follows holds at every time in [t0, t1]
+  int shear;                    // the shear blows
+  int n_gust;                   // started time-domain gusts
+  double gust[QW_GUST_MAX][3];  // their v dir, in schedule order
+} qw_wind_plan;
+void qw_wind_plan_step(const qw_model* m, double t0, double t1, qw_wind_plan* p);
+// qw_wind_stage at a time the plan covers (p->fixed), bit for bit
+void qw_wind_stage_planned(const qw_model* m, const qw_data* d, const qw_wind_plan* p, double h,
+                           double out[3]);
 
 // integrate the rigid body over one step of m->scenario.dt with the derived.n_rotor rotor speeds omega
 void qw_integrate(const qw_model* m, const qw_data* d, const double* omega, qw_body* b);
