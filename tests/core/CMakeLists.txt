@@ -16,7 +16,8 @@ set(QW_CORE_TESTS
   control
   sensors
   se3
-  indi)
+  indi
+  vmath)
 
 foreach(name IN LISTS QW_CORE_TESTS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.c)
@@ -29,6 +30,18 @@ foreach(name IN LISTS QW_CORE_TESTS)
   add_test(NAME core_${name} COMMAND test_${name})
   set_tests_properties(core_${name} PROPERTIES TIMEOUT ${QW_T120} LABELS core)
 endforeach()
+
+# test_vmath: src/vmath.h at width 4 and, from the same file compiled again with
+# QWT_VMATH_W1, at width 1 (one width per translation unit: lanes.h's types)
+if(TARGET test_vmath)
+  add_library(test_vmath_w1 OBJECT test_vmath.c)
+  target_include_directories(test_vmath_w1 PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(test_vmath_w1 PRIVATE QWT_VMATH_W1=1)
+  target_sources(test_vmath PRIVATE $<TARGET_OBJECTS:test_vmath_w1>)
+  # 32-byte vectors passed by value without AVX: every such call is inside the test
+  target_compile_options(test_vmath PRIVATE -Wno-psabi)
+  target_link_options(test_vmath PRIVATE -Wno-psabi)  # the link-time optimiser's too
+endif()
 
 # the wind internals (qw_turb_advance, qw_turb_variance) for the turbulence test
 target_include_directories(test_turbulence PRIVATE ${PROJECT_SOURCE_DIR}/src)
