@@ -33,14 +33,14 @@ typedef double vd __attribute__((vector_size(8 * QW_W)));   // QW_W doubles
 typedef int64_t vi __attribute__((vector_size(8 * QW_W)));  // QW_W integers; masks: -1 or 0
 typedef uint64_t vu __attribute__((vector_size(8 * QW_W)));
 
-// every lane x (a broadcast; `(vd){0} + x` would also add, as -0 + 0 is not -0)
+// every lane x (a broadcast: `(vd){0} + x` would add, and -0 + 0 is +0)
 static inline vd v1(double x) {
 #if QW_W == 8 && defined(QW_AVX512)
   return (vd)_mm512_set1_pd(x);
 #elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_set1_pd(x);
 #else
-  vd r;
+  vd r = {0};
   for (int i = 0; i < QW_W; i++) r[i] = x;
   return r;
 #endif
@@ -51,7 +51,7 @@ static inline vi vi1(int64_t x) {
 #elif QW_W == 4 && defined(QW_AVX)
   return (vi)_mm256_set1_epi64x(x);
 #else
-  vi r;
+  vi r = {0};
   for (int i = 0; i < QW_W; i++) r[i] = x;
   return r;
 #endif
@@ -124,7 +124,7 @@ static inline vd vsqrt(vd x) {
 #elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_sqrt_pd((__m256d)x);
 #else
-  vd r;
+  vd r = x;
   for (int i = 0; i < QW_W; i++) r[i] = sqrt(x[i]);
   return r;
 #endif
