@@ -49,15 +49,15 @@ int main(int argc, char** argv) {
     } else if (!strcmp(argv[i], "--campaign")) {  // 1000 hover runs of 60 s, 1 and all cores
       return qw_bench_campaign(1000, 60.0, 0, stdout);
     } else if (!strcmp(argv[i], "--batch")) {  // the batched step, each width and core count
-      int n = i + 1 < argc && argv[i + 1][0] != '-' ? atoi(argv[++i]) : 256;
-      return qw_bench_batch(n > 0 ? n : 256, 2.0, reps, stdout);
+      int n = i + 1 < argc && argv[i + 1][0] != '-' ? atoi(argv[++i]) : 64;
+      return qw_bench_batch(n > 0 ? n : 64, 0.0, reps, stdout);
     } else if (!strcmp(argv[i], "--help")) {
       printf("usage: quadwind-bench [--reps N] [--campaign] [--batch [N]]\n"
              "Prints full-model closed-loop steps per second on one core (median of N\n"
              "60 s flights of the paper's hover, all wind and aero on, RK4, no logging),\n"
              "and the same for each standard turbulence model. --campaign: throughput of a\n"
              "1000-run hover campaign on 1 and on all cores. --batch: vehicle-steps per second\n"
-             "of batches of N (256) vehicles at each lane width and on 1 .. all cores, beside\n"
+             "of batches of N (64) vehicles at each lane width and on 1 .. all cores, beside\n"
              "the single-vehicle step, in one run (--reps rounds, default 15).\n");
       return 0;
     } else {

@@ -34,15 +34,15 @@ static void* bjob_run(void* arg) {
   double t0, t1;
   if (j->width == 0) {
     qw_data d;
-    long per = j->steps / 8 > 0 ? j->steps / 8 : 1;  // 8 flights of the same total length
+    int flights = j->n < 8 ? j->n : 8;  // whole flights, as the batch flies them
     t0 = qwio_now_s();
-    for (int k = 0; k < 8; k++) {
-      qw_reset(j->m, &d, seeds[k % j->n]);
-      for (long i = 0; i < per * j->n / 8; i++) qw_step(j->m, &d);
+    for (int k = 0; k < flights; k++) {
+      qw_reset(j->m, &d, seeds[k]);
+      for (long i = 0; i < j->steps; i++) qw_step(j->m, &d);
       j->sink += d.body.pos[0];
     }
     t1 = qwio_now_s();
-    j->rate = (double)(per * j->n / 8) * 8.0 / (t1 - t0);
+    j->rate = (double)j->steps * flights / (t1 - t0);
   } else {
     qw_batch* b = qw_batch_new(j->m, j->n, j->width, NULL, 0);
     if (!b) {
@@ -85,7 +85,7 @@ int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
     fprintf(stderr, "quadwind-bench: %s\n", err);
     return 1;
   }
-  long steps = (long)(seconds / m.scenario.dt + 0.5);
+  long steps = (long)((seconds > 0.0 ? seconds : m.scenario.duration) / m.scenario.dt + 0.5);
   int have = qw_batch_widths(), cores = qwc_ncores();
   if (cores > 64) cores = 64;
   enum { MAXR = 32, MAXV = 4 + 64 };
@@ -107,8 +107,9 @@ int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
     qsort(r[v], (size_t)reps, sizeof r[v][0], cmpd);
     med[v] = r[v][reps / 2];
   }
-  fprintf(out, "model: paper hover, everything on (as quadwind-bench); batches of %d vehicles, "
-               "%g s of flight per measurement, median of %d rounds\n", n, seconds, reps);
+  fprintf(out, "model: paper hover, everything on (as quadwind-bench); whole %g s flights, "
+               "batches of %d vehicles, qw_step on up to 8 flights; median of %d rounds\n",
+          (double)steps * m.scenario.dt, n, reps);
   fprintf(out, "single_vehicle_steps_per_second: %.0f (qw_step, one core)\n", med[0]);
   for (int v = 1; v < nv; v++) {
     if (threads[v] == 1)

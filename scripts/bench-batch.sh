@@ -9,7 +9,7 @@ B=${1:-build} A=${2:-} R=${3:-7}
 [ -x "$B/quadwind-bench" ] || { echo "bench-batch: build $B/quadwind-bench first" >&2; exit 2; }
 anchor() { "$A" 3000000 double | sed -n 's/.*l2f_steps_per_second: \([0-9.e+]*\).*/\1/p'; }
 a1=""; [ -n "$A" ] && a1=$(anchor)
-out=$("$B/quadwind-bench" --reps "$R" --batch 256)
+out=$("$B/quadwind-bench" --reps "$R" --batch 64)
 a2=""; [ -n "$A" ] && a2=$(anchor)
 echo "$out"
 if [ -n "$A" ]; then
