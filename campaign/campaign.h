@@ -17,8 +17,12 @@
 
 // a campaign of more runs than this needs --force
 #define QWC_SWEEP_MAX_RUNS 100000LL
-// and never more than this (the collector keeps one record per run in memory)
-#define QWC_SWEEP_HARD_MAX_RUNS 50000000LL
+// and never more than this: nothing in memory grows with the runs (a bounded
+// reorder window, aggregates streamed), so this only keeps run indices, counts
+// and the files' sizes far from any limit (docs/campaigns.md, "Limits")
+#define QWC_SWEEP_HARD_MAX_RUNS 1000000000000LL
+// values of one sweep (each is kept in memory, with its text)
+#define QWC_SWEEP_MAX_VALUES 1000000LL
 #define QWC_SWEEP_MAX_AXES 16
 
 // ---------------------------------------------------------------- per-run statistics
@@ -65,7 +69,28 @@ typedef struct qwc_agg {
 } qwc_agg;
 
 // aggregate the finite values among x[0], x[stride], ..., x[(n-1)*stride], in order
+// (one pass, as qwc_acc_add)
 void qwc_aggregate(const double* x, int64_t n, size_t stride, qwc_agg* out);
+
+// the running state of one aggregate: finite values seen, their mean and the
+// sum of squared deviations (Welford), updated one value at a time
+typedef struct qwc_acc {
+  int64_t n;
+  double mean, m2;
+} qwc_acc;
+// add v (ignored unless finite)
+void qwc_acc_add(qwc_acc* a, double v);
+// the aggregate of what was added; *tq, *tq_df cache the last t quantile (start: -1)
+void qwc_acc_result(const qwc_acc* a, qwc_agg* out, double* tq, int64_t* tq_df);
+
+// what aggregate.csv says of one parameter point, gathered run by run
+typedef struct qwc_point_acc {
+  int64_t runs, diverged;
+  double tsum, tmin;       // divergence times: sum and minimum (NaN: none yet)
+  qwc_acc st[QWC_NSTAT];   // statistics over the runs that did not diverge
+} qwc_point_acc;
+void qwc_point_acc_reset(qwc_point_acc* a);
+void qwc_point_acc_add(qwc_point_acc* a, const qwc_rec* r);
 
 // the 0.975 quantile of Student's t with df degrees of freedom (df >= 1)
 double qwc_t975(int64_t df);
@@ -127,6 +152,12 @@ int qwc_campaign_parse_row_tail(const qwc_campaign* c, const char* tail, qwc_rec
 // aggregate.csv and aggregate.json from all runs (recs[i].run == i for all i)
 int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
                                  FILE* json);
+// the same as a stream: the headers, then each point in order as its runs are
+// all in (tq, tq_df: a t-quantile cache, start -1), then the end of the JSON
+void qwc_campaign_agg_begin(const qwc_campaign* c, FILE* csv, FILE* json);
+void qwc_campaign_agg_point(const qwc_campaign* c, int64_t point, const qwc_point_acc* a,
+                            FILE* csv, FILE* json, double* tq, int64_t* tq_df);
+void qwc_campaign_agg_end(FILE* json);
 // campaign.json: what the campaign is, with its fingerprint
 int qwc_campaign_write_manifest(const qwc_campaign* c, FILE* f);
 // the base scenario, every parameter (libconfig syntax)
@@ -137,11 +168,13 @@ int qwc_campaign_write_base(const qwc_campaign* c, FILE* f);
 typedef struct qwc_exec {
   const qwc_campaign* c;
   int jobs;                      // worker threads in this process (>= 1)
-  const uint8_t* done;           // bitmap of runs already done (bit i: run i), or NULL;
-                                 // read on rank 0 only and sent to the others
+  int64_t first;                 // the runs before it are done: fly first, first + 1, ...
+                                 // (read on rank 0 only and sent to the others)
   atomic_int* stop;              // set non-zero to stop (finished runs are kept); may be
                                  // set from a signal handler (atomic_int is lock-free)
   // called on the main thread of rank 0 for each finished run, one at a time
+  // and in run order (first, first + 1, ...): records finished out of order
+  // wait in a bounded reorder window (docs/campaigns.md, "Memory")
   int (*on_rec)(void* ctx, const qwc_rec* r);
   // called on the main thread of rank 0 about every 100 ms
   void (*on_tick)(void* ctx);
@@ -151,7 +184,7 @@ typedef struct qwc_exec {
   uint64_t steps;
 } qwc_exec;
 
-// fly every run not in e->done, on e->jobs threads in this process and, if MPI
+// fly every run from e->first on, on e->jobs threads in this process and, if MPI
 // is running, on every rank. Collective over MPI ranks. 0, 1 if stopped, or -1
 // with a message (e.g. on_rec failed).
 int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz);
@@ -174,47 +207,80 @@ void qwc_mpi_bcast_bytes(const qwc_mpi* mp, void* buf, size_t n);
 int qwc_ncores(void);
 
 // ---------------------------------------------------------------- the results folder
-// runs.csv written as runs finish (one row each, flushed), resumed from after
-// an interruption, and at the end rewritten in run order beside aggregate.csv
-// and aggregate.json; campaign.json and base.cfg say what the campaign was.
+// The runs reach the folder in run order and leave memory at once: a row of
+// runs.csv and/or of runs.h5, and their parameter point's running aggregate,
+// whose row goes to aggregate.csv.part / aggregate.json.part once the point's
+// last seed is in. A checkpoint (DIR/checkpoint) every N runs or T seconds
+// says how far the files are whole; --resume starts from it. At the end the
+// parts become aggregate.csv and aggregate.json. campaign.json and base.cfg
+// say what the campaign was. Nothing here grows with the number of runs.
+
+// what the folder holds (--format)
+enum { QWC_FMT_CSV = 1, QWC_FMT_HDF5 = 2, QWC_FMT_BOTH = 3 };
+
+// 1 if this build writes runs.h5
+int qwc_hdf5_available(void);
+
+struct qwc_h5;
 
 typedef struct qwc_results {
   const qwc_campaign* c;
   char dir[1024];
-  char runs_path[1200];
-  qwc_rec* recs;      // one per run, indexed by run
-  uint8_t* done;      // bitmap of the runs with a record
-  int64_t ndone;      // runs with a record (earlier invocations + this one)
-  int64_t nresumed;   // from runs.csv at the start
+  char runs_path[1200];   // DIR/runs.csv
+  char h5_path[1200];     // DIR/runs.h5
+  int format;             // QWC_FMT_*, set by qwc_results_open
+  int64_t ndone;          // runs 0 .. ndone - 1 are in the files; the next is run ndone
+  int64_t nresumed;       // of them, from earlier invocations
   int64_t ndiverged;
-  int64_t session;    // finished in this invocation
-  uint64_t steps;     // flown in this invocation
-  FILE* runs;         // runs.csv, appending
+  int64_t session;        // written in this invocation
+  uint64_t steps;         // flown in this invocation
+  int finished;           // the folder held a finished campaign: nothing to write
+  int restarted;          // --resume found runs.h5 alone and no checkpoint: flying again from 0
+  FILE* runs;             // runs.csv, appended
+  struct qwc_h5* h5;      // runs.h5, appended
+  FILE* agg_csv;          // aggregate.csv.part, a row per finished point
+  FILE* agg_json;         // aggregate.json.part
+  int tail_done;          // aggregate.json.part is complete (its closing brackets written)
+  qwc_point_acc acc;      // the point being gathered
+  double tq;              // t(0.975, tq_df), cached
+  int64_t tq_df;
+  uint64_t gen;           // the number of the last checkpoint
+  int64_t ckpt_runs;      // ndone at the last checkpoint
+  double ckpt_t, flush_t; // when the last checkpoint was written, and runs.csv flushed
+  int64_t ckpt_every;     // a checkpoint every this many runs (QUADWIND_CHECKPOINT_RUNS)
+  double ckpt_every_s;    // or seconds (QUADWIND_CHECKPOINT_SECONDS)
+  double write_s;         // seconds spent writing: rows, aggregates, checkpoints
+  int64_t ncheckpoints;   // written in this invocation
   char* line;
   size_t line_sz;
-  int io_failed;      // appending a row failed: io_err says why
+  int io_failed;          // a write failed: io_err says why
   char io_err[512];
-  int lock_fd;        // DIR/.lock, held (fcntl lock) from open to free, if locked
+  int lock_fd;            // DIR/.lock, held (fcntl lock) from open to free, if locked
   int locked;
 } qwc_results;
 
-// memory for the records of every run of c, results in dir; 0, -1 with
-// "out of memory for N run records", or -2 if dir is empty or does not fit
-// in dir[] (never cut: the files would go to another folder)
+// results of c in dir; 0, -1 out of memory, or -2 if dir is empty or does not
+// fit in dir[] (never cut: the files would go to another folder)
 int qwc_results_init(qwc_results* k, const qwc_campaign* c, const char* dir, char* err,
                      size_t err_sz);
 // open the folder for this invocation, locked (DIR/.lock, held until
-// qwc_results_free; another campaign holding it: 2, naming its pid): resume (the same campaign's runs.csv
-// read back; a half-written last row dropped) or start (campaign.json, base.cfg
-// and a runs.csv with its header; where a campaign is already, only with
+// qwc_results_free; another campaign holding it: 2, naming its pid): resume
+// (from DIR/checkpoint, or else by reading runs.csv back; format 0: the
+// folder's, another than the folder's: 2) or start (campaign.json, base.cfg,
+// the files of format, 0 meaning CSV; where a campaign is already, only with
 // force). 0; 2 bad input; 1 cannot write. Message in err.
-int qwc_results_open(qwc_results* k, int resume, int force, char* err, size_t err_sz);
-// keep a finished run (an on_rec of qwc_exec; ctx is the qwc_results): its
-// record, and its row appended to runs.csv. 0, or -1 with io_failed set.
+int qwc_results_open(qwc_results* k, int resume, int force, int format, char* err,
+                     size_t err_sz);
+// the next run (an on_rec of qwc_exec; ctx is the qwc_results; r->run ==
+// ndone): its rows, its point's aggregate, a checkpoint when due. 0, or -1
+// with io_failed set.
 int qwc_results_add(void* ctx, const qwc_rec* r);
-// close runs.csv; 0, or -1 with the message (io_err if a row failed)
+// about every 100 ms: runs.csv's rows to the operating system, a checkpoint when due
+void qwc_results_tick(qwc_results* k);
+// the files closed (runs.h5 a whole HDF5 file) and a checkpoint of where
+// they are; 0, or -1 with the message (io_err if a write failed)
 int qwc_results_close(qwc_results* k, char* err, size_t err_sz);
-// every run has a record: runs.csv in run order, aggregate.csv, aggregate.json
+// every run is in: aggregate.csv, then aggregate.json (after qwc_results_close)
 int qwc_results_finish(qwc_results* k, char* err, size_t err_sz);
 void qwc_results_free(qwc_results* k);
 

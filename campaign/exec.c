@@ -1,6 +1,8 @@
 // quadwind campaign: running the flights. Worker threads take runs one at a
 // time and push each finished record into a bounded queue; the main thread
-// drains it. Without MPI (or on rank 0) the workers share an atomic counter
+// drains it. On rank 0 the records pass through a bounded reorder window and
+// reach the caller in run order; no run is handed out that would not fit in
+// it, so the memory is that window's, whatever the number of runs. Without MPI (or on rank 0) the workers share an atomic counter
 // over the list of pending runs. In an MPI build rank 0 also hands out blocks
 // of that list on request (exec_mpi.c: smaller blocks as the end nears, so
 // ranks of unequal speed finish together); the other ranks' main threads ask
@@ -42,17 +44,37 @@ void qwc_pool_check_stop(qwc_pool* sh) {
   if (sh->stop && atomic_load(sh->stop) && !atomic_load(&sh->halt)) qwc_pool_halt(sh);
 }
 
-// the next position of list to fly, or -1 when there is none (or we stop)
+int qwc_pool_window_wait(qwc_pool* sh, int64_t last) {
+  if (last < atomic_load(&sh->limit)) return 0;
+  pthread_mutex_lock(&sh->mu);
+  atomic_fetch_add(&sh->waiting, 1);
+  while (last >= atomic_load(&sh->limit) && !qwc_pool_stopping(sh))
+    pthread_cond_wait(&sh->more, &sh->mu);
+  atomic_fetch_sub(&sh->waiting, 1);
+  pthread_mutex_unlock(&sh->mu);
+  return qwc_pool_stopping(sh);
+}
+
+// the next position of the pending list to fly, or -1 when there is none (or we stop)
 static int64_t take(qwc_pool* sh) {
   if (qwc_pool_stopping(sh)) return -1;
   if (sh->local) {
     int64_t j = atomic_fetch_add(&sh->next, 1);
-    return j < sh->nlist ? j : -1;
+    return j < sh->nlist && !qwc_pool_window_wait(sh, j) ? j : -1;
   }
+  // the blocks rank 0 granted lie inside its window already
   pthread_mutex_lock(&sh->mu);
-  while (sh->taken >= sh->avail && !sh->exhausted && !qwc_pool_stopping(sh))
+  while (sh->ngrants == 0 && !sh->exhausted && !qwc_pool_stopping(sh))
     pthread_cond_wait(&sh->more, &sh->mu);
-  int64_t j = sh->taken < sh->avail && !qwc_pool_stopping(sh) ? sh->mine[sh->taken++] : -1;
+  int64_t j = -1;
+  if (sh->ngrants > 0 && !qwc_pool_stopping(sh)) {
+    j = sh->gstart[sh->ghead]++;
+    sh->queued--;
+    if (--sh->gcount[sh->ghead] == 0) {
+      sh->ghead = (sh->ghead + 1) % QWC_GRANTS;
+      sh->ngrants--;
+    }
+  }
   pthread_mutex_unlock(&sh->mu);
   return j;
 }
@@ -64,7 +86,7 @@ static void* worker(void* arg) {
   for (;;) {
     int64_t j = take(sh);
     if (j < 0) break;
-    int64_t run = sh->list[j];
+    int64_t run = qwc_pool_run(sh, j);
     int64_t point = run / sh->c->seeds;
     if (point != cur) {
       char err[512];
@@ -120,47 +142,53 @@ int qwc_pool_drain(qwc_pool* sh, qwc_rec* out, int max, double wait_s, int* aliv
 
 void qwc_deliver(qwc_exec* e, qwc_pool* sh, const qwc_rec* recs, int n, int* cb_failed) {
   for (int i = 0; i < n; i++) {
+    int64_t pos = recs[i].run - sh->first;
+    // every position handed out lies in [wpos, wpos + wcap): it has its slot
+    if (pos < sh->wpos || pos >= sh->wpos + sh->wcap || sh->wfull[pos % sh->wcap]) continue;
     e->finished++;
     e->steps += recs[i].steps;
-    if (!*cb_failed && e->on_rec && e->on_rec(e->ctx, &recs[i])) {
+    sh->win[pos % sh->wcap] = recs[i];
+    sh->wfull[pos % sh->wcap] = 1;
+  }
+  int64_t w0 = sh->wpos;
+  while (sh->wpos < sh->nlist && sh->wfull[sh->wpos % sh->wcap]) {
+    int64_t slot = sh->wpos % sh->wcap;
+    if (!*cb_failed && e->on_rec && e->on_rec(e->ctx, &sh->win[slot])) {
       *cb_failed = 1;
       qwc_pool_halt(sh);
     }
+    sh->wfull[slot] = 0;
+    sh->wpos++;
+  }
+  if (sh->wpos == w0) return;
+  atomic_store(&sh->limit, sh->wpos + sh->wcap);
+  if (atomic_load(&sh->waiting)) {
+    pthread_mutex_lock(&sh->mu);
+    pthread_cond_broadcast(&sh->more);
+    pthread_mutex_unlock(&sh->mu);
   }
 }
 
 // ---------------------------------------------------------------- execute
 
-// the runs not in done (rank 0's bitmap, shared with every rank), in run order
-static int64_t* pending_runs(const qwc_ranks* rk, const qwc_exec* e, int64_t* n) {
-  int64_t runs = e->c->runs;
-  size_t nbytes = (size_t)((runs + 7) / 8);
-  uint8_t* done = calloc(nbytes ? nbytes : 1, 1);
-  if (!done) return NULL;
-  if (rk->rank == 0 && e->done) memcpy(done, e->done, nbytes);
-  qwc_ranks_share(rk, done, nbytes);
-  int64_t npend = 0;
-  for (int64_t i = 0; i < runs; i++)
-    if (!(done[i >> 3] & (1u << (i & 7)))) npend++;
-  int64_t* list = malloc((size_t)(npend > 0 ? npend : 1) * sizeof *list);
-  if (list) {
-    int64_t k = 0;
-    for (int64_t i = 0; i < runs; i++)
-      if (!(done[i >> 3] & (1u << (i & 7)))) list[k++] = i;
-  }
-  free(done);
-  *n = npend;
-  return list;
+// the reorder window: twice what can be in flight at once, over every rank
+// (each thread's block, its rank's queue, the batch on its way to rank 0 and
+// the positions granted ahead of its threads), so that the hand-out rarely
+// waits for it
+static int64_t window_records(int64_t total_jobs, int ranks) {
+  int64_t w = 2 * (total_jobs * (QWC_BLOCK + 5) + (int64_t)ranks * (QWC_QCAP + QWC_BATCH));
+  return w < QWC_WINDOW_MIN ? QWC_WINDOW_MIN : w;
 }
 
-static void pool_init(qwc_pool* sh, const qwc_campaign* c, const int64_t* list, int64_t nl,
-                      int local, int64_t* mine, atomic_int* stop) {
+static void pool_init(qwc_pool* sh, const qwc_campaign* c, int64_t first, int local,
+                      atomic_int* stop) {
   sh->c = c;
-  sh->list = list;
-  sh->nlist = nl;
+  sh->first = first;
+  sh->nlist = c->runs - first;
   sh->local = local;
-  sh->mine = mine;
   atomic_init(&sh->next, 0);
+  atomic_init(&sh->limit, sh->wcap);
+  atomic_init(&sh->waiting, 0);
   atomic_init(&sh->halt, 0);
   sh->stop = stop;
   pthread_condattr_t ca;
@@ -242,18 +270,24 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   qwc_ranks_open(&rk);
   e->finished = 0;
   e->steps = 0;
-  int64_t nl = 0;
-  int64_t* list = pending_runs(&rk, e, &nl);
+  int jobs = e->jobs < 1 ? 1 : e->jobs;
+  int64_t first = e->first < 0 ? 0 : e->first > e->c->runs ? e->c->runs : e->first, total = 0;
+  qwc_ranks_share(&rk, &first, jobs, &total);
   qwc_pool* sh = calloc(1, sizeof *sh);
   qwc_rec* batch = malloc(QWC_BATCH * sizeof *batch);
-  int64_t* mine = rk.rank > 0 ? malloc((size_t)(nl > 0 ? nl : 1) * sizeof *mine) : NULL;
-  if (!list || !sh || !batch || (rk.rank > 0 && !mine)) {
-    free(list), free(sh), free(batch), free(mine);
+  if (sh && rk.rank == 0) {
+    sh->wcap = window_records(total, rk.size);
+    sh->win = malloc((size_t)sh->wcap * sizeof *sh->win);
+    sh->wfull = calloc((size_t)sh->wcap, 1);
+  }
+  if (!sh || !batch || (rk.rank == 0 && (!sh->win || !sh->wfull))) {
+    if (sh) free(sh->win), free(sh->wfull);
+    free(sh), free(batch);
     qwio_set_err(err, err_sz, "out of memory");
     return -1;
   }
-  pool_init(sh, e->c, list, nl, rk.rank == 0, mine, e->stop);
-  int jobs = e->jobs < 1 ? 1 : e->jobs;
+  pool_init(sh, e->c, first, rk.rank == 0, e->stop);
+  int64_t nl = sh->nlist;
   if (jobs > nl) jobs = nl > 0 ? (int)nl : 0;
   pthread_t* th = calloc((size_t)(jobs > 0 ? jobs : 1), sizeof *th);
   int started = start_workers(sh, th, jobs);
@@ -278,9 +312,9 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   free(th);
   rc = outcome(sh, rc, cb_failed, err, err_sz);
   pool_destroy(sh);
+  free(sh->win);
+  free(sh->wfull);
   free(sh);
-  free(list);
-  free(mine);
   free(batch);
   return rc;
 }

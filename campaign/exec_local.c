@@ -26,8 +26,9 @@ void qwc_ranks_open(qwc_ranks* rk) {
 }
 
 // one rank: nothing to share, serve or wait for
-void qwc_ranks_share(const qwc_ranks* rk, uint8_t* done, size_t nbytes) {
-  (void)rk, (void)done, (void)nbytes;
+void qwc_ranks_share(const qwc_ranks* rk, int64_t* first, int jobs, int64_t* total) {
+  (void)rk, (void)first;
+  *total = jobs;
 }
 int qwc_ranks_serve_begin(qwc_ranks* rk) { return (void)rk, 0; }
 void qwc_ranks_serve(qwc_ranks* rk, qwc_pool* sh, qwc_exec* e, int* cb_failed) {

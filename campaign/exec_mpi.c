@@ -1,7 +1,8 @@
 // quadwind campaign: the ranks of an MPI build (-DQUADWIND_MPI=ON; exec_local.c
 // without MPI). Rank 0 flies runs itself and hands out blocks of the pending
 // list on request, smaller as the end nears (at most an (2 x ranks)th of what
-// is left), so ranks of unequal speed finish together. The other ranks ask for
+// is left), so ranks of unequal speed finish together, and never past its
+// reorder window (a request waits for room). The other ranks ask for
 // a block when their threads are about to run dry, send their records in
 // batches, and stop when rank 0 says so. Messages are raw bytes of fixed
 // structs: every rank runs the same build.
@@ -67,6 +68,7 @@ typedef struct serve {
   MPI_Request* reqs;  // stop and final messages
   MPI_Request* greq;  // the grant in flight to each rank
   int64_t (*gbuf)[2];
+  int64_t* defer;     // a request waiting for room in the window: what it asked (0: none)
   int nreq;
   qwc_rec* rbuf;      // records received
 } serve;
@@ -83,10 +85,14 @@ void qwc_ranks_open(qwc_ranks* rk) {
   MPI_Comm_size(MPI_COMM_WORLD, &rk->size);
 }
 
-void qwc_ranks_share(const qwc_ranks* rk, uint8_t* done, size_t nbytes) {
+void qwc_ranks_share(const qwc_ranks* rk, int64_t* first, int jobs, int64_t* total) {
+  *total = jobs;
   if (rk->size < 2) return;
-  qwc_mpi mp = {1, rk->rank, rk->size, 1};
-  qwc_mpi_bcast_bytes(&mp, done, nbytes);
+  long long f = *first, j = jobs, t = 0;
+  MPI_Bcast(&f, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  MPI_Allreduce(&j, &t, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  *first = f;
+  *total = t;
 }
 
 int qwc_ranks_serve_begin(qwc_ranks* rk) {
@@ -96,30 +102,43 @@ int qwc_ranks_serve_begin(qwc_ranks* rk) {
   s->reqs = calloc(2 * (size_t)rk->size, sizeof(MPI_Request));
   s->greq = malloc((size_t)rk->size * sizeof(MPI_Request));
   s->gbuf = calloc((size_t)rk->size, sizeof *s->gbuf);
+  s->defer = calloc((size_t)rk->size, sizeof *s->defer);
   s->rbuf = malloc(QWC_BATCH * sizeof *s->rbuf);
   for (int r = 0; s->greq && r < rk->size; r++) s->greq[r] = MPI_REQUEST_NULL;
-  return s->reqs && s->greq && s->gbuf && s->rbuf ? 0 : -1;
+  return s->reqs && s->greq && s->gbuf && s->defer && s->rbuf ? 0 : -1;
 }
 
-// a request for work from src: a block of the list, what was asked, at most an
-// (2 x ranks)th of what is left, at least one run
-static void grant(qwc_ranks* rk, serve* s, qwc_pool* sh, int src) {
-  int64_t want[2];
-  MPI_Recv(want, (int)sizeof want, MPI_BYTE, src, TAG_REQUEST, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+// answer src's request for want runs: a block of the list, at most an (2 x
+// ranks)th of what is left and what fits in the reorder window, at least one
+// run; none (count 0) when nothing is left or the pool stops. 0, or 1 if the
+// window is full (the request waits)
+static int grant(qwc_ranks* rk, serve* s, qwc_pool* sh, int src, int64_t want) {
   int64_t start = 0, count = 0, nl = sh->nlist;
   if (!qwc_pool_stopping(sh)) {
-    int64_t left = nl - atomic_load(&sh->next);
-    int64_t k = left / (2 * rk->size);
-    if (k > want[0]) k = want[0];
-    if (k < 1) k = 1;
-    start = atomic_fetch_add(&sh->next, k);
-    count = start < nl ? (start + k <= nl ? k : nl - start) : 0;
+    int64_t at = atomic_load(&sh->next);
+    for (;;) {
+      if (at >= nl) break;
+      int64_t room = atomic_load(&sh->limit) - at;
+      if (room <= 0) return 1;
+      int64_t k = (nl - at) / (2 * rk->size);
+      if (k > want) k = want;
+      if (k > room) k = room;
+      if (k < 1) k = 1;
+      if (at + k > nl) k = nl - at;
+      // the local workers take from next too
+      if (atomic_compare_exchange_weak(&sh->next, &at, at + k)) {
+        start = at;
+        count = k;
+        break;
+      }
+    }
   }
   if (s->greq[src] != MPI_REQUEST_NULL) MPI_Wait(&s->greq[src], MPI_STATUS_IGNORE);
   s->gbuf[src][0] = start;
   s->gbuf[src][1] = count;
   MPI_Isend(s->gbuf[src], (int)sizeof s->gbuf[src], MPI_BYTE, src, TAG_GRANT, MPI_COMM_WORLD,
             &s->greq[src]);
+  return 0;
 }
 
 void qwc_ranks_serve(qwc_ranks* rk, qwc_pool* sh, qwc_exec* e, int* cb_failed) {
@@ -131,7 +150,11 @@ void qwc_ranks_serve(qwc_ranks* rk, qwc_pool* sh, qwc_exec* e, int* cb_failed) {
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
     if (!flag) break;
     if (st.MPI_TAG == TAG_REQUEST) {
-      grant(rk, s, sh, st.MPI_SOURCE);
+      int64_t want[2];
+      MPI_Recv(want, (int)sizeof want, MPI_BYTE, st.MPI_SOURCE, TAG_REQUEST, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      if (want[0] < 1) want[0] = 1;
+      if (grant(rk, s, sh, st.MPI_SOURCE, want[0])) s->defer[st.MPI_SOURCE] = want[0];
       continue;
     }
     int bytes = 0;
@@ -141,6 +164,9 @@ void qwc_ranks_serve(qwc_ranks* rk, qwc_pool* sh, qwc_exec* e, int* cb_failed) {
     qwc_deliver(e, sh, s->rbuf, bytes / (int)sizeof *s->rbuf, cb_failed);
     if (st.MPI_TAG == TAG_DONE) s->ranks_done++;
   }
+  // the requests that waited for room in the window
+  for (int r = 1; r < rk->size; r++)
+    if (s->defer[r] && !grant(rk, s, sh, r, s->defer[r])) s->defer[r] = 0;
   if (!s->stop_sent && qwc_pool_stopping(sh)) {
     static const int64_t one[2] = {1, 0};
     for (int r = 1; r < rk->size; r++)
@@ -171,8 +197,16 @@ static void take_grants(qwc_pool* sh, int* asked) {
     }
     *asked = 0;
     pthread_mutex_lock(&sh->mu);
-    for (int64_t k = 0; k < msg[1]; k++) sh->mine[sh->avail++] = msg[0] + k;
-    if (msg[1] == 0) sh->exhausted = 1;
+    if (msg[1] > 0) {
+      // ask_for_work leaves room for it
+      int t = (sh->ghead + sh->ngrants) % QWC_GRANTS;
+      sh->gstart[t] = msg[0];
+      sh->gcount[t] = msg[1];
+      sh->ngrants++;
+      sh->queued += msg[1];
+    } else {
+      sh->exhausted = 1;
+    }
     pthread_cond_broadcast(&sh->more);
     pthread_mutex_unlock(&sh->mu);
   }
@@ -181,10 +215,10 @@ static void take_grants(qwc_pool* sh, int* asked) {
 // a worker rank: ask rank 0 for more before the threads run dry
 static void ask_for_work(qwc_pool* sh, int jobs, int* asked) {
   pthread_mutex_lock(&sh->mu);
-  int64_t queued = sh->avail - sh->taken;
-  int dry = sh->exhausted;
+  int64_t queued = sh->queued;
+  int dry = sh->exhausted, full = sh->ngrants >= QWC_GRANTS;
   pthread_mutex_unlock(&sh->mu);
-  if (dry || *asked || queued > jobs || qwc_pool_stopping(sh)) return;
+  if (dry || full || *asked || queued > jobs || qwc_pool_stopping(sh)) return;
   int64_t want[2] = {4 * (int64_t)(jobs > 0 ? jobs : 1), 0};
   MPI_Send(want, (int)sizeof want, MPI_BYTE, 0, TAG_REQUEST, MPI_COMM_WORLD);
   *asked = 1;
@@ -246,6 +280,7 @@ void qwc_ranks_close(qwc_ranks* rk) {
     free(s->reqs);
     free(s->greq);
     free(s->gbuf);
+    free(s->defer);
     free(s->rbuf);
     free(s);
   }

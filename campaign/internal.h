@@ -55,9 +55,6 @@ int qwc_campaign_runs_header_v(const qwc_campaign* c, FILE* f, int units);
 int qwc_axis_apply(const qwc_axis* a, int vi, qw_model* m, char* msg, size_t msz);
 // the value index of sweep k at parameter point `point`
 int qwc_axis_index(const qwc_campaign* c, int64_t point, int k);
-// qwc_aggregate with the t quantile of the last df kept in *tq, *tq_df (start: -1)
-void qwc_aggregate_cached(const double* x, int64_t n, size_t stride, qwc_agg* out, double* tq,
-                          int64_t* tq_df);
 
 // parsing a sweep (parse_axis.c): sweep entry e (index idx) of file into a
 struct config_setting_t;

@@ -151,33 +151,35 @@ typedef struct point_agg {
   qwc_agg st[QWC_NSTAT];
 } point_agg;
 
-static void aggregate_point(const qwc_campaign* c, const qwc_rec* recs, int64_t point,
-                            double* buf, double* tq_cache, int64_t* tq_df, point_agg* a) {
-  int64_t n = c->seeds, first = point * c->seeds;
-  a->runs = n;
-  a->diverged = 0;
-  double tsum = 0.0;
-  a->tdiv_min = NAN;
-  for (int64_t i = 0; i < n; i++) {
-    const qwc_rec* r = &recs[first + i];
-    if (r->diverged) {
-      a->diverged++;
-      tsum += r->t_div;
-      if (!(r->t_div >= a->tdiv_min)) a->tdiv_min = r->t_div;
-    }
+void qwc_point_acc_reset(qwc_point_acc* a) {
+  memset(a, 0, sizeof *a);
+  a->tmin = NAN;
+}
+
+void qwc_point_acc_add(qwc_point_acc* a, const qwc_rec* r) {
+  a->runs++;
+  if (r->diverged) {
+    a->diverged++;
+    a->tsum += r->t_div;
+    if (!(r->t_div >= a->tmin)) a->tmin = r->t_div;
+    return;
   }
+  // the statistics over the runs that did not diverge
+  for (int s = 0; s < QWC_NSTAT; s++) qwc_acc_add(&a->st[s], r->v[s]);
+}
+
+static void aggregate_point(const qwc_campaign* c, const qwc_point_acc* pa, double* tq_cache,
+                            int64_t* tq_df, point_agg* a) {
+  int64_t n = pa->runs;
+  a->runs = n;
+  a->diverged = pa->diverged;
+  a->tdiv_min = pa->tmin;
   a->share = (double)a->diverged / (double)n;
   qwc_wilson95(a->diverged, n, &a->share_lo, &a->share_hi);
-  a->tdiv_mean = a->diverged ? tsum / (double)a->diverged : NAN;
-  // statistics over the runs that did not diverge
+  a->tdiv_mean = a->diverged ? pa->tsum / (double)a->diverged : NAN;
   for (int k = 0; k < c->nsel; k++) {
     int s = c->sel[k];
-    int64_t m = 0;
-    for (int64_t i = 0; i < n; i++) {
-      const qwc_rec* r = &recs[first + i];
-      if (!r->diverged) buf[m++] = r->v[s];
-    }
-    qwc_aggregate_cached(buf, m, 1, &a->st[s], tq_cache, tq_df);
+    qwc_acc_result(&pa->st[s], &a->st[s], tq_cache, tq_df);
   }
 }
 
@@ -251,22 +253,33 @@ static void agg_json_entry(const qwc_campaign* c, int64_t p, const point_agg* a,
   fprintf(json, "}}%s\n", p + 1 < c->points ? "," : "");
 }
 
-int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
-                                 FILE* json) {
-  double* buf = malloc((size_t)c->seeds * sizeof *buf);
-  if (!buf) return -1;
-  double tq = NAN;
-  int64_t tq_df = -1;
+void qwc_campaign_agg_begin(const qwc_campaign* c, FILE* csv, FILE* json) {
   agg_csv_header(c, csv);
   agg_json_head(c, json);
+}
+
+void qwc_campaign_agg_point(const qwc_campaign* c, int64_t point, const qwc_point_acc* pa,
+                            FILE* csv, FILE* json, double* tq, int64_t* tq_df) {
+  point_agg a;
+  aggregate_point(c, pa, tq, tq_df, &a);
+  agg_csv_row(c, point, &a, csv);
+  agg_json_entry(c, point, &a, json);
+}
+
+void qwc_campaign_agg_end(FILE* json) { fputs("  ]\n}\n", json); }
+
+int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
+                                 FILE* json) {
+  double tq = NAN;
+  int64_t tq_df = -1;
+  qwc_campaign_agg_begin(c, csv, json);
   for (int64_t p = 0; p < c->points; p++) {
-    point_agg a;
-    aggregate_point(c, recs, p, buf, &tq, &tq_df, &a);
-    agg_csv_row(c, p, &a, csv);
-    agg_json_entry(c, p, &a, json);
+    qwc_point_acc a;
+    qwc_point_acc_reset(&a);
+    for (int64_t i = 0; i < c->seeds; i++) qwc_point_acc_add(&a, &recs[p * c->seeds + i]);
+    qwc_campaign_agg_point(c, p, &a, csv, json, &tq, &tq_df);
   }
-  fputs("  ]\n}\n", json);
-  free(buf);
+  qwc_campaign_agg_end(json);
   return ferror(csv) || ferror(json) ? -1 : 0;
 }
 

@@ -267,10 +267,10 @@ static int step_count(const char* K, const config_setting_t* s, double f, double
     return qwio_fail_at(err, err_sz, file, ln,
                         "%s: range from %g to %g with step %g is empty (the step has the wrong "
                         "sign)", K, f, tv, *sv);
-  if (span > (double)QWC_SWEEP_HARD_MAX_RUNS)
+  if (span > (double)QWC_SWEEP_MAX_VALUES)
     return qwio_fail_at(err, err_sz, file, ln,
                         "%s: range from %g to %g with step %g has more than %lld values", K, f, tv,
-                        *sv, (long long)QWC_SWEEP_HARD_MAX_RUNS);
+                        *sv, (long long)QWC_SWEEP_MAX_VALUES);
   *nv = (int64_t)floor(span + 1e-9) + 1;
   return 0;
 }
@@ -285,9 +285,9 @@ static int given_count(const char* K, const config_setting_t* count, int64_t* nv
   if (*nv < 1)
     return qwio_fail_at(err, err_sz, file, ln, "%s: count must be at least 1 (got %lld)", K,
                         (long long)*nv);
-  if (*nv > QWC_SWEEP_HARD_MAX_RUNS)
+  if (*nv > QWC_SWEEP_MAX_VALUES)
     return qwio_fail_at(err, err_sz, file, ln, "%s: count is more than %lld", K,
-                        (long long)QWC_SWEEP_HARD_MAX_RUNS);
+                        (long long)QWC_SWEEP_MAX_VALUES);
   return 0;
 }
 

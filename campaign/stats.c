@@ -134,30 +134,25 @@ void qwc_wilson95(int64_t k, int64_t n, double* lo, double* hi) {
   *hi = k >= n ? 1.0 : clean(fmin(1.0, centre + half));
 }
 
-void qwc_aggregate_cached(const double* x, int64_t n, size_t stride, qwc_agg* out, double* tq,
-                          int64_t* tq_df) {
-  // two passes in index order: the same inputs always give the same bits
-  int64_t k = 0;
-  double sum = 0.0;
-  for (int64_t i = 0; i < n; i++) {
-    double v = x[(size_t)i * stride];
-    if (isfinite(v)) {
-      sum += v;
-      k++;
-    }
-  }
+void qwc_acc_add(qwc_acc* a, double v) {
+  // Welford's update, one value at a time in run order: the same values in the
+  // same order always give the same bits, and nothing is kept but n, mean, m2
+  if (!isfinite(v)) return;
+  a->n++;
+  double d = v - a->mean;
+  a->mean += d / (double)a->n;
+  a->m2 += d * (v - a->mean);
+}
+
+void qwc_acc_result(const qwc_acc* a, qwc_agg* out, double* tq, int64_t* tq_df) {
+  int64_t k = a->n;
   out->n = k;
   out->mean = out->std = out->ci_lo = out->ci_hi = NAN;
   if (k < 1) return;
-  double mean = sum / (double)k;
+  double mean = a->mean;
   out->mean = clean(mean);
   if (k < 2) return;
-  double ss = 0.0;
-  for (int64_t i = 0; i < n; i++) {
-    double v = x[(size_t)i * stride];
-    if (isfinite(v)) ss += (v - mean) * (v - mean);
-  }
-  double sd = sqrt(ss / (double)(k - 1));
+  double sd = sqrt(a->m2 / (double)(k - 1));
   if (*tq_df != k - 1) {
     *tq_df = k - 1;
     *tq = qwc_t975(k - 1);
@@ -169,7 +164,9 @@ void qwc_aggregate_cached(const double* x, int64_t n, size_t stride, qwc_agg* ou
 }
 
 void qwc_aggregate(const double* x, int64_t n, size_t stride, qwc_agg* out) {
+  qwc_acc a = {0, 0.0, 0.0};
+  for (int64_t i = 0; i < n; i++) qwc_acc_add(&a, x[(size_t)i * stride]);
   double tq = NAN;
   int64_t df = -1;
-  qwc_aggregate_cached(x, n, stride, out, &tq, &df);
+  qwc_acc_result(&a, out, &tq, &df);
 }

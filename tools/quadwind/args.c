@@ -35,7 +35,7 @@ typedef enum vkind { V_NONE, V_TEXT, V_SEED, V_JOBS, V_POSITIVE, V_NONNEG, V_VEC
 
 typedef enum oid {
   O_SET, O_SEED, O_OUT, O_PRESET, O_CASE, O_NO_PLOTS, O_MAX_OUTPUT, O_JOBS, O_RESUME, O_FORCE,
-  O_DRY_RUN, O_DURATION, O_DT, O_RATE, O_AT, O_VEL, O_PATH, O_JSON, O_N
+  O_DRY_RUN, O_FORMAT, O_DURATION, O_DT, O_RATE, O_AT, O_VEL, O_PATH, O_JSON, O_N
 } oid;
 
 static const struct opt {
@@ -56,6 +56,7 @@ static const struct opt {
     [O_RESUME] = {"--resume", NULL, V_NONE, NULL},
     [O_FORCE] = {"--force", NULL, V_NONE, NULL},
     [O_DRY_RUN] = {"--dry-run", NULL, V_NONE, NULL},
+    [O_FORMAT] = {"--format", NULL, V_TEXT, "csv, hdf5 or both"},
     [O_DURATION] = {"--duration", NULL, V_POSITIVE, "a number of seconds above 0"},
     [O_DT] = {"--dt", NULL, V_POSITIVE, "a step in seconds above 0"},
     [O_RATE] = {"--rate", NULL, V_NONNEG, "rows per second, 0 or more"},
@@ -147,6 +148,9 @@ static int take(qwc_args* a, int o, const char* val) {
     case O_PRESET: a->preset = val; return 0;
     case O_CASE: a->aero_case = val; return 0;
     case O_PATH: a->path_file = val; return 0;
+    case O_FORMAT:
+      a->format = val;
+      return strcmp(val, "csv") && strcmp(val, "hdf5") && strcmp(val, "both") ? -1 : 0;
     default: return -1;
   }
 }

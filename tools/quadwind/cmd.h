@@ -45,6 +45,7 @@ typedef struct qwc_args {
   const char* max_output;  // --max-output SIZE (also set as QUADWIND_MAX_OUTPUT)
   int jobs;                // sweep --jobs (0: not given)
   int resume, force, dry;  // sweep --resume, --force, --dry-run
+  const char* format;      // sweep --format csv|hdf5|both (NULL: not given)
   int json;                // params --json
   const char* path_file;   // wind --path
   double duration, dt, rate;  // wind --duration, --dt, --rate (-1: not given)

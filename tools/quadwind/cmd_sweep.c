@@ -1,6 +1,6 @@
-// `quadwind sweep`: run a campaign file, write runs.csv as runs finish, and
-// aggregate.csv / aggregate.json at the end; --resume picks an interrupted
-// campaign up from runs.csv. See docs/campaigns.md. The campaign library does
+// `quadwind sweep`: run a campaign file, write runs.csv (and/or runs.h5) in run
+// order as runs finish, and aggregate.csv / aggregate.json at the end; --resume
+// picks an interrupted campaign up from its checkpoint. See docs/campaigns.md. The campaign library does
 // the work (loading, flying, the results folder); this file is the options,
 // the signals, the progress line and the messages.
 #include <math.h>
@@ -17,11 +17,11 @@
 
 static const char* const usage_sweep =
     "usage: quadwind sweep FILE [--set KEY=VALUE]... [--jobs N] [--out DIR] [--resume]\n"
-    "                           [--force] [--dry-run]\n"
+    "                           [--force] [--dry-run] [--format csv|hdf5|both]\n"
     "\n"
     "Runs the campaign in FILE (docs/campaigns.md): every parameter point of its\n"
     "sweeps, each with its number of seeds, statistics only. Writes DIR/runs.csv\n"
-    "(one row per run, written as each finishes), DIR/aggregate.csv and\n"
+    "(one row per run, in run order as the runs finish), DIR/aggregate.csv and\n"
     "DIR/aggregate.json (mean, std and 95% confidence interval over the seeds of\n"
     "each statistic, and the diverged share, per parameter point), DIR/campaign.json\n"
     "and DIR/base.cfg.\n"
@@ -30,10 +30,12 @@ static const char* const usage_sweep =
     "  --jobs N     worker threads (default: all cores; under MPI, the cores of each\n"
     "               machine shared among its ranks)\n"
     "  --out DIR    output folder (default results/sweep/NAME)\n"
-    "  --resume     continue the campaign in DIR from its runs.csv\n"
+    "  --resume     continue the campaign in DIR from its checkpoint\n"
     "  --force      allow more than 100000 runs, and start over in a DIR that holds\n"
     "               a campaign\n"
     "  --dry-run    check FILE, print the number of runs, fly nothing\n"
+    "  --format F   the per-run results: csv (runs.csv, the default), hdf5 (runs.h5)\n"
+    "               or both; --resume keeps the folder's\n"
     "Exit codes: 0 done (diverged runs are results, not errors), 1 cannot write the\n"
     "results, 2 bad input (or DIR in use by another campaign), 130/143 stopped by\n"
     "SIGINT/SIGTERM (continue with --resume).\n"
@@ -47,7 +49,7 @@ static void on_signal(int sig) { atomic_store(&g_stop, sig); }
 // the options (args.c), FILE required
 static int parse_opts(int argc, char** argv, qwc_args* o, int say) {
   qwc_args_quiet(!say);
-  int rc = qwc_args_get(argc, argv, "sweep", "FILE --set --jobs --out --resume --force --dry-run",
+  int rc = qwc_args_get(argc, argv, "sweep", "FILE --set --jobs --out --resume --force --dry-run --format",
                         usage_sweep, NULL, o);
   qwc_args_quiet(0);
   if (rc >= 0) return rc == 0 ? 1 : -1;
@@ -97,7 +99,10 @@ static void progress(ui* u, int final) {
   fflush(stderr);
 }
 
-static void on_tick(void* ctx) { progress(ctx, 0); }
+static void on_tick(void* ctx) {
+  qwc_results_tick(&((ui*)ctx)->res);
+  progress(ctx, 0);
+}
 
 // ---------------------------------------------------------------- the command
 
@@ -129,7 +134,7 @@ static int fly(ui* u, int jobs, int* sig, double* wall, char* err, size_t err_sz
   memset(&e, 0, sizeof e);
   e.c = u->res.c;
   e.jobs = jobs;
-  e.done = u->res.done;
+  e.first = u->res.ndone;
   e.stop = &g_stop;
   e.on_rec = on_rec;
   e.on_tick = on_tick;
@@ -160,7 +165,8 @@ static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc,
     fprintf(stderr, "quadwind sweep: stopped by %s: %lld of %lld runs done and kept in %s; "
             "continue with: quadwind sweep %s",
             sig == 0 ? "a signal to another rank" : s == SIGTERM ? "SIGTERM" : "SIGINT",
-            (long long)k->ndone, (long long)runs, k->runs_path, o->file);
+            (long long)k->ndone, (long long)runs,
+            k->format & QWC_FMT_CSV ? k->runs_path : k->h5_path, o->file);
     for (int i = 0; i < o->n_sets; i++) fprintf(stderr, " --set '%s'", o->sets[i]);
     fprintf(stderr, " --out %s --resume\n", k->dir);
     return 128 + s;
@@ -179,8 +185,13 @@ static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc,
          (long long)runs, (long long)qwc_campaign_points(c), (long long)qwc_campaign_seeds(c),
          (long long)k->ndiverged);
   if (k->nresumed) printf(", %lld from an earlier invocation", (long long)k->nresumed);
-  printf("\n%lld flown in %.2f s on %s: %.3g vehicle-steps/s\nresults in %s/\n",
-         (long long)k->session, wall, where, wall > 0 ? (double)k->steps / wall : 0.0, k->dir);
+  printf("\n%lld flown in %.2f s on %s: %.3g vehicle-steps/s\n", (long long)k->session, wall,
+         where, wall > 0 ? (double)k->steps / wall : 0.0);
+  printf("results in %s/ (%s%s%s): %.2f s writing (%.1f%% of the time), %lld checkpoint%s\n",
+         k->dir, k->format & QWC_FMT_CSV ? "runs.csv" : "", k->format == QWC_FMT_BOTH ? ", " : "",
+         k->format & QWC_FMT_HDF5 ? "runs.h5" : "", k->write_s,
+         wall > 0 ? 100.0 * k->write_s / wall : 0.0, (long long)k->ncheckpoints,
+         k->ncheckpoints == 1 ? "" : "s");
   return 0;
 }
 
@@ -199,6 +210,15 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   int pr = parse_opts(argc, argv, &o, root);
   if (pr) return pr > 0 ? 0 : 2;
   if (mpi_missing(mp)) return 2;
+  int format = !o.format ? 0 : !strcmp(o.format, "csv") ? QWC_FMT_CSV
+               : !strcmp(o.format, "hdf5") ? QWC_FMT_HDF5 : QWC_FMT_BOTH;
+  if ((format & QWC_FMT_HDF5) && !qwc_hdf5_available()) {
+    if (root)
+      fprintf(stderr, "quadwind sweep: --format %s: this quadwind was built without HDF5 "
+              "(Debian: apt-get install libhdf5-dev, then configure and build again); "
+              "--format csv works\n", o.format);
+    return 2;
+  }
   char err[2048];
   qwc_campaign* c = NULL;
   if (qwc_campaign_load_sets(o.file, o.force, o.sets, o.n_sets, &c, err, sizeof err)) {
@@ -233,8 +253,11 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   if (root) {
     // out of memory: 1; a bad folder name: 2; the folder: 0, 1 or 2
     int ir = qwc_results_init(&u.res, c, dir, err, sizeof err);
-    code = ir == -2 ? 2 : ir ? 1 : qwc_results_open(&u.res, o.resume, o.force, err, sizeof err);
+    code = ir == -2 ? 2 : ir ? 1 : qwc_results_open(&u.res, o.resume, o.force, format, err, sizeof err);
     if (code) fprintf(stderr, "quadwind sweep: %s\n", err);
+    if (!code && u.res.restarted)
+      fprintf(stderr, "quadwind sweep: %s has no checkpoint to resume runs.h5 from: every run "
+              "is flown again\n", dir);
   }
   qwc_mpi_bcast_int(mp, &code);
   if (code == 0) {
