@@ -4,7 +4,7 @@
 # runs.h5 with HDF5 (h5out.c, h5journal.c) where it is found, h5out_none.c
 # otherwise. HDF5 is linked here only: the core needs libm alone.
 add_library(quadwind_campaign STATIC
-  parse.c parse_axis.c exec.c output.c stats.c results.c)
+  parse.c parse_axis.c exec.c output.c fmt17.c stats.c results.c)
 target_include_directories(quadwind_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadwind_campaign PUBLIC quadwind_io Threads::Threads m)
 if(QUADWIND_MPI)

@@ -139,6 +139,9 @@ int qwc_campaign_model(const qwc_campaign* c, int64_t point, qw_model* m, char* 
 
 // ---- output formatting (deterministic: identical text for identical results)
 
+// printf's "%.17g" of v into buf, byte for byte and about ten times faster
+// (fmt17.c; sz >= 32 for the fast path); returns the length
+size_t qwc_fmt17(char* buf, size_t sz, double v);
 // runs.csv header line (with '\n')
 int qwc_campaign_runs_header(const qwc_campaign* c, FILE* f);
 // the deterministic start of run r's row: "run,point,seed_index,seed,values...,"
@@ -249,7 +252,6 @@ typedef struct qwc_results {
   double ckpt_t, flush_t; // when the last checkpoint was written, and runs.csv flushed
   int64_t ckpt_every;     // a checkpoint every this many runs (QUADWIND_CHECKPOINT_RUNS)
   double ckpt_every_s;    // or seconds (QUADWIND_CHECKPOINT_SECONDS)
-  double write_s;         // seconds spent writing: rows, aggregates, checkpoints
   int64_t ncheckpoints;   // written in this invocation
   char* line;
   size_t line_sz;

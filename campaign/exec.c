@@ -232,9 +232,16 @@ static int start_workers(qwc_pool* sh, pthread_t* th, int jobs) {
 static void collect(qwc_exec* e, qwc_pool* sh, qwc_ranks* rk, qwc_rec* batch, int alive,
                     int* cb_failed) {
   double last_tick = qwio_now_s();
+  int n = 0;
   for (;;) {
     qwc_pool_check_stop(sh);
-    int n = qwc_pool_drain(sh, batch, QWC_BATCH, rk->size > 1 ? 0.002 : 0.1, &alive);
+    // records come fast (short flights): a millisecond's nap lets them gather,
+    // rather than a wake-up per record; none: wait for the first
+    if (n > 0 && n < QWC_BATCH) {
+      struct timespec nap = {0, 1000000L};
+      nanosleep(&nap, NULL);
+    }
+    n = qwc_pool_drain(sh, batch, QWC_BATCH, rk->size > 1 ? 0.002 : 0.1, &alive);
     qwc_deliver(e, sh, batch, n, cb_failed);
     if (rk->size > 1) qwc_ranks_serve(rk, sh, e, cb_failed);
     double t = qwio_now_s();

@@ -15,7 +15,7 @@ static int fmt17(char* buf, size_t sz, double v) {
     if (sz) buf[0] = '\0';
     return 0;
   }
-  return snprintf(buf, sz, "%.17g", v + 0.0);
+  return (int)qwc_fmt17(buf, sz, v + 0.0);
 }
 
 // aggregates: %.9g; empty (CSV) or null (JSON) for NaN. Each value of vals
@@ -66,30 +66,82 @@ int qwc_campaign_runs_header_v(const qwc_campaign* c, FILE* f, int units) {
   return ferror(f) ? -1 : 0;
 }
 
-size_t qwc_campaign_row_prefix(const qwc_campaign* c, int64_t run, char* buf, size_t sz) {
+// text appended to a buffer of sz bytes (always terminated; what does not fit is dropped)
+typedef struct sbuf {
+  char* p;
+  size_t n, sz;
+} sbuf;
+
+static void add_s(sbuf* b, const char* s, size_t len) {
+  if (b->n + len >= b->sz) len = b->n + 1 < b->sz ? b->sz - b->n - 1 : 0;
+  memcpy(b->p + b->n, s, len);
+  b->n += len;
+  b->p[b->n] = '\0';
+}
+
+static void add_c(sbuf* b, char ch) { add_s(b, &ch, 1); }
+
+static void add_u(sbuf* b, uint64_t v) {
+  char t[24];
+  int i = 24;
+  do t[--i] = (char)('0' + v % 10); while (v /= 10);
+  add_s(b, t + i, (size_t)(24 - i));
+}
+
+// a %.17g number (nothing for NaN)
+static void add_17(sbuf* b, double v) {
+  if (!isfinite(v)) return;
+  if (b->n + 40 < b->sz) {
+    b->n += qwc_fmt17(b->p + b->n, b->sz - b->n, v + 0.0);
+    return;
+  }
+  char num[40];
+  fmt17(num, sizeof num, v);
+  add_s(b, num, strlen(num));
+}
+
+static size_t row_prefix(const qwc_campaign* c, int64_t run, sbuf* b) {
   int64_t point = run / c->seeds, si = run % c->seeds;
-  size_t n = (size_t)snprintf(buf, sz, "%lld,%lld,%lld,%llu,", (long long)run, (long long)point,
-                              (long long)si, (unsigned long long)qwc_campaign_seed_of(c, run));
-  for (int k = 0; k < c->naxes && n < sz; k++)
-    n += (size_t)snprintf(buf + n, sz - n, "%s,", c->ax[k].vals[qwc_axis_index(c, point, k)].csv);
-  return n < sz ? n : sz - 1;
+  add_u(b, (uint64_t)run);
+  add_c(b, ',');
+  add_u(b, (uint64_t)point);
+  add_c(b, ',');
+  add_u(b, (uint64_t)si);
+  add_c(b, ',');
+  add_u(b, qwc_campaign_seed_of(c, run));
+  add_c(b, ',');
+  for (int k = 0; k < c->naxes; k++) {
+    const char* v = c->ax[k].vals[qwc_axis_index(c, point, k)].csv;
+    add_s(b, v, strlen(v));
+    add_c(b, ',');
+  }
+  return b->n;
+}
+
+size_t qwc_campaign_row_prefix(const qwc_campaign* c, int64_t run, char* buf, size_t sz) {
+  if (!sz) return 0;
+  sbuf b = {buf, 0, sz};
+  buf[0] = '\0';
+  return row_prefix(c, run, &b);
 }
 
 size_t qwc_campaign_format_row(const qwc_campaign* c, const qwc_rec* r, char* buf, size_t sz) {
-  size_t n = qwc_campaign_row_prefix(c, r->run, buf, sz);
-  char num[40];
-  fmt17(num, sizeof num, r->diverged ? r->t_div : NAN);
-  n += (size_t)snprintf(buf + n, sz - n, "%d,%s,%s", r->diverged ? 1 : 0,
-                        qwc_div_code(r->diverged), num);
-  for (int k = 0; k < c->nsel && n < sz; k++) {
-    fmt17(num, sizeof num, r->v[c->sel[k]]);
-    n += (size_t)snprintf(buf + n, sz - n, ",%s", num);
+  if (!sz) return 0;
+  sbuf b = {buf, 0, sz};
+  buf[0] = '\0';
+  row_prefix(c, r->run, &b);
+  add_c(&b, r->diverged ? '1' : '0');
+  add_c(&b, ',');
+  const char* code = qwc_div_code(r->diverged);
+  add_s(&b, code, strlen(code));
+  add_c(&b, ',');
+  if (r->diverged) add_17(&b, r->t_div);
+  for (int k = 0; k < c->nsel; k++) {
+    add_c(&b, ',');
+    add_17(&b, r->v[c->sel[k]]);
   }
-  if (n + 1 < sz) {
-    buf[n++] = '\n';
-    buf[n] = '\0';
-  }
-  return n;
+  add_c(&b, '\n');
+  return b.n;
 }
 
 // one number field; "" is NaN. Returns the end of the field or NULL.

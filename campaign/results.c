@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "h5out.h"
@@ -282,12 +283,10 @@ int qwc_results_add(void* ctx, const qwc_rec* r) {
   qwc_results* k = ctx;
   if (k->io_failed) return -1;
   if (r->run != k->ndone) return 0;  // the executor hands every run once, in order
-  double t0 = qwio_now_s();
   int rc = put(k, r, 1);
   k->session++;
   k->steps += r->steps;
   if (rc == 0 && k->ndone - k->ckpt_runs >= k->ckpt_every) rc = checkpoint(k);
-  k->write_s += qwio_now_s() - t0;
   return rc;
 }
 
@@ -300,12 +299,10 @@ void qwc_results_tick(qwc_results* k) {
     if (fflush(k->runs) != 0) io_fail(k, k->runs_path);
     k->flush_t = t0;
   }
-  k->write_s += qwio_now_s() - t0;
 }
 
 int qwc_results_close(qwc_results* k, char* err, size_t err_sz) {
   if (k->finished) return 0;
-  double t0 = qwio_now_s();
   int changed = k->ndone != k->ckpt_runs;
   if (!k->io_failed && k->h5) {
     // a whole HDF5 file, and a checkpoint that knows it
@@ -326,7 +323,6 @@ int qwc_results_close(qwc_results* k, char* err, size_t err_sz) {
   k->runs = k->agg_csv = k->agg_json = NULL;
   qwc_h5_abort(k->h5);
   k->h5 = NULL;
-  k->write_s += qwio_now_s() - t0;
   if (bad) {
     qwio_set_err(err, err_sz, "%s", k->io_err);
     return -1;
@@ -341,7 +337,6 @@ int qwc_results_close(qwc_results* k, char* err, size_t err_sz) {
 // (and --resume finishes the job)
 int qwc_results_finish(qwc_results* k, char* err, size_t err_sz) {
   if (k->finished) return 0;
-  double t0 = qwio_now_s();
   char pc[1200], pj[1200], fc[1200], fj[1200];
   at(k, "aggregate.csv.part", pc);
   at(k, "aggregate.json.part", pj);
@@ -370,7 +365,6 @@ int qwc_results_finish(qwc_results* k, char* err, size_t err_sz) {
     snprintf(jp, sizeof jp, "%s.journal", k->h5_path);
     remove(jp);  // the file is whole: nothing to undo
   }
-  k->write_s += qwio_now_s() - t0;
   if (bad) {
     qwio_set_err(err, err_sz, "cannot write the aggregates in '%s': %s", k->dir, k->io_err);
     return -1;

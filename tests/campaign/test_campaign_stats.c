@@ -230,6 +230,42 @@ static void sweep_values(void** st) {
   qwc_campaign_free(c);
 }
 
+// qwc_fmt17 is printf's %.17g, byte for byte: random bit patterns, every
+// decade, numbers near powers of ten and of two, subnormals, whole numbers
+static void fmt17_is_printf(void** st) {
+  (void)st;
+  uint64_t x = 0x9E3779B97F4A7C15ULL;
+  char a[64], b[64];
+  long fast = 0;
+  for (long i = 0; i < 3000000; i++) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    double v;
+    switch (i % 6) {
+      case 0: memcpy(&v, &x, sizeof v); break;                          // any bits
+      case 1: v = ldexp((double)(x >> 11), (int)(x % 200) - 150); break;  // 2^-150 .. 2^102
+      case 2: v = (double)(x >> 11) * 0x1p-53 * pow(10.0, (double)(int)(x % 40) - 20); break;
+      case 3: v = pow(10.0, (double)(int)(x % 600) - 300) * (1.0 + ((double)(x >> 40) - 8e6) * 1e-17); break;
+      case 4: v = (double)(int64_t)(x >> 20) / (double)(1 + (x & 0xffff)); break;
+      default: memcpy(&v, &x, sizeof v); v = ldexp(v, 0) * ((x & 1) ? 1e-300 : 1.0); break;
+    }
+    if (!isfinite(v)) continue;
+    size_t n = qwc_fmt17(a, sizeof a, v);
+    snprintf(b, sizeof b, "%.17g", v);
+    if (strcmp(a, b) || n != strlen(b)) fail_msg("%%.17g of %a: '%s', qwc_fmt17 '%s'", v, b, a);
+    fast++;
+  }
+  static const double edge[] = {0.0, -0.0, 1.0, -1.0, 0.1, 0.5, 1e16, 1e17, 9.999999999999999e16,
+                                1e-5, 1e-4, 0.0001, 1e22, 1e23, 5e-324, 2.2250738585072014e-308,
+                                1.7976931348623157e308, 123456789012345678.0, 0.3, 2.0 / 3.0,
+                                100.0, 1234.5, 9007199254740993.0, 4.35e-5, 99999999999999999.0};
+  for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
+    qwc_fmt17(a, sizeof a, edge[i]);
+    snprintf(b, sizeof b, "%.17g", edge[i]);
+    if (strcmp(a, b)) fail_msg("%%.17g of %a: '%s', qwc_fmt17 '%s'", edge[i], b, a);
+  }
+  print_message("qwc_fmt17 = %%.17g on %ld values\n", fast);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(t_quantiles),
@@ -239,6 +275,7 @@ int main(void) {
       cmocka_unit_test(wilson),
       cmocka_unit_test(seeds),
       cmocka_unit_test(sweep_values),
+      cmocka_unit_test(fmt17_is_printf),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

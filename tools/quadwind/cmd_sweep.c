@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "campaign.h"
@@ -66,7 +67,15 @@ typedef struct ui {
   qwc_results res;
   int tty;
   double t0;
+  double main_cpu;  // processor seconds of this (the main) thread: collecting and writing
 } ui;
+
+// the processor time of the calling thread
+static double thread_cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static int on_rec(void* ctx, const qwc_rec* r) { return qwc_results_add(&((ui*)ctx)->res, r); }
 
@@ -130,6 +139,7 @@ static int fly(ui* u, int jobs, int* sig, double* wall, char* err, size_t err_sz
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   u->t0 = qwio_now_s();
+  double c0 = thread_cpu_s();
   qwc_exec e;
   memset(&e, 0, sizeof e);
   e.c = u->res.c;
@@ -142,6 +152,7 @@ static int fly(ui* u, int jobs, int* sig, double* wall, char* err, size_t err_sz
   // collective under MPI: every rank calls it, even with nothing left to fly
   int rc = qwc_campaign_execute(&e, err, err_sz);
   *wall = qwio_now_s() - u->t0;
+  u->main_cpu += thread_cpu_s() - c0;
   *sig = atomic_load(&g_stop);
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
@@ -155,7 +166,10 @@ static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc,
   const qwc_campaign* c = k->c;
   int64_t runs = qwc_campaign_runs(c);
   if (u->tty) progress(u, 1);
-  if (qwc_results_close(k, err, err_sz) || rc < 0) {
+  double c0 = thread_cpu_s();
+  int closed = qwc_results_close(k, err, err_sz);
+  u->main_cpu += thread_cpu_s() - c0;
+  if (closed || rc < 0) {
     fprintf(stderr, "quadwind sweep: %s\n", err);
     return 1;
   }
@@ -171,8 +185,11 @@ static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc,
     fprintf(stderr, " --out %s --resume\n", k->dir);
     return 128 + s;
   }
-  // complete: runs.csv in run order, then the aggregates
-  if (qwc_results_finish(k, err, err_sz)) {
+  // complete: the aggregates
+  c0 = thread_cpu_s();
+  int done = qwc_results_finish(k, err, err_sz);
+  u->main_cpu += thread_cpu_s() - c0;
+  if (done) {
     fprintf(stderr, "quadwind sweep: %s\n", err);
     return 1;
   }
@@ -187,10 +204,13 @@ static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc,
   if (k->nresumed) printf(", %lld from an earlier invocation", (long long)k->nresumed);
   printf("\n%lld flown in %.2f s on %s: %.3g vehicle-steps/s\n", (long long)k->session, wall,
          where, wall > 0 ? (double)k->steps / wall : 0.0);
-  printf("results in %s/ (%s%s%s): %.2f s writing (%.1f%% of the time), %lld checkpoint%s\n",
+  // the main thread's processor time: collecting the records, writing them,
+  // the checkpoints (and the progress line)
+  printf("results in %s/ (%s%s%s): written by the main thread in %.2f processor-s (%.1f%% of "
+         "the wall time), %lld checkpoint%s\n",
          k->dir, k->format & QWC_FMT_CSV ? "runs.csv" : "", k->format == QWC_FMT_BOTH ? ", " : "",
-         k->format & QWC_FMT_HDF5 ? "runs.h5" : "", k->write_s,
-         wall > 0 ? 100.0 * k->write_s / wall : 0.0, (long long)k->ncheckpoints,
+         k->format & QWC_FMT_HDF5 ? "runs.h5" : "", u->main_cpu,
+         wall > 0 ? 100.0 * u->main_cpu / wall : 0.0, (long long)k->ncheckpoints,
          k->ncheckpoints == 1 ? "" : "s");
   return 0;
 }
