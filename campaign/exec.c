@@ -175,7 +175,10 @@ void qwc_deliver(qwc_exec* e, qwc_pool* sh, const qwc_rec* recs, int n, int* cb_
 // (each thread's block, its rank's queue, the batch on its way to rank 0 and
 // the positions granted ahead of its threads), so that the hand-out rarely
 // waits for it
+// (test hook: QUADWIND_TEST_WINDOW=N makes it N records, to see the hand-out wait)
 static int64_t window_records(int64_t total_jobs, int ranks) {
+  const char* t = getenv("QUADWIND_TEST_WINDOW");
+  if (t && atoll(t) > 0) return atoll(t);
   int64_t w = 2 * (total_jobs * (QWC_BLOCK + 5) + (int64_t)ranks * (QWC_QCAP + QWC_BATCH));
   return w < QWC_WINDOW_MIN ? QWC_WINDOW_MIN : w;
 }

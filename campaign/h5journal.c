@@ -46,6 +46,7 @@ typedef struct jfile {
   ino_t ino;
   int64_t protect;     // bytes below it are journaled before they are overwritten
   int64_t full_after;  // test hook: writes past it fail (0: off)
+  int discard;         // after a failure: nothing more reaches the disk
 } jfile;
 
 static int g_errno;  // the last system error of the driver
@@ -262,6 +263,7 @@ static herr_t j_write(H5FD_t* pf, H5FD_mem_t type, hid_t dxpl, haddr_t addr, siz
                       const void* buf) {
   (void)type, (void)dxpl;
   jfile* f = (jfile*)pf;
+  if (f->discard) return 0;
   if (f->jfd < 0) return fail(EBADF);
   if (f->full_after > 0 && (int64_t)(addr + size) > f->full_after) return fail(ENOSPC);
   if ((int64_t)addr < f->protect) {
@@ -276,6 +278,7 @@ static herr_t j_write(H5FD_t* pf, H5FD_mem_t type, hid_t dxpl, haddr_t addr, siz
 static herr_t j_truncate(H5FD_t* pf, hid_t dxpl, hbool_t closing) {
   (void)dxpl, (void)closing;
   jfile* f = (jfile*)pf;
+  if (f->discard) return 0;
   // never below the protected length: the checkpoint's bytes stay
   haddr_t to = f->eoa > (haddr_t)f->protect ? f->eoa : (haddr_t)f->protect;
   if (to == f->eof) return 0;
@@ -332,6 +335,11 @@ static int reset(int jfd, uint64_t gen, int64_t bytes) {
   put64(h + 16, (uint64_t)bytes);
   if (ftruncate(jfd, 0) != 0 || write_all(jfd, h, sizeof h, 0, 1)) return fail(errno);
   return 0;
+}
+
+void qwc_h5j_discard(hid_t file) {
+  jfile* f = of(file);
+  if (f) f->discard = 1;
 }
 
 int qwc_h5j_protect(hid_t file, uint64_t gen, int64_t bytes) {

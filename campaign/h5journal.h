@@ -19,6 +19,9 @@ int qwc_h5j_protect(hid_t file, uint64_t gen, int64_t bytes);
 int qwc_h5j_reset(const char* h5path, uint64_t gen, int64_t bytes);
 // the file back to checkpoint gen: the journal played backwards, cut to bytes
 int qwc_h5j_undo(const char* h5path, uint64_t gen, int64_t bytes, char* err, size_t err_sz);
+// after a failure: the file's writes from now on are dropped, so that HDF5
+// can close it cleanly and the disk keeps what the journal can return to
+void qwc_h5j_discard(hid_t file);
 // the system error of the driver's last failure
 int qwc_h5j_errno(void);
 

@@ -228,7 +228,7 @@ qwc_h5* qwc_h5_create(const qwc_campaign* c, const char* path, char* err, size_t
   }
   if (bad) {
     say(err, err_sz, "write", path);
-    free_h5(h);
+    qwc_h5_abort(h);
     return NULL;
   }
   return h;
@@ -284,7 +284,7 @@ qwc_h5* qwc_h5_reopen(const qwc_campaign* c, const char* path, uint64_t gen, int
     else
       qwio_set_err(err, err_sz, "'%s' does not hold the %lld rows of its checkpoint", path,
                    (long long)rows);
-    free_h5(h);
+    qwc_h5_abort(h);
     return NULL;
   }
   return h;
@@ -374,7 +374,8 @@ int qwc_h5_protect(qwc_h5* h, uint64_t gen, int64_t bytes, char* err, size_t err
 }
 
 int qwc_h5_close(qwc_h5* h, int64_t* bytes, char* err, size_t err_sz) {
-  int bad = write_chunk(h);
+  int bad = write_chunk(h) || H5Fflush(h->file, H5F_SCOPE_LOCAL) < 0;
+  if (bad) qwc_h5j_discard(h->file);
   for (int i = 0; i < h->ncols; i++) {
     if (h->cols[i].ds >= 0 && H5Dclose(h->cols[i].ds) < 0) bad = 1;
     h->cols[i].ds = H5I_INVALID_HID;
@@ -398,7 +399,9 @@ int qwc_h5_close(qwc_h5* h, int64_t* bytes, char* err, size_t err_sz) {
 }
 
 void qwc_h5_abort(qwc_h5* h) {
-  if (h) free_h5(h);
+  if (!h) return;
+  if (h->file >= 0) qwc_h5j_discard(h->file);
+  free_h5(h);
 }
 
 int qwc_h5_journal_reset(const char* path, uint64_t gen, int64_t bytes, char* err,

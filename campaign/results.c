@@ -554,18 +554,21 @@ static int cut(const char* path, int64_t bytes) {
 // the files are at least as long as ck says (a checkpoint whose files were
 // lost in a power cut, or changed by hand, is not used)
 static int ckpt_usable(const qwc_results* k, const ckpt* ck) {
-  char pc[1200], pj[1200], fc[1200];
+  char pc[1200], pj[1200], fc[1200], fj[1200];
   at(k, "aggregate.csv.part", pc);
   at(k, "aggregate.json.part", pj);
   at(k, "aggregate.csv", fc);
+  at(k, "aggregate.json", fj);
   if (ck->fingerprint != qwc_campaign_fingerprint(k->c) || ck->format < 1 || ck->format > 3 ||
       ck->runs_done < 0 || ck->runs_done > qwc_campaign_runs(k->c) ||
       ck->runs_done != ck->acc.runs + ck->runs_done / k->c->seeds * k->c->seeds)
     return 0;
   if ((ck->format & QWC_FMT_CSV) && file_size(k->runs_path) < ck->csv_bytes) return 0;
   if ((ck->format & QWC_FMT_HDF5) && file_size(k->h5_path) < ck->h5_bytes) return 0;
-  if (file_size(pj) < ck->aggj_bytes) return 0;
-  // a finish cut between its renames has aggregate.csv for aggregate.csv.part
+  // a finished campaign has aggregate.csv and aggregate.json for the parts
+  // (and a finish cut between its renames, aggregate.csv and aggregate.json.part)
+  if (file_size(pj) < ck->aggj_bytes && !(ck->complete && file_size(fj) == ck->aggj_bytes))
+    return 0;
   if (file_size(pc) < ck->aggc_bytes && !(ck->complete && file_size(fc) == ck->aggc_bytes))
     return 0;
   return 1;

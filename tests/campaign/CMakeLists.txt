@@ -21,12 +21,17 @@ else()
   set(QW_CAMPAIGN_MPIEXEC mpirun)
 endif()
 
-foreach(t threads mpi resume diverge bad_input progress examples)
+get_property(QW_CAMPAIGN_HDF5 GLOBAL PROPERTY QW_HDF5)
+if(NOT QW_CAMPAIGN_HDF5)
+  set(QW_CAMPAIGN_HDF5 OFF)
+endif()
+foreach(t threads mpi resume layouts resume_h5 full nohdf5 diverge bad_input progress examples)
   add_test(NAME campaign_${t}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t}
-            ${QW_CAMPAIGN_MPI} ${QW_CAMPAIGN_MPIEXEC})
+            ${QW_CAMPAIGN_MPI} ${QW_CAMPAIGN_MPIEXEC} ${QW_CAMPAIGN_HDF5})
   set_tests_properties(campaign_${t} PROPERTIES TIMEOUT ${QW_T120} SKIP_RETURN_CODE 77 LABELS campaign)
 endforeach()
 # about 7 s in Release, a minute under ThreadSanitizer (scripts/hardening.sh tsan)
-set_tests_properties(campaign_resume campaign_mpi PROPERTIES TIMEOUT ${QW_T300})
+set_tests_properties(campaign_resume campaign_mpi campaign_layouts campaign_resume_h5
+                     PROPERTIES TIMEOUT ${QW_T300})

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# campaign_test.sh TEST QUADWIND SOURCE_DIR WORK_DIR [MPI=ON|OFF] [MPIEXEC]:
+# campaign_test.sh TEST QUADWIND SOURCE_DIR WORK_DIR [MPI=ON|OFF] [MPIEXEC] [HDF5=ON|OFF]:
 # one test of `quadwind sweep`, run as a user runs it. Exit 0 pass, 1 fail, 77 skip.
 set -u
-T=$1 QW=$2 SRC=$3 W=$4 MPI=${5:-OFF} MPIEXEC=${6:-mpirun}
+T=$1 QW=$2 SRC=$3 W=$4 MPI=${5:-OFF} MPIEXEC=${6:-mpirun} HDF5=${7:-ON}
 C=$SRC/tests/campaign
 . "$SRC/tests/lib.sh"  # the work folder, fail, expect
 # same A B: the result files of two campaign folders are byte-identical
 same() {
+  local f
   for f in runs.csv aggregate.csv aggregate.json campaign.json base.cfg; do
     if [ ! -f "$1/$f" ] || [ ! -f "$2/$f" ]; then fail "$f missing in $1 or $2"; continue; fi
     cmp -s "$1/$f" "$2/$f" || fail "$1/$f and $2/$f differ: $(cmp "$1/$f" "$2/$f" 2>&1 | head -1)"
@@ -17,6 +18,19 @@ rows() { if [ -f "$1" ]; then echo $(( $(wc -l < "$1") - 1 )); else echo 0; fi; 
 column() { head -1 "$2" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
 # sorted_ok FILE: rows in run order 0, 1, 2, ...
 sorted_ok() { tail -n +2 "$1" | cut -d, -f1 | awk '$1 != NR - 1 { bad = 1 } END { exit bad }'; }
+# runs.h5 is read with h5py (Debian's python3-h5py), by h5check.py
+PY=/usr/bin/python3; [ -x "$PY" ] || PY=python3
+need_h5() {
+  if [ "$HDF5" != "ON" ]; then echo "SKIP: this build has no HDF5"; exit 77; fi
+  "$PY" -c "import h5py" 2>/dev/null || { echo "SKIP: no h5py (apt-get install python3-h5py)"; exit 77; }
+}
+# h5same A B: the runs.h5 of two folders hold the same datasets; h5csv A: A/runs.h5 is A/runs.csv
+h5same() { "$PY" "$C/h5check.py" same "$1/runs.h5" "$2/runs.h5" || fail "runs.h5 of $1 and $2 differ"; }
+h5csv() { "$PY" "$C/h5check.py" csv "$1/runs.h5" "$2/runs.csv" || fail "$1/runs.h5 is not $2/runs.csv"; }
+# mpi_flags: for mpirun on this machine (oversubscribed; as root if root)
+mpi_flags() { flags="--oversubscribe"; [ "$(id -u)" -eq 0 ] && flags="$flags --allow-run-as-root"; }
+# ckpt_runs DIR: the runs done at DIR's checkpoint
+ckpt_runs() { sed -n 's/^runs_done //p' "$1/checkpoint" 2>/dev/null || echo 0; }
 
 case $T in
 threads)
@@ -177,6 +191,149 @@ resume)
   expect 2 "$QW" sweep other.cfg --out ref --resume
   grep -q "different campaign" err.txt || fail "another campaign's folder: $(cat err.txt)"
   ;;
+layouts)
+  # 1, 2 and 3 MPI ranks x 1 and 2 threads, and a reorder window of 5 records
+  # (the hand-out waits for it): the same runs.csv and aggregates, byte for
+  # byte, and the same runs.h5 datasets
+  need_h5
+  expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 1 --format both --out l1x1
+  grep -q "320 runs (8 points x 40 seeds), 30 diverged" out.txt || fail "summary: $(cat out.txt)"
+  h5csv l1x1 l1x1
+  sorted_ok l1x1/runs.csv || fail "runs.csv is not in run order"
+  expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 2 --format both --out l1x2
+  same l1x1 l1x2
+  h5same l1x1 l1x2
+  QUADWIND_TEST_WINDOW=5 expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 2 --format both --out w5
+  same l1x1 w5
+  h5same l1x1 w5
+  # --format csv writes the same runs.csv and aggregates; hdf5 the same runs.h5
+  expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 2 --out csv
+  same l1x1 csv
+  [ ! -e csv/runs.h5 ] || fail "--format csv wrote runs.h5"
+  expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 2 --format hdf5 --out h5
+  h5same l1x1 h5
+  [ ! -e h5/runs.csv ] || fail "--format hdf5 wrote runs.csv"
+  for f in aggregate.csv aggregate.json; do cmp -s l1x1/$f h5/$f || fail "--format hdf5: $f differs"; done
+  if [ "$MPI" != "ON" ] || ! command -v "$MPIEXEC" >/dev/null 2>&1; then
+    echo "layouts: threads only (this build has no MPI, or no $MPIEXEC)"
+  else
+    mpi_flags
+    for np in 2 3; do
+      for j in 1 2; do
+        expect 0 "$MPIEXEC" $flags -np $np "$QW" sweep "$C/layouts.cfg" --jobs $j --format both --out m${np}x$j
+        grep -q "$np ranks x $j threads" out.txt || fail "-np $np --jobs $j: $(cat out.txt)"
+        same l1x1 m${np}x$j
+        h5same l1x1 m${np}x$j
+      done
+    done
+    QUADWIND_TEST_WINDOW=5 expect 0 "$MPIEXEC" $flags -np 3 -x QUADWIND_TEST_WINDOW "$QW" sweep "$C/layouts.cfg" --jobs 2 --format both --out mw5
+    same l1x1 mw5
+    h5same l1x1 mw5
+  fi
+  ;;
+resume_h5)
+  # kill and resume with runs.h5: after a kill at any moment (SIGTERM, SIGKILL,
+  # a checkpoint every 7 runs, and kills at random times), the same files as an
+  # uninterrupted campaign
+  need_h5
+  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --format both --out ref
+  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --format hdf5 --out ref5
+  h5same ref ref5
+  for fmt in both hdf5; do
+    for sig in TERM KILL; do
+      d=cut_${fmt}_$sig
+      QUADWIND_CHECKPOINT_RUNS=7 "$QW" sweep "$C/resume.cfg" --jobs 2 --format $fmt --out $d >/dev/null 2>err_$d.txt &
+      pid=$!
+      for _ in $(seq 1 4000); do
+        [ "$(ckpt_runs $d)" -ge 30 ] && break
+        kill -0 $pid 2>/dev/null || break
+        sleep 0.005
+      done
+      kill -$sig $pid 2>/dev/null
+      wait $pid
+      rc=$?
+      n=$(ckpt_runs $d)
+      [ "$n" -lt 200 ] || { fail "$fmt SIG$sig: finished before it could be stopped"; continue; }
+      echo "--format $fmt, SIG$sig at checkpoint $n of 200 runs (exit $rc)"
+      [ ! -e $d/aggregate.json ] || fail "$fmt SIG$sig: an interrupted campaign has aggregate.json"
+      expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
+      grep -q "from an earlier invocation" out.txt || fail "$fmt SIG$sig: resume did not use the earlier runs"
+      flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
+      [ "$flown" -le $((200 - n)) ] || fail "$fmt SIG$sig: resume flew $flown runs, $((200 - n)) were left"
+      h5same ref $d
+      if [ $fmt = both ]; then same ref $d; h5csv $d $d; fi
+      for x in aggregate.csv aggregate.json; do cmp -s ref/$x $d/$x || fail "$fmt SIG$sig: $x differs"; done
+    done
+  done
+  # killed again and again at random moments, resumed each time
+  d=random
+  QUADWIND_CHECKPOINT_RUNS=5 "$QW" sweep "$C/resume.cfg" --jobs 2 --format both --out $d >/dev/null 2>&1 &
+  pid=$!
+  for i in 1 2 3 4 5 6; do
+    sleep "0.$(( (RANDOM % 9) + 1 ))"
+    kill -KILL $pid 2>/dev/null
+    wait $pid 2>/dev/null
+    [ -e $d/aggregate.json ] && break
+    QUADWIND_CHECKPOINT_RUNS=5 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume >/dev/null 2>err_r$i.txt &
+    pid=$!
+  done
+  wait $pid 2>/dev/null
+  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
+  same ref $d
+  h5same ref $d
+  # a finished campaign resumes at once, flying and writing nothing
+  cp -p ref/runs.h5 before.h5
+  expect 0 "$QW" sweep "$C/resume.cfg" --out ref --resume
+  grep -q "^0 flown" out.txt || fail "resume of a finished campaign flew runs: $(cat out.txt)"
+  cmp -s before.h5 ref/runs.h5 || fail "resume of a finished campaign changed runs.h5"
+  # a kill between the renames of the end: aggregate.csv without aggregate.json
+  cp -a ref fin && rm fin/aggregate.json
+  expect 0 "$QW" sweep "$C/resume.cfg" --out fin --resume
+  same ref fin
+  # another --format than the folder's: refused
+  expect 2 "$QW" sweep "$C/resume.cfg" --out ref5 --resume --format csv
+  grep -q "written as --format hdf5" err.txt || fail "another --format: $(cat err.txt)"
+  # runs.h5 alone without its checkpoint: flown again from the start, the same file
+  cp -a cut_hdf5_KILL nock && rm nock/aggregate.* nock/checkpoint
+  expect 0 "$QW" sweep "$C/resume.cfg" --out nock --resume
+  grep -q "no checkpoint" err.txt || fail "no checkpoint: no message: $(cat err.txt)"
+  h5same ref nock
+  ;;
+full)
+  # a full disk while runs.h5 is written: exit 1 with a clear message, and a
+  # folder that resumes to the same files
+  need_h5
+  expect 0 "$QW" sweep "$C/short.cfg" --jobs 2 --format both --out ref
+  QUADWIND_TEST_H5_FULL_AFTER=150000 QUADWIND_CHECKPOINT_RUNS=500 expect 1 "$QW" sweep "$C/short.cfg" --jobs 2 --format both --out hook
+  grep -q "cannot write '.*runs.h5': No space left on device" err.txt || fail "full disk (hook): $(cat err.txt)"
+  [ ! -e hook/aggregate.json ] || fail "full disk (hook): aggregate.json written"
+  expect 0 "$QW" sweep "$C/short.cfg" --jobs 2 --out hook --resume
+  same ref hook
+  h5same ref hook
+  # a real one: a small tmpfs (root only), the folder copied out and resumed
+  mkdir -p mnt
+  if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=400k tmpfs mnt 2>/dev/null; then
+    expect 1 "$QW" sweep "$C/short.cfg" --jobs 2 --format both --out mnt/d
+    grep -q "No space left on device" err.txt || fail "full tmpfs: $(cat err.txt)"
+    cp -a mnt/d tmpfs_copy
+    umount mnt
+    expect 0 "$QW" sweep "$C/short.cfg" --jobs 2 --out tmpfs_copy --resume
+    same ref tmpfs_copy
+    h5same ref tmpfs_copy
+  else
+    echo "full: no tmpfs to fill (not root, or mount not allowed): the hook alone"
+  fi
+  ;;
+nohdf5)
+  # a build without HDF5: --format hdf5 and both say so, exit 2, before anything
+  if [ "$HDF5" = "ON" ]; then echo "SKIP: this build has HDF5"; exit 77; fi
+  for f in hdf5 both; do
+    expect 2 "$QW" sweep "$C/threads.cfg" --format $f --out nh
+    grep -q "built without HDF5" err.txt || fail "--format $f without HDF5: $(cat err.txt)"
+    [ ! -e nh ] || fail "--format $f without HDF5 created its folder"
+  done
+  expect 0 "$QW" sweep "$C/threads.cfg" --format csv --out nh
+  ;;
 diverge)
   expect 0 "$QW" sweep "$C/diverge.cfg" --jobs 2 --out d
   grep -q "24 runs (3 points x 8 seeds), 8 diverged" out.txt || fail "summary: $(cat out.txt)"
@@ -294,6 +451,8 @@ EOF
   expect 2 "$QW" sweep
   expect 2 "$QW" sweep sub/ok.cfg --jobs 0
   expect 2 "$QW" sweep sub/ok.cfg --bogus
+  expect 2 "$QW" sweep sub/ok.cfg --format xml
+  grep -q "format 'xml': expected csv, hdf5 or both" err.txt || fail "--format xml: $(cat err.txt)"
   expect 0 "$QW" sweep --help
   grep -q "usage: quadwind sweep FILE" out.txt || fail "sweep --help"
   ;;
