@@ -115,7 +115,7 @@ int qwc_ranks_serve_begin(qwc_ranks* rk) {
 static int grant(qwc_ranks* rk, serve* s, qwc_pool* sh, int src, int64_t want) {
   int64_t start = 0, count = 0, nl = sh->nlist;
   if (!qwc_pool_stopping(sh)) {
-    int64_t at = atomic_load(&sh->next);
+    long long at = atomic_load(&sh->next);
     for (;;) {
       if (at >= nl) break;
       int64_t room = atomic_load(&sh->limit) - at;

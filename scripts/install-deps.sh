@@ -9,7 +9,8 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake pkg-config \
   libconfig-dev libcmocka-dev libfftw3-dev zlib1g-dev \
   gnuplot-nox openmpi-bin libopenmpi-dev \
-  chromium python3 strace >/dev/null  # chromium, python3: the viewer test (tests/viewer); strace: the write-order check of tests/cli/cli_output_test.sh
+  libhdf5-dev python3-h5py \
+  chromium python3 strace >/dev/null  # chromium, python3: the viewer test (tests/viewer); strace: the write-order check of tests/cli/cli_output_test.sh; libhdf5-dev: quadwind sweep --format hdf5, python3-h5py: its tests
 # the Python package (python/, docs/python.md); pandas is optional
 $SUDO apt-get install -y -qq --no-install-recommends \
   python3-dev python3-numpy python3-pytest python3-setuptools python3-pip python3-venv \
