@@ -68,6 +68,7 @@ typedef struct ui {
   int tty;
   double t0;
   double main_cpu;  // processor seconds of this (the main) thread: collecting and writing
+  double open_s;    // seconds to open the folder (on --resume: to pick the campaign up)
 } ui;
 
 // the processor time of the calling thread
@@ -201,17 +202,20 @@ static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc,
   printf("%s: %lld runs (%lld points x %lld seeds), %lld diverged", qwc_campaign_name(c),
          (long long)runs, (long long)qwc_campaign_points(c), (long long)qwc_campaign_seeds(c),
          (long long)k->ndiverged);
-  if (k->nresumed) printf(", %lld from an earlier invocation", (long long)k->nresumed);
+  if (k->nresumed)
+    printf(", %lld from an earlier invocation (picked up in %.2f s)", (long long)k->nresumed,
+           u->open_s);
   printf("\n%lld flown in %.2f s on %s: %.3g vehicle-steps/s\n", (long long)k->session, wall,
          where, wall > 0 ? (double)k->steps / wall : 0.0);
   // the main thread's processor time: collecting the records, writing them,
   // the checkpoints (and the progress line)
-  printf("results in %s/ (%s%s%s): written by the main thread in %.2f processor-s (%.1f%% of "
-         "the wall time), %lld checkpoint%s\n",
-         k->dir, k->format & QWC_FMT_CSV ? "runs.csv" : "", k->format == QWC_FMT_BOTH ? ", " : "",
-         k->format & QWC_FMT_HDF5 ? "runs.h5" : "", u->main_cpu,
-         wall > 0 ? 100.0 * u->main_cpu / wall : 0.0, (long long)k->ncheckpoints,
-         k->ncheckpoints == 1 ? "" : "s");
+  printf("results in %s/ (%s%s%s)", k->dir, k->format & QWC_FMT_CSV ? "runs.csv" : "",
+         k->format == QWC_FMT_BOTH ? ", " : "", k->format & QWC_FMT_HDF5 ? "runs.h5" : "");
+  if (k->session > 0)
+    printf(": written by the main thread in %.2f processor-s (%.1f%% of the wall time), %lld "
+           "checkpoint%s", u->main_cpu, wall > 0 ? 100.0 * u->main_cpu / wall : 0.0,
+           (long long)k->ncheckpoints, k->ncheckpoints == 1 ? "" : "s");
+  putchar('\n');
   return 0;
 }
 
@@ -272,8 +276,10 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   int code = 0;
   if (root) {
     // out of memory: 1; a bad folder name: 2; the folder: 0, 1 or 2
+    double t_open = qwio_now_s();
     int ir = qwc_results_init(&u.res, c, dir, err, sizeof err);
     code = ir == -2 ? 2 : ir ? 1 : qwc_results_open(&u.res, o.resume, o.force, format, err, sizeof err);
+    u.open_s = qwio_now_s() - t_open;
     if (code) fprintf(stderr, "quadwind sweep: %s\n", err);
     if (!code && u.res.restarted)
       fprintf(stderr, "quadwind sweep: %s has no checkpoint to resume runs.h5 from: every run "
