@@ -182,6 +182,14 @@ static int seventeen(double v, char* d, int* x) {
       continue;
     }
     uint64_t ip = bits64(w, f), fr = bits64(w, f - 64);
+    if (ip >= 100000000000000000ULL && ip < 1000000000000000000ULL) {
+      // E one too small (a third of the time): t / 10, its fraction exact to
+      // the same 2^-64, rather than the product again
+      u128 r = ((u128)(ip % 10) << 64) | fr;
+      ip /= 10;
+      fr = (uint64_t)(r / 10);
+      E++;
+    }
     if (ip >= 100000000000000000ULL) {
       E++;
       continue;

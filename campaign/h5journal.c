@@ -302,6 +302,17 @@ hid_t qwc_h5j_fapl(const char* h5path, uint64_t gen, int64_t protect) {
     H5Pclose(fapl);
     fapl = H5I_INVALID_HID;
   }
+  // a small metadata cache: the chunk index grows with the runs, the memory must not
+  H5AC_cache_config_t mdc;
+  memset(&mdc, 0, sizeof mdc);
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  if (fapl >= 0 && H5Pget_mdc_config(fapl, &mdc) >= 0) {
+    mdc.set_initial_size = 1;
+    mdc.initial_size = 1 << 20;
+    mdc.min_size = 1 << 18;
+    mdc.max_size = 2 << 20;
+    H5Pset_mdc_config(fapl, &mdc);
+  }
   return fapl;
 }
 
