@@ -176,6 +176,15 @@ resume)
   same ref old
   head -1 ref/aggregate.csv | grep -q '^point,wind.shear.v_ref \[m/s\],' || fail "aggregate.csv header: $(head -1 ref/aggregate.csv)"
   grep -q '"column": "wind.shear.v_ref \[m/s\]", "unit": "m/s"' ref/campaign.json || fail "campaign.json: no column"
+  # an earlier build's folder killed half-way: rows in the order the runs
+  # finished, some missing, one repeated, no checkpoint: put in run order
+  mkdir unsorted && cp ref/campaign.json ref/base.cfg unsorted/
+  { head -1 ref/runs.csv; tail -n +2 ref/runs.csv | head -120 | awk 'NR != 50 && NR != 77' | sort -t, -k4,4 ; sed -n 30p ref/runs.csv; } > unsorted/runs.csv
+  sorted_ok unsorted/runs.csv && fail "test setup: the rows are in order"
+  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out unsorted --resume
+  # runs 0 to 48 are taken (run 49 is missing), the rest flown again
+  grep -q "200 runs (2 points x 100 seeds), 0 diverged, 49 from an earlier invocation" out.txt || fail "unsorted: $(cat out.txt)"
+  same ref unsorted
   # a row cut in the middle (as a kill during a write leaves it) is flown again
   mkdir half && cp ref/campaign.json ref/base.cfg half/
   head -c 9000 ref/runs.csv > half/runs.csv
