@@ -23,7 +23,7 @@
 #include "h5out.h"
 #include "internal.h"
 
-#define CKPT_RUNS 100000  // a checkpoint every this many runs
+#define CKPT_RUNS 50000  // a checkpoint every this many runs
 #define CKPT_SECONDS 10.0  // or seconds, whichever comes first
 
 int qwc_hdf5_available(void) { return qwc_h5_available(); }
