@@ -142,6 +142,9 @@ static void free_h5(qwc_h5* h) {
 
 static qwc_h5* new_h5(const qwc_campaign* c, const char* path) {
   quiet();
+  // HDF5 keeps freed blocks for reuse, a list per size (compressed chunks
+  // come in many): at most 1 MB of them in all, whatever the runs
+  H5set_free_list_limits(1 << 20, 1 << 18, 1 << 20, 1 << 18, 1 << 20, 1 << 18);
   qwc_h5* h = calloc(1, sizeof *h);
   if (!h) return NULL;
   h->c = c;
