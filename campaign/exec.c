@@ -2,7 +2,9 @@
 // QWC_BLOCK runs, fly each block's runs of one parameter point together as one batch
 // (the vector lanes of include/quadwind/batch.h) and push each finished record into a
 // bounded queue; the main thread
-// drains it. Without MPI (or on rank 0) the workers share an atomic counter
+// drains it. On rank 0 the records pass through a bounded reorder window and
+// reach the caller in run order; no run is handed out that would not fit in
+// it, so the memory is that window's, whatever the number of runs. Without MPI (or on rank 0) the workers share an atomic counter
 // over the list of pending runs. In an MPI build rank 0 also hands out blocks
 // of that list on request (exec_mpi.c: smaller blocks as the end nears, so
 // ranks of unequal speed finish together); the other ranks' main threads ask
@@ -44,21 +46,40 @@ void qwc_pool_check_stop(qwc_pool* sh) {
   if (sh->stop && atomic_load(sh->stop) && !atomic_load(&sh->halt)) qwc_pool_halt(sh);
 }
 
-// up to max consecutive positions of list to fly, from *first; 0 when there are none (or
-// we stop)
+int qwc_pool_window_wait(qwc_pool* sh, int64_t last) {
+  if (last < atomic_load(&sh->limit)) return 0;
+  pthread_mutex_lock(&sh->mu);
+  atomic_fetch_add(&sh->waiting, 1);
+  while (last >= atomic_load(&sh->limit) && !qwc_pool_stopping(sh))
+    pthread_cond_wait(&sh->more, &sh->mu);
+  atomic_fetch_sub(&sh->waiting, 1);
+  pthread_mutex_unlock(&sh->mu);
+  return qwc_pool_stopping(sh);
+}
+
+// up to max consecutive positions of the pending list to fly, into pos; 0 when there are
+// none (or we stop)
 static int take(qwc_pool* sh, int max, int64_t* pos) {
   if (qwc_pool_stopping(sh)) return 0;
   if (sh->local) {
     int64_t j = atomic_fetch_add(&sh->next, max);
     int k = 0;
     for (; k < max && j + k < sh->nlist; k++) pos[k] = j + k;
-    return k;
+    return k > 0 && !qwc_pool_window_wait(sh, pos[k - 1]) ? k : 0;
   }
+  // the blocks rank 0 granted lie inside its window already
   pthread_mutex_lock(&sh->mu);
-  while (sh->taken >= sh->avail && !sh->exhausted && !qwc_pool_stopping(sh))
+  while (sh->ngrants == 0 && !sh->exhausted && !qwc_pool_stopping(sh))
     pthread_cond_wait(&sh->more, &sh->mu);
   int k = 0;
-  while (k < max && sh->taken < sh->avail && !qwc_pool_stopping(sh)) pos[k++] = sh->mine[sh->taken++];
+  while (k < max && sh->ngrants > 0 && !qwc_pool_stopping(sh)) {
+    pos[k++] = sh->gstart[sh->ghead]++;
+    sh->queued--;
+    if (--sh->gcount[sh->ghead] == 0) {
+      sh->ghead = (sh->ghead + 1) % QWC_GRANTS;
+      sh->ngrants--;
+    }
+  }
   pthread_mutex_unlock(&sh->mu);
   return k;
 }
@@ -98,9 +119,9 @@ static void* worker(void* arg) {
     int k = take(sh, QWC_BLOCK, pos);
     if (k == 0) break;
     for (int a = 0; a < k && !halted;) {
-      int64_t point = sh->list[pos[a]] / sh->c->seeds;
+      int64_t point = qwc_pool_run(sh, pos[a]) / sh->c->seeds;
       int e = a + 1;  // [a, e): the block's runs of this point
-      while (e < k && sh->list[pos[e]] / sh->c->seeds == point) e++;
+      while (e < k && qwc_pool_run(sh, pos[e]) / sh->c->seeds == point) e++;
       if (point != cur) {
         char err[512];
         if (qwc_campaign_model(sh->c, point, &m, err, sizeof err)) {
@@ -121,18 +142,19 @@ static void* worker(void* arg) {
       }
       for (int i = 0; i < n; i++) {
         memset(&recs[i], 0, sizeof recs[i]);
-        recs[i].run = sh->list[pos[a + i]];
-        seeds[i] = qwc_campaign_seed_of(sh->c, recs[i].run);
+        seeds[i] = qwc_campaign_seed_of(sh->c, qwc_pool_run(sh, pos[a + i]));
       }
       if (batched) {
         if (qwc_campaign_fly_batch(bt, seeds, &sh->halt, recs)) halted = 1;
-        for (int i = 0; i < n && !halted; i++) recs[i].run = sh->list[pos[a + i]];
       } else {
         for (int i = 0; i < n && !halted; i++)
           if (qwc_campaign_fly(&m, seeds[i], &sh->halt, &recs[i])) halted = 1;
       }
       if (halted) break;
-      for (int i = 0; i < n; i++) push(sh, &recs[i]);
+      for (int i = 0; i < n; i++) {
+        recs[i].run = qwc_pool_run(sh, pos[a + i]);
+        push(sh, &recs[i]);
+      }
       a = e;
     }
   }
@@ -168,47 +190,56 @@ int qwc_pool_drain(qwc_pool* sh, qwc_rec* out, int max, double wait_s, int* aliv
 
 void qwc_deliver(qwc_exec* e, qwc_pool* sh, const qwc_rec* recs, int n, int* cb_failed) {
   for (int i = 0; i < n; i++) {
+    int64_t pos = recs[i].run - sh->first;
+    // every position handed out lies in [wpos, wpos + wcap): it has its slot
+    if (pos < sh->wpos || pos >= sh->wpos + sh->wcap || sh->wfull[pos % sh->wcap]) continue;
     e->finished++;
     e->steps += recs[i].steps;
-    if (!*cb_failed && e->on_rec && e->on_rec(e->ctx, &recs[i])) {
+    sh->win[pos % sh->wcap] = recs[i];
+    sh->wfull[pos % sh->wcap] = 1;
+  }
+  int64_t w0 = sh->wpos;
+  while (sh->wpos < sh->nlist && sh->wfull[sh->wpos % sh->wcap]) {
+    int64_t slot = sh->wpos % sh->wcap;
+    if (!*cb_failed && e->on_rec && e->on_rec(e->ctx, &sh->win[slot])) {
       *cb_failed = 1;
       qwc_pool_halt(sh);
     }
+    sh->wfull[slot] = 0;
+    sh->wpos++;
+  }
+  if (sh->wpos == w0) return;
+  atomic_store(&sh->limit, sh->wpos + sh->wcap);
+  if (atomic_load(&sh->waiting)) {
+    pthread_mutex_lock(&sh->mu);
+    pthread_cond_broadcast(&sh->more);
+    pthread_mutex_unlock(&sh->mu);
   }
 }
 
 // ---------------------------------------------------------------- execute
 
-// the runs not in done (rank 0's bitmap, shared with every rank), in run order
-static int64_t* pending_runs(const qwc_ranks* rk, const qwc_exec* e, int64_t* n) {
-  int64_t runs = e->c->runs;
-  size_t nbytes = (size_t)((runs + 7) / 8);
-  uint8_t* done = calloc(nbytes ? nbytes : 1, 1);
-  if (!done) return NULL;
-  if (rk->rank == 0 && e->done) memcpy(done, e->done, nbytes);
-  qwc_ranks_share(rk, done, nbytes);
-  int64_t npend = 0;
-  for (int64_t i = 0; i < runs; i++)
-    if (!(done[i >> 3] & (1u << (i & 7)))) npend++;
-  int64_t* list = malloc((size_t)(npend > 0 ? npend : 1) * sizeof *list);
-  if (list) {
-    int64_t k = 0;
-    for (int64_t i = 0; i < runs; i++)
-      if (!(done[i >> 3] & (1u << (i & 7)))) list[k++] = i;
-  }
-  free(done);
-  *n = npend;
-  return list;
+// the reorder window: twice what can be in flight at once, over every rank
+// (each thread's block, its rank's queue, the batch on its way to rank 0 and
+// the positions granted ahead of its threads), so that the hand-out rarely
+// waits for it
+// (test hook: QUADWIND_TEST_WINDOW=N makes it N records, to see the hand-out wait)
+static int64_t window_records(int64_t total_jobs, int ranks) {
+  const char* t = getenv("QUADWIND_TEST_WINDOW");
+  if (t && atoll(t) > 0) return atoll(t);
+  int64_t w = 2 * (total_jobs * (QWC_BLOCK + 5) + (int64_t)ranks * (QWC_QCAP + QWC_BATCH));
+  return w < QWC_WINDOW_MIN ? QWC_WINDOW_MIN : w;
 }
 
-static void pool_init(qwc_pool* sh, const qwc_campaign* c, const int64_t* list, int64_t nl,
-                      int local, int64_t* mine, atomic_int* stop) {
+static void pool_init(qwc_pool* sh, const qwc_campaign* c, int64_t first, int local,
+                      atomic_int* stop) {
   sh->c = c;
-  sh->list = list;
-  sh->nlist = nl;
+  sh->first = first;
+  sh->nlist = c->runs - first;
   sh->local = local;
-  sh->mine = mine;
   atomic_init(&sh->next, 0);
+  atomic_init(&sh->limit, sh->wcap);
+  atomic_init(&sh->waiting, 0);
   atomic_init(&sh->halt, 0);
   sh->stop = stop;
   pthread_condattr_t ca;
@@ -252,9 +283,16 @@ static int start_workers(qwc_pool* sh, pthread_t* th, int jobs) {
 static void collect(qwc_exec* e, qwc_pool* sh, qwc_ranks* rk, qwc_rec* batch, int alive,
                     int* cb_failed) {
   double last_tick = qwio_now_s();
+  int n = 0;
   for (;;) {
     qwc_pool_check_stop(sh);
-    int n = qwc_pool_drain(sh, batch, QWC_BATCH, rk->size > 1 ? 0.002 : 0.1, &alive);
+    // records come fast (short flights): a millisecond's nap lets them gather,
+    // rather than a wake-up per record; none: wait for the first
+    if (n > 0 && n < QWC_BATCH) {
+      struct timespec nap = {0, 1000000L};
+      nanosleep(&nap, NULL);
+    }
+    n = qwc_pool_drain(sh, batch, QWC_BATCH, rk->size > 1 ? 0.002 : 0.1, &alive);
     qwc_deliver(e, sh, batch, n, cb_failed);
     if (rk->size > 1) qwc_ranks_serve(rk, sh, e, cb_failed);
     double t = qwio_now_s();
@@ -290,18 +328,24 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   qwc_ranks_open(&rk);
   e->finished = 0;
   e->steps = 0;
-  int64_t nl = 0;
-  int64_t* list = pending_runs(&rk, e, &nl);
+  int jobs = e->jobs < 1 ? 1 : e->jobs;
+  int64_t first = e->first < 0 ? 0 : e->first > e->c->runs ? e->c->runs : e->first, total = 0;
+  qwc_ranks_share(&rk, &first, jobs, &total);
   qwc_pool* sh = calloc(1, sizeof *sh);
   qwc_rec* batch = malloc(QWC_BATCH * sizeof *batch);
-  int64_t* mine = rk.rank > 0 ? malloc((size_t)(nl > 0 ? nl : 1) * sizeof *mine) : NULL;
-  if (!list || !sh || !batch || (rk.rank > 0 && !mine)) {
-    free(list), free(sh), free(batch), free(mine);
+  if (sh && rk.rank == 0) {
+    sh->wcap = window_records(total, rk.size);
+    sh->win = malloc((size_t)sh->wcap * sizeof *sh->win);
+    sh->wfull = calloc((size_t)sh->wcap, 1);
+  }
+  if (!sh || !batch || (rk.rank == 0 && (!sh->win || !sh->wfull))) {
+    if (sh) free(sh->win), free(sh->wfull);
+    free(sh), free(batch);
     qwio_set_err(err, err_sz, "out of memory");
     return -1;
   }
-  pool_init(sh, e->c, list, nl, rk.rank == 0, mine, e->stop);
-  int jobs = e->jobs < 1 ? 1 : e->jobs;
+  pool_init(sh, e->c, first, rk.rank == 0, e->stop);
+  int64_t nl = sh->nlist;
   if (jobs > nl) jobs = nl > 0 ? (int)nl : 0;
   pthread_t* th = calloc((size_t)(jobs > 0 ? jobs : 1), sizeof *th);
   int started = start_workers(sh, th, jobs);
@@ -326,9 +370,9 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   free(th);
   rc = outcome(sh, rc, cb_failed, err, err_sz);
   pool_destroy(sh);
+  free(sh->win);
+  free(sh->wfull);
   free(sh);
-  free(list);
-  free(mine);
   free(batch);
   return rc;
 }
