@@ -62,6 +62,7 @@ int qwc_pool_window_wait(qwc_pool* sh, int64_t last) {
 static int take(qwc_pool* sh, int max, int64_t* pos) {
   if (qwc_pool_stopping(sh)) return 0;
   if (sh->local) {
+    if (max > sh->block) max = sh->block;
     int64_t j = atomic_fetch_add(&sh->next, max);
     int k = 0;
     for (; k < max && j + k < sh->nlist; k++) pos[k] = j + k;
@@ -335,6 +336,8 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   qwc_rec* batch = malloc(QWC_BATCH * sizeof *batch);
   if (sh && rk.rank == 0) {
     sh->wcap = window_records(total, rk.size);
+    int64_t blk = sh->wcap / (total > 0 ? total : 1);
+    sh->block = blk < 1 ? 1 : blk > QWC_BLOCK ? QWC_BLOCK : (int)blk;
     sh->win = malloc((size_t)sh->wcap * sizeof *sh->win);
     sh->wfull = calloc((size_t)sh->wcap, 1);
   }

@@ -48,6 +48,8 @@ typedef struct qwc_pool {
   qwc_rec* win;
   uint8_t* wfull;
   int64_t wcap;
+  int block;            // rank 0: positions a worker takes at once (QWC_BLOCK, or fewer where
+                        // the window is small: a block always fits in it)
   int64_t wpos;         // the next position to deliver
 } qwc_pool;
 

@@ -245,13 +245,16 @@ resume_h5)
   # a checkpoint every 7 runs, and kills at random times), the same files as an
   # uninterrupted campaign
   need_h5
-  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --format both --out ref
-  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --format hdf5 --out ref5
+  # 1000 runs: a batch flies up to 64 runs at once, so the 200 of resume.cfg are only four
+  # blocks, too few to stop half-way
+  sed 's/^seeds = 100;/seeds = 500;/' "$C/resume.cfg" > long.cfg
+  expect 0 "$QW" sweep long.cfg --jobs 2 --format both --out ref
+  expect 0 "$QW" sweep long.cfg --jobs 2 --format hdf5 --out ref5
   h5same ref ref5
   for fmt in both hdf5; do
     for sig in TERM KILL; do
       d=cut_${fmt}_$sig
-      QUADWIND_CHECKPOINT_RUNS=7 "$QW" sweep "$C/resume.cfg" --jobs 2 --format $fmt --out $d >/dev/null 2>err_$d.txt &
+      QUADWIND_CHECKPOINT_RUNS=7 "$QW" sweep long.cfg --jobs 2 --format $fmt --out $d >/dev/null 2>err_$d.txt &
       pid=$!
       for _ in $(seq 1 4000); do
         [ "$(ckpt_runs $d)" -ge 30 ] && break
@@ -262,13 +265,13 @@ resume_h5)
       wait $pid
       rc=$?
       n=$(ckpt_runs $d)
-      [ "$n" -lt 200 ] || { fail "$fmt SIG$sig: finished before it could be stopped"; continue; }
-      echo "--format $fmt, SIG$sig at checkpoint $n of 200 runs (exit $rc)"
+      [ "$n" -lt 1000 ] || { fail "$fmt SIG$sig: finished before it could be stopped"; continue; }
+      echo "--format $fmt, SIG$sig at checkpoint $n of 1000 runs (exit $rc)"
       [ ! -e $d/aggregate.json ] || fail "$fmt SIG$sig: an interrupted campaign has aggregate.json"
-      expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
+      expect 0 "$QW" sweep long.cfg --jobs 2 --out $d --resume
       grep -q "from an earlier invocation" out.txt || fail "$fmt SIG$sig: resume did not use the earlier runs"
       flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
-      [ "$flown" -le $((200 - n)) ] || fail "$fmt SIG$sig: resume flew $flown runs, $((200 - n)) were left"
+      [ "$flown" -le $((1000 - n)) ] || fail "$fmt SIG$sig: resume flew $flown runs, $((1000 - n)) were left"
       h5same ref $d
       if [ $fmt = both ]; then same ref $d; h5csv $d $d; fi
       for x in aggregate.csv aggregate.json; do cmp -s ref/$x $d/$x || fail "$fmt SIG$sig: $x differs"; done
@@ -276,35 +279,35 @@ resume_h5)
   done
   # killed again and again at random moments, resumed each time
   d=random
-  QUADWIND_CHECKPOINT_RUNS=5 "$QW" sweep "$C/resume.cfg" --jobs 2 --format both --out $d >/dev/null 2>&1 &
+  QUADWIND_CHECKPOINT_RUNS=5 "$QW" sweep long.cfg --jobs 2 --format both --out $d >/dev/null 2>&1 &
   pid=$!
   for i in 1 2 3 4 5 6; do
     sleep "0.$(( (RANDOM % 9) + 1 ))"
     kill -KILL $pid 2>/dev/null
     wait $pid 2>/dev/null
     [ -e $d/aggregate.json ] && break
-    QUADWIND_CHECKPOINT_RUNS=5 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume >/dev/null 2>err_r$i.txt &
+    QUADWIND_CHECKPOINT_RUNS=5 "$QW" sweep long.cfg --jobs 2 --out $d --resume >/dev/null 2>err_r$i.txt &
     pid=$!
   done
   wait $pid 2>/dev/null
-  expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
+  expect 0 "$QW" sweep long.cfg --jobs 2 --out $d --resume
   same ref $d
   h5same ref $d
   # a finished campaign resumes at once, flying and writing nothing
   cp -p ref/runs.h5 before.h5
-  expect 0 "$QW" sweep "$C/resume.cfg" --out ref --resume
+  expect 0 "$QW" sweep long.cfg --out ref --resume
   grep -q "^0 flown" out.txt || fail "resume of a finished campaign flew runs: $(cat out.txt)"
   cmp -s before.h5 ref/runs.h5 || fail "resume of a finished campaign changed runs.h5"
   # a kill between the renames of the end: aggregate.csv without aggregate.json
   cp -a ref fin && rm fin/aggregate.json
-  expect 0 "$QW" sweep "$C/resume.cfg" --out fin --resume
+  expect 0 "$QW" sweep long.cfg --out fin --resume
   same ref fin
   # another --format than the folder's: refused
-  expect 2 "$QW" sweep "$C/resume.cfg" --out ref5 --resume --format csv
+  expect 2 "$QW" sweep long.cfg --out ref5 --resume --format csv
   grep -q "written as --format hdf5" err.txt || fail "another --format: $(cat err.txt)"
   # runs.h5 alone without its checkpoint: flown again from the start, the same file
   cp -a cut_hdf5_KILL nock && rm nock/aggregate.* nock/checkpoint
-  expect 0 "$QW" sweep "$C/resume.cfg" --out nock --resume
+  expect 0 "$QW" sweep long.cfg --out nock --resume
   grep -q "no checkpoint" err.txt || fail "no checkpoint: no message: $(cat err.txt)"
   h5same ref nock
   ;;
