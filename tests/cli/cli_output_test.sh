@@ -81,8 +81,8 @@ t_atomic() {
     ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
       strace -f -qq -e trace=write,close,rename,renameat,renameat2 -o tr.txt \
       "$QW" sweep tiny.cfg --jobs 1 --out agg >/dev/null 2>err.txt || fail "sweep under strace: $(cat err.txt)"
-    awk '/rename.*aggregate\.csv\.tmp/ { on = 1; seen = 1; next }
-         /rename.*aggregate\.json\.tmp/ { if (!on) early = 1; on = 0; done = 1; next }
+    awk '/rename.*aggregate\.csv\.part/ { on = 1; seen = 1; next }
+         /rename.*aggregate\.json\.part/ { if (!on) early = 1; on = 0; done = 1; next }
          on && /write\(|close\(/ { bad = 1; print "between the renames: " $0 }
          END { exit !(seen && done && !bad && !early) }' tr.txt ||
       fail "aggregate.csv and aggregate.json not renamed back to back (csv, then json)"
