@@ -46,7 +46,10 @@ set(QW_CORE_SOURCES
   src/turbulence.c src/turb_noise.c src/dryden_mil.c src/von_karman.c src/turb_params.c
   src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c src/reference.c
   src/linalg.c src/model.c src/params.c src/sim.c src/stats.c
-  src/control.c src/control_se3.c src/control_indi.c src/sensors.c)
+  src/control.c src/control_se3.c src/control_indi.c src/sensors.c
+  src/batch.c src/batch_w1.c src/batch_w4.c src/batch_w8.c)
+# (src/batch_w4.c and batch_w8.c set their own targets, AVX2 and AVX-512, on x86-64 only;
+# src/batch.c picks the width at run time, so the library runs where they are absent)
 
 include(CheckIPOSupported)
 check_ipo_supported(RESULT QW_IPO OUTPUT QW_IPO_MSG LANGUAGES C)
@@ -87,7 +90,7 @@ add_subdirectory(campaign)  # quadwind_campaign: sweeps and Monte Carlo on threa
 add_subdirectory(plot)      # quadwind_plot: gnuplot figures and the report
 add_subdirectory(tools/quadwind)
 
-add_executable(quadwind-bench bench/bench.c bench/bench_campaign.c)
+add_executable(quadwind-bench bench/bench.c bench/bench_campaign.c bench/bench_batch.c)
 # quadwind-bench --campaign: campaign throughput on 1 and on all cores
 target_link_libraries(quadwind-bench PRIVATE quadwind_campaign quadwind_static)
 # instructions per step under callgrind (scripts/instr-per-step.sh)

@@ -10,6 +10,7 @@
 #include "internal.h"
 
 #define QWC_BLOCK 64   // consecutive positions of the pending runs a worker takes at once
+                       // (their runs of one point fly as one batch)
 #define QWC_QCAP 1024  // finished records queued between the workers and the main thread
 #define QWC_BATCH 256  // records taken from the queue (and sent to rank 0) at once
 #define QWC_GRANTS 4   // blocks of positions granted by rank 0 and queued on another rank

@@ -17,7 +17,15 @@
 #error "QW_W must be 1, 2, 4 or 8"
 #endif
 
-#if defined(__AVX512F__) || defined(__AVX__)
+// the instruction set: the compiler's (-m flags, #pragma GCC target) or the includer's
+// QW_ISA_AVX512 / QW_ISA_AVX (src/batch_w8.c, batch_w4.c: clang's target attribute sets no macro)
+#if defined(__AVX512F__) || defined(QW_ISA_AVX512)
+#define QW_AVX512 1
+#endif
+#if defined(__AVX__) || defined(QW_ISA_AVX) || defined(QW_AVX512)
+#define QW_AVX 1
+#endif
+#if defined(QW_AVX)
 #include <immintrin.h>
 #endif
 
@@ -25,8 +33,29 @@ typedef double vd __attribute__((vector_size(8 * QW_W)));   // QW_W doubles
 typedef int64_t vi __attribute__((vector_size(8 * QW_W)));  // QW_W integers; masks: -1 or 0
 typedef uint64_t vu __attribute__((vector_size(8 * QW_W)));
 
-static inline vd v1(double x) { return (vd){0} + x; }
-static inline vi vi1(int64_t x) { return (vi){0} + x; }
+// every lane x (a broadcast: `(vd){0} + x` would add, and -0 + 0 is +0)
+static inline vd v1(double x) {
+#if QW_W == 8 && defined(QW_AVX512)
+  return (vd)_mm512_set1_pd(x);
+#elif QW_W == 4 && defined(QW_AVX)
+  return (vd)_mm256_set1_pd(x);
+#else
+  vd r = {0};
+  for (int i = 0; i < QW_W; i++) r[i] = x;
+  return r;
+#endif
+}
+static inline vi vi1(int64_t x) {
+#if QW_W == 8 && defined(QW_AVX512)
+  return (vi)_mm512_set1_epi64(x);
+#elif QW_W == 4 && defined(QW_AVX)
+  return (vi)_mm256_set1_epi64x(x);
+#else
+  vi r = {0};
+  for (int i = 0; i < QW_W; i++) r[i] = x;
+  return r;
+#endif
+}
 static inline vd vload(const double* p) {
   vd v;
   memcpy(&v, p, sizeof v);
@@ -41,17 +70,38 @@ static inline vi viload(const int64_t* p) {
 static inline void vistore(int64_t* p, vi v) { memcpy(p, &v, sizeof v); }
 
 // m ? a : b, lane by lane (m from a comparison: -1 or 0)
-static inline vd vsel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
+static inline vd vsel(vi m, vd a, vd b) {
+#if QW_W == 8 && defined(QW_AVX512)
+  return (vd)_mm512_mask_blend_pd(_mm512_movepi64_mask((__m512i)m), (__m512d)b, (__m512d)a);
+#elif QW_W == 4 && defined(QW_AVX)
+  return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)m);
+#else
+  return (vd)((m & (vi)a) | (~m & (vi)b));
+#endif
+}
 static inline vi visel(vi m, vi a, vi b) { return (m & a) | (~m & b); }
+// some lane's mask set; every lane's
 static inline int vany(vi m) {
+#if QW_W == 8 && defined(QW_AVX512)
+  return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0;
+#elif QW_W == 4 && defined(QW_AVX)
+  return _mm256_movemask_pd((__m256d)m) != 0;
+#else
   int64_t r = 0;
   for (int i = 0; i < QW_W; i++) r |= m[i];
   return r != 0;
+#endif
 }
 static inline int vall(vi m) {
+#if QW_W == 8 && defined(QW_AVX512)
+  return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) == 0xFF;
+#elif QW_W == 4 && defined(QW_AVX)
+  return _mm256_movemask_pd((__m256d)m) == 0xF;
+#else
   int64_t r = -1;
   for (int i = 0; i < QW_W; i++) r &= m[i];
   return r != 0;
+#endif
 }
 
 static inline vd vabs(vd x) { return (vd)((vi)x & vi1(INT64_MAX)); }
@@ -69,12 +119,12 @@ static inline vi visfinite(vd x) { return vabs(x) <= v1(1.79769313486231570815e3
 
 // correctly rounded square root (IEEE), as sqrt()
 static inline vd vsqrt(vd x) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return (vd)_mm512_sqrt_pd((__m512d)x);
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_sqrt_pd((__m256d)x);
 #else
-  vd r;
+  vd r = x;
   for (int i = 0; i < QW_W; i++) r[i] = sqrt(x[i]);
   return r;
 #endif
@@ -82,9 +132,9 @@ static inline vd vsqrt(vd x) {
 
 // round to the nearest integer, ties to even (as rint in the default rounding mode)
 static inline vd vrint(vd x) {
-#if QW_W == 8 && defined(__AVX512F__)
+#if QW_W == 8 && defined(QW_AVX512)
   return (vd)_mm512_roundscale_pd((__m512d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-#elif QW_W == 4 && defined(__AVX__)
+#elif QW_W == 4 && defined(QW_AVX)
   return (vd)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
 #else
   // 2^52 trick: exact for |x| < 2^52, x itself beyond
