@@ -226,16 +226,17 @@ class VecQuadwindEnv:
     """num_envs vehicles of one task stepped together in C (quadwind.Batch, `threads`
     threads). step(actions (num_envs, k)) -> obs (num_envs, 13), reward, terminated,
     truncated (num_envs,), info. A vehicle that ends is reset in the same call (seed drawn
-    from the env's generator); its last observation is in info["final_obs"][i]."""
+    from the env's generator); its last observation is in info["final_obs"][i]. lanes: the
+    Batch's (None: the batched step's best width while the vehicles are in lockstep)."""
 
     metadata = {"render_modes": [], "autoreset_mode": "same-step"}
 
     def __init__(self, num_envs, task="hover", wind="paper", severity=None, level="attitude",
-                 max_time=30.0, wind_start=None, model=None, threads=1):
+                 max_time=30.0, wind_start=None, model=None, threads=1, lanes=None):
         self.model = make_model(task, wind, severity, max_time, wind_start, model)
         self.num_envs = int(num_envs)
         self.level = level
-        self.batch = Batch(self.model, self.num_envs, seeds=0, threads=threads)
+        self.batch = Batch(self.model, self.num_envs, seeds=0, threads=threads, lanes=lanes)
         lim = self.model.limits()
         self._every = lim["ctrl_every"]
         lo, hi = _action_bounds(lim, level, self.model.n_rotor)

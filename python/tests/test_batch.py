@@ -162,7 +162,7 @@ def test_batch_after_fork():
     import os
 
     m = short(duration=22)
-    b = qw.Batch(m, 4, seeds=1, threads=2)
+    b = qw.Batch(m, 4, seeds=1, threads=2, lanes=1)  # width 1: bit for bit one by one
     b.step(n=3)
     pid = os.fork()
     if pid == 0:  # the child: new workers, the same results

@@ -103,11 +103,13 @@ def test_wind_options():
         HoverEnv(wind="dryden", severity="apocalyptic")
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_vector_env_matches_single_envs(threads):
+@pytest.mark.parametrize("threads,lanes", [(1, 1), (2, 1), (2, 0)])
+def test_vector_env_matches_single_envs(threads, lanes):
+    """Bit for bit the single environments, one by one (lanes 0) and on the batched
+    step's width 1 (its widths 4 and 8 are within the vector maths' bound: test_batch.py)."""
     n = 4
     venv = VecQuadwindEnv(n, wind="dryden", severity="light", max_time=0.5, wind_start=0.0,
-                          threads=threads)
+                          threads=threads, lanes=lanes)
     obs, info = venv.reset(seed=11)
     assert obs.shape == (n, 13)
     seeds = info["seeds"]
