@@ -11,7 +11,9 @@
 #include "wind_internal.h"
 
 // the rotor arrays are filled to the model's rotor count, which the compiler cannot see
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #define QB_CAT2(a, b) a##b
 #define QB_CAT(a, b) QB_CAT2(a, b)

@@ -130,18 +130,12 @@ static inline vd vsqrt(vd x) {
 #endif
 }
 
-// round to the nearest integer, ties to even (as rint in the default rounding mode)
+// round to the nearest integer, ties to even (as rint in the default rounding mode): the
+// 2^52 trick, exact for |x| < 2^52 (x itself beyond), the same at every width
 static inline vd vrint(vd x) {
-#if QW_W == 8 && defined(QW_AVX512)
-  return (vd)_mm512_roundscale_pd((__m512d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-#elif QW_W == 4 && defined(QW_AVX)
-  return (vd)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-#else
-  // 2^52 trick: exact for |x| < 2^52, x itself beyond
   const vd big = v1(4503599627370496.0);
   vd a = vabs(x), r = (a + big) - big;
   return vsel(a < big, vcopysign(r, x), x);
-#endif
 }
 
 #endif
