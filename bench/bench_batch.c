@@ -66,7 +66,9 @@ static void* bjob_run(void* arg) {
 static double measure(const qw_model* m, int n, int width, long steps, int threads, double* sink) {
   bjob j[64];
   pthread_t th[64];
-  for (int t = 0; t < threads; t++) j[t] = (bjob){m, n, width, steps, 0.0, 0.0};
+  if (threads < 1) threads = 1;
+  if (threads > 64) threads = 64;
+  for (int t = 0; t < 64; t++) j[t] = (bjob){m, n, width, steps, 0.0, 0.0};
   for (int t = 1; t < threads; t++) pthread_create(&th[t], NULL, bjob_run, &j[t]);
   bjob_run(&j[0]);
   double sum = j[0].rate;
@@ -102,7 +104,7 @@ int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
   double sink = 0.0;
   for (int k = 0; k < reps; k++)
     for (int v = 0; v < nv; v++) r[v][k] = measure(&m, n, width[v], steps, threads[v], &sink);
-  double med[MAXV];
+  double med[MAXV] = {0.0};
   for (int v = 0; v < nv; v++) {
     qsort(r[v], (size_t)reps, sizeof r[v][0], cmpd);
     med[v] = r[v][reps / 2];

@@ -249,7 +249,7 @@ static herr_t j_read(H5FD_t* pf, H5FD_mem_t type, hid_t dxpl, haddr_t addr, size
 static int journal(jfile* f, haddr_t addr, size_t n) {
   unsigned char* e = malloc(24 + n);
   if (!e) return fail(ENOMEM);
-  memcpy(e, J_ENTRY, 4);
+  for (int i = 0; i < 4; i++) e[i] = (unsigned char)J_ENTRY[i];  // the tag, no terminator
   memset(e + 4, 0, 4);
   put64(e + 8, (uint64_t)addr);
   put64(e + 16, (uint64_t)n);
@@ -340,7 +340,7 @@ int qwc_h5j_sync(hid_t file, int64_t* bytes) {
 // the journal's header alone: generation gen protecting bytes
 static int reset(int jfd, uint64_t gen, int64_t bytes) {
   unsigned char h[24];
-  memcpy(h, J_HEAD, 4);
+  for (int i = 0; i < 4; i++) h[i] = (unsigned char)J_HEAD[i];  // the tag, no terminator
   memset(h + 4, 0, 4);
   put64(h + 8, gen);
   put64(h + 16, (uint64_t)bytes);

@@ -333,7 +333,7 @@ int qwc_h5_add(qwc_h5* h, const qwc_rec* r, char* err, size_t err_sz) {
         } else {
           memset(p, 0, k->size);
           const char* t = c->ax[k->arg].vals[vi].text;
-          memcpy(p, t, strlen(t) < k->size ? strlen(t) : k->size);
+          for (size_t q = 0; q < k->size && t[q]; q++) p[q] = (unsigned char)t[q];  // fixed length, no terminator
         }
         break;
       }
@@ -341,7 +341,7 @@ int qwc_h5_add(qwc_h5* h, const qwc_rec* r, char* err, size_t err_sz) {
       case K_DIVERGENCE: {
         memset(p, 0, k->size);
         const char* t = qwc_div_code(r->diverged);
-        memcpy(p, t, strlen(t) < k->size ? strlen(t) : k->size);
+        for (size_t q = 0; q < k->size && t[q]; q++) p[q] = (unsigned char)t[q];  // fixed length, no terminator
         break;
       }
       case K_TDIV: d = r->diverged ? r->t_div : NAN; memcpy(p, &d, 8); break;

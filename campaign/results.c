@@ -737,7 +737,7 @@ static int reread_rows(qwc_results* k, reread* rr, const char* hdr, const char* 
   }
   while (rr->off && k->ndone < runs && rr->off[k->ndone] >= 0) {
     if (fseeko(rr->f, (off_t)rr->off[k->ndone], SEEK_SET) != 0 ||
-        (len = getline(&rr->line, &rr->cap, rr->f)) <= 0) {
+        getline(&rr->line, &rr->cap, rr->f) <= 0) {
       qwio_set_err(err, err_sz, "cannot read '%s': %s", rr->path, strerror(errno));
       return -1;
     }

@@ -102,8 +102,9 @@ mpi)
   grep -q "^0 flown" out.txt || fail "MPI resume of a finished campaign: $(cat out.txt err.txt)"
   same j1 part
   # SIGTERM to mpirun half-way (it passes it on to the ranks), then resume under MPI
-  # (600 runs of 20 s: mpirun takes a while to pass the signal on)
-  sed 's/^seeds = 100;/seeds = 300;/' "$C/resume.cfg" > long.cfg
+  # (6000 runs of 20 s: mpirun takes a while to pass the signal on, and a batch flies 64
+  # runs at once)
+  sed 's/^seeds = 100;/seeds = 3000;/' "$C/resume.cfg" > long.cfg
   expect 0 "$QW" sweep long.cfg --jobs 2 --out rref
   "$MPIEXEC" $flags -np 2 "$QW" sweep long.cfg --out mcut >/dev/null 2>mcut.txt &
   pid=$!
@@ -115,10 +116,10 @@ mpi)
   kill -TERM $pid 2>/dev/null
   wait $pid
   n=$(rows mcut/runs.csv)
-  if [ "$n" -ge 600 ]; then
+  if [ "$n" -ge 6000 ]; then
     fail "MPI: the campaign finished before it could be stopped"
   else
-    echo "MPI: SIGTERM to mpirun after $n of 600 runs"
+    echo "MPI: SIGTERM to mpirun after $n of 6000 runs"
     grep -q "stopped by SIGTERM" mcut.txt || fail "MPI SIGTERM: no message: $(head -c 400 mcut.txt)"
     expect 0 "$MPIEXEC" $flags -np 2 "$QW" sweep long.cfg --out mcut --resume
     same rref mcut
