@@ -49,6 +49,8 @@ static void kernel(qw_batch* b, const qb_cmd* c) {
 
 // ---------------------------------------------------------------- lanes and qw_data
 
+static void sensed_truth(qw_data* d);
+
 // vehicle j's rows from d
 static void scatter(qw_batch* b, int j, const qw_data* d) {
   const qw_model* m = &b->m;
@@ -104,7 +106,7 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
       p[k]->integ = qb_row(b, f)[j];
       p[k]->d_filt = qb_row(b, f + 1)[j];
       p[k]->prev = qb_row(b, f + 2)[j];
-      p[k]->primed = k ? b->rpid_primed : b->vpid_primed;
+      if (!b->lane_ctrl) p[k]->primed = k ? b->rpid_primed : b->vpid_primed;
     }
     d->vel_cmd[i] = qb_row(b, QB_VEL_CMD + i)[j];
     d->att_cmd[i] = qb_row(b, QB_ATT_CMD + i)[j];
@@ -139,9 +141,23 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
     d->wind.total[i] = d->wind.shear[i] + d->wind.gust[i] + d->wind.turb[i];
     d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
   }
+  if (!b->lane_sense) sensed_truth(d);  // with sensors, d's own (qb_lane_sense)
+}
+
+// what the controller sees with the sensors off (src/sensors.c, qw_sensors_truth, but for the
+// specific force, which no built-in controller reads)
+static void sensed_truth(qw_data* d) {
   d->sensed.body = d->body;
   for (int i = 0; i < 3; i++) d->sensed.euler[i] = d->euler[i];
   for (int i = 0; i < QW_ROTOR_MAX; i++) d->sensed.omega[i] = d->omega[i];
+}
+
+// vehicle j's body, Euler angles and rotor speeds into d
+static void gather_body(const qw_batch* b, int j, qw_data* d) {
+  double* x = (double*)&d->body;
+  for (int i = 0; i < 13; i++) x[i] = qb_row(b, QB_POS + i)[j];
+  for (int i = 0; i < 3; i++) d->euler[i] = qb_row(b, QB_EULER + i)[j];
+  for (int i = 0; i < b->m.derived.n_rotor; i++) d->omega[i] = qb_row(b, QB_OMEGA + i)[j];
 }
 
 static void stats_rows_init(qw_batch* b, int j) {
@@ -195,6 +211,64 @@ int qb_lane_check(qw_batch* b, int j, qw_command* c) {
   return qw_control_check(&b->m, d, c);
 }
 
+// the sensors at the step's start (src/sim.c, qw_step1, and qw_step2's vel_prev)
+static void lane_sense(qw_batch* b, int j) {
+  qw_data* d = &b->lane[j];
+  gather_body(b, j, d);
+  qw_sensors_update(&b->m, d);
+  for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
+}
+
+void qb_lane_control(qw_batch* b, int j, const qb_cmd* c) {
+  const qw_model* m = &b->m;
+  qw_data* d = &b->lane[j];
+  // what the controller reads (its own state, the sensors' and the INDI filters, is d's)
+  if (!b->lane_sense) {
+    gather_body(b, j, d);
+    sensed_truth(d);
+  }
+  for (int i = 0; i < 3; i++) {
+    d->ref_pos[i] = b->ref_pos[i];
+    d->ref_vel[i] = b->ref_vel[i];
+  }
+  d->step = b->step;
+  d->time = b->time;
+  d->ctrl_due = 1;
+  // the command (src/sim.c, qw_step2), checked and closed to rotor speeds
+  const qw_command* cmd = &d->cmd;
+  qw_command q;
+  if (c->v) {
+    memset(&q, 0, sizeof q);
+    q.level = c->level;
+    const double* row = c->v + (size_t)j * c->stride;
+    size_t nv = c->stride < QW_CMD_MAX ? c->stride : QW_CMD_MAX;
+    for (size_t i = 0; i < nv; i++) q.v[i] = row[i];
+    cmd = &q;
+  } else {
+    qw_control_builtin(m, d, &d->cmd);
+  }
+  int r = qw_control_apply(m, d, cmd);
+  if (r) {
+    qb_lane_diverged(b, j, r, b->step);
+    return;
+  }
+  // the rows the step and the outputs read
+  for (int i = 0; i < m->derived.n_rotor; i++) qb_row(b, QB_OMEGA_CTRL + i)[j] = d->omega_ctrl[i];
+  for (int i = 0; i < 4; i++) qb_row(b, QB_U + i)[j] = d->u[i];
+  for (int i = 0; i < 3; i++) {
+    qb_row(b, QB_VEL_CMD + i)[j] = d->vel_cmd[i];
+    qb_row(b, QB_ATT_CMD + i)[j] = d->att_cmd[i];
+    qb_row(b, QB_RATE_CMD + i)[j] = d->rate_cmd[i];
+    const qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
+    for (int k = 0; k < 2; k++) {
+      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
+      qb_row(b, f)[j] = p[k]->integ;
+      qb_row(b, f + 1)[j] = p[k]->d_filt;
+      qb_row(b, f + 2)[j] = p[k]->prev;
+    }
+  }
+}
+
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
   qw_data* d = &b->lane[j];
   gather(b, j, d);
@@ -225,10 +299,6 @@ qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t er
   qw_batch* b = NULL;
   if (!m || m->derived.compiled != QW_COMPILED) FAIL("the model is not compiled (qw_model_compile)");
   if (n < 1) FAIL("a batch needs at least one vehicle (got %d)", n);
-  if (m->sensors.enabled) FAIL("sensors.enabled: the batched step flies the true state only (fly with qw_step)");
-  if (m->controller.type != QW_CTRL_CASCADE)
-    FAIL("controller.type %s: the batched step flies the cascade controller only (fly with qw_step)",
-         m->controller.type == QW_CTRL_SE3 ? "se3" : "indi");
   int widths = qw_batch_widths();
   if (width == 0) width = qw_batch_best_width();
   if (width != 1 && width != 4 && width != 8) FAIL("lane width %d: 1, 4 or 8", width);
@@ -247,6 +317,8 @@ qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t er
   if (!b->soa || !b->lane || !b->res) FAIL("out of memory (%d vehicles)", n);
   memset(b->soa, 0, bytes);
   const qw_turbulence* tb = &m->wind.turb;
+  b->lane_sense = m->sensors.enabled;
+  b->lane_ctrl = b->lane_sense || m->controller.type != QW_CTRL_CASCADE;
   b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
   qw_reset(&b->m, &b->init, 0);
   uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
@@ -357,6 +429,11 @@ static int step(qw_batch* b, const qb_cmd* c) {
     b->stats_n_next = b->stats_n + 1.0;
   }
 
+  if (b->lane_sense) {
+    const double* a = qb_row(b, QB_ALIVE);
+    for (int j = 0; j < b->n; j++)
+      if (a[j] != 0.0) lane_sense(b, j);
+  }
   kernel(b, c);
 
   // the shared state after the step

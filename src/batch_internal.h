@@ -57,6 +57,9 @@ struct qw_batch {
   int turb_live_end;      // it has by the step's end
   int held_live;          // the held wind is live
   int vector_turb;        // the paper's Dryden with explicit parameters: in the kernel
+  int lane_ctrl;          // the controller runs vehicle by vehicle through the scalar code
+                          // (SE(3), INDI, or sensors on); its state is then each lane's qw_data
+  int lane_sense;         // sensors on: each vehicle's sensors step by step (src/sensors.c)
   int delay_head;
   int alive;              // vehicles still flying
   double ref_pos[3], ref_vel[3];  // the reference at the step's start, earth NED
@@ -88,6 +91,8 @@ void qb_step_w8(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_lane_turb(qw_batch* b, int j);                        // turbulence step or onset
 void qb_lane_mixer(const qw_batch* b, const double u[4], double* omega);
 int qb_lane_check(qw_batch* b, int j, qw_command* c);         // the command check
+// a controller instant of vehicle j through the scalar controller (b->lane_ctrl)
+void qb_lane_control(qw_batch* b, int j, const qb_cmd* c);
 // end vehicle j's flight with code after `steps` steps (its lane then flies on masked)
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps);
 

@@ -409,6 +409,13 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
   const qw_model* m = c->m;
   qw_batch* b = c->b;
   const int n = m->derived.n_rotor;
+  if (b->lane_ctrl) {  // SE(3), INDI, sensors: vehicle by vehicle (src/batch.c)
+    for (int l = 0; l < QW_W; l++) {
+      int j = c->j + l;
+      if (j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0) qb_lane_control(b, j, cmd);
+    }
+    return;
+  }
   vd v[QW_CMD_MAX];
   qw_cmd_level level;
   if (!cmd->v && m->scenario.kind != QW_SCN_OPEN_LOOP) {

@@ -26,8 +26,9 @@ int qw_batch_best_width(void);
 
 // n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
 // width `width` (0: the best; else 1, 4 or 8, which the processor must support). NULL on
-// failure, with the reason in err (a model feature the batch does not fly, a width the
-// processor lacks, out of memory).
+// failure, with the reason in err (a model not compiled, a width the processor lacks, out
+// of memory). Every controller flies in the batch: the cascade in the vector kernel; SE(3),
+// INDI and the sensors vehicle by vehicle through the scalar code.
 qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz);
 void qw_batch_free(qw_batch* b);
 

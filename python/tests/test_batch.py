@@ -37,6 +37,25 @@ def test_batch_run_equals_one_by_one(threads, lanes):
     assert b.ended.all()
 
 
+@pytest.mark.parametrize("keys", [{"controller.type": "se3"}, {"controller.type": "indi"},
+                                  {"sensors.enabled": True}])
+def test_batch_lane_controllers_equal_one_by_one(keys):
+    """SE(3), INDI and the sensors fly on the batched step too (vehicle by vehicle through
+    the scalar controller): bit for bit Sim at width 1."""
+    m = short(duration=6.0)
+    m["scenario.stats_t0"] = 1.0
+    for k, v in keys.items():
+        m[k] = v
+    n = 5
+    b = qw.Batch(m, n, seeds=30, threads=2, lanes=1)
+    assert b.lanes == 1
+    b.run()
+    for i, (state, t, code, summ) in enumerate(one_by_one([m] * n, range(30, 30 + n))):
+        assert np.array_equal(b.state[i], state)
+        assert b.time[i] == t and b.code[i] == code
+        assert b.summary(i) == summ
+
+
 @pytest.mark.parametrize("threads", [1, 2])
 def test_batch_best_width_near_one_by_one(threads):
     """The widest lanes the processor has: every vehicle within 1e-9 of Sim (the vector

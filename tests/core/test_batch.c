@@ -1,7 +1,7 @@
 // The batched step (include/quadwind/batch.h) against qw_step: every vehicle of a batch
 // flies as the same seed flown alone. Width 1 bit for bit; widths 4 and 8 (each run where
 // the processor has it) to 1e-9 relative in position and attitude. Divergence alone,
-// commands at every level, faults, reset.
+// commands at every level, faults, reset; the SE(3) and INDI controllers and the sensors.
 #include "test_util.h"
 
 #include <stdlib.h>
@@ -143,7 +143,7 @@ static void test_paper_hover_cases(void** state) {
 static void test_other_paths(void** state) {
   (void)state;
   static const char* const cases[][8] = {
-      {"scenario.kind=track", NULL},
+      {"scenario.kind=track", "scenario.ref_amp=1,1,-1", NULL},
       {"wind.gust2.enabled=1", "wind.gust2.t_start=3", "wind.gust2.form=distance", "wind.gust2.d_m=20",
        "wind.gust2.v_peak=4", "wind.gust2.decay=30", "wind.gust3.enabled=1", NULL},
       {"wind.shear.profile=power", "wind.shear.alpha=0.2", "wind.shear.v_vertical=0.5", NULL},
@@ -154,6 +154,24 @@ static void test_other_paths(void** state) {
       {"vehicle.layout=hex", "vehicle.motor_tau=0", NULL},
       {"controller.frequency=250", "controller.delay=3", "controller.tilt_unit=accel", NULL},
       {"scenario.kind=open-loop", "scenario.max_pos_error=1e9", NULL},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    qw_model m = model_with(cases[k]);
+    check_model(&m, 12.0);
+  }
+}
+
+// the controllers and sensors the batch flies vehicle by vehicle through the scalar code
+static void test_lane_controllers(void** state) {
+  (void)state;
+  static const char* const cases[][6] = {
+      {"controller.type=se3", NULL},
+      {"controller.type=se3", "scenario.kind=track", "scenario.ref_amp=1,1,-1", NULL},
+      {"controller.type=indi", NULL},
+      {"controller.type=indi", "controller.frequency=250", "controller.delay=2", NULL},
+      {"sensors.enabled=1", NULL},
+      {"sensors.enabled=1", "sensors.pos_rate=50", "controller.type=indi", NULL},
+      {"sensors.enabled=1", "controller.type=se3", "wind.turbulence.params=mil", NULL},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     qw_model m = model_with(cases[k]);
@@ -209,9 +227,7 @@ static void cmd_for(const qw_model* m, qw_cmd_level level, int j, double t, doub
   }
 }
 
-static void test_command_levels(void** state) {
-  (void)state;
-  const char* kv[] = {"controller.frequency=500", NULL};
+static void command_levels(const char* const* kv) {
   qw_model m = model_with(kv);
   enum { N = 6, STEPS = 3000 };
   uint64_t seeds[N];
@@ -251,6 +267,17 @@ static void test_command_levels(void** state) {
   }
 }
 
+// the cascade in the kernel; INDI's rate loop and the sensors vehicle by vehicle
+static void test_command_levels(void** state) {
+  (void)state;
+  const char* cascade[] = {"controller.frequency=500", NULL};
+  const char* indi[] = {"controller.frequency=500", "controller.type=indi", NULL};
+  const char* sensed[] = {"controller.frequency=500", "sensors.enabled=1", NULL};
+  command_levels(cascade);
+  command_levels(indi);
+  command_levels(sensed);
+}
+
 // a reset starts over: the same flights again; what the batch refuses, it says
 static void test_reset_and_refusals(void** state) {
   (void)state;
@@ -275,10 +302,6 @@ static void test_reset_and_refusals(void** state) {
   qw_batch_free(bt);
 
   char err[256];
-  const char* se3[] = {"controller.type=se3", NULL};
-  qw_model m2 = model_with(se3);
-  assert_null(qw_batch_new(&m2, 4, 0, err, sizeof err));
-  assert_non_null(strstr(err, "controller.type se3"));
   assert_null(qw_batch_new(&m, 0, 0, err, sizeof err));
   assert_null(qw_batch_new(&m, 4, 3, err, sizeof err));
   assert_non_null(strstr(err, "lane width 3"));
@@ -290,6 +313,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_paper_hover_cases),
       cmocka_unit_test(test_other_paths),
+      cmocka_unit_test(test_lane_controllers),
       cmocka_unit_test(test_divergence_alone),
       cmocka_unit_test(test_command_levels),
       cmocka_unit_test(test_reset_and_refusals),
