@@ -104,7 +104,7 @@ static void push(qwc_pool* sh, const qwc_rec* r) {
 
 // a worker: blocks of up to QWC_BLOCK pending runs; the runs of one parameter point in a
 // block fly together as one batch (include/quadwind/batch.h), or one by one where the
-// model has what the batch does not fly (QUADWIND_LANES=0: always one by one)
+// campaign has too few seeds a point to gain (QUADWIND_LANES=0: always one by one)
 static void* worker(void* arg) {
   qwc_pool* sh = arg;
   qw_model m;
@@ -112,6 +112,11 @@ static void* worker(void* arg) {
   int batched = 0;  // the current point flies as a batch
   const char* lanes_env = getenv("QUADWIND_LANES");
   int lanes_off = lanes_env && *lanes_env && atoi(lanes_env) <= 0;
+  // one seed a point (or two where only width 8 runs): one by one is sooner. Decided for the
+  // whole campaign, from its seeds a point, so that a run's arithmetic does not depend on the
+  // block it lands in.
+  int64_t group = sh->c->seeds < QWC_BLOCK ? sh->c->seeds : QWC_BLOCK;
+  if (!qw_batch_pays((int)group)) lanes_off = 1;
   qw_batch* bt = NULL;
   int64_t pos[QWC_BLOCK];
   uint64_t seeds[QWC_BLOCK];
@@ -139,7 +144,7 @@ static void* worker(void* arg) {
       if (batched && (!bt || qw_batch_size(bt) != n)) {
         qw_batch_free(bt);
         bt = qw_batch_new(&m, n, 0, NULL, 0);
-        if (!bt) batched = 0;  // a model the batch does not fly: one by one
+        if (!bt) batched = 0;  // out of memory for the batch: one by one
       }
       for (int i = 0; i < n; i++) {
         memset(&recs[i], 0, sizeof recs[i]);

@@ -37,6 +37,22 @@ int qw_batch_best_width(void) {
   return w & (1 << 8) ? 8 : w & (1 << 4) ? 4 : 1;
 }
 
+// each width's vehicle-steps per second over qw_step's on one core, whole 60 s flights of the
+// paper's hover (docs/performance.md, "Batched step"): what a chunk of lanes costs
+static const double qb_speed[9] = {[1] = 0.57, [4] = 2.34, [8] = 3.38};
+
+static double qb_cost(int n, int w) { return (double)((n + w - 1) / w * w) / qb_speed[w]; }
+
+int qw_batch_width_for(int n) {
+  int have = qw_batch_widths();
+  if (!(have & (1 << 4 | 1 << 8))) return 1;
+  if (!(have & (1 << 8))) return 4;
+  if (!(have & (1 << 4))) return 8;
+  return qb_cost(n, 4) < qb_cost(n, 8) ? 4 : 8;
+}
+
+int qw_batch_pays(int n) { return n >= 1 && qb_cost(n, qw_batch_width_for(n)) < (double)n; }
+
 static void kernel(qw_batch* b, const qb_cmd* c) {
   switch (b->width) {
 #if QB_HAVE_X86
@@ -300,7 +316,7 @@ qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t er
   if (!m || m->derived.compiled != QW_COMPILED) FAIL("the model is not compiled (qw_model_compile)");
   if (n < 1) FAIL("a batch needs at least one vehicle (got %d)", n);
   int widths = qw_batch_widths();
-  if (width == 0) width = qw_batch_best_width();
+  if (width == 0) width = qw_batch_width_for(n);
   if (width != 1 && width != 4 && width != 8) FAIL("lane width %d: 1, 4 or 8", width);
   if (!(widths & (1 << width))) FAIL("lane width %d: this processor or build does not run it", width);
   b = calloc(1, sizeof *b);

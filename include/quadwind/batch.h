@@ -23,12 +23,19 @@ typedef struct qw_batch qw_batch;
 int qw_batch_widths(void);
 // the widest of them
 int qw_batch_best_width(void);
+// the width that flies n vehicles soonest (a chunk of lanes costs the same however few of
+// its lanes fly), from the widths' measured speeds; only among the vector widths where the
+// processor has one, so that the choice never changes a result (widths 4 and 8 give the same
+// bits; width 1 gives qw_step's). qw_batch_new's width 0 is this.
+int qw_batch_width_for(int n);
+// n vehicles fly sooner as a batch (at qw_batch_width_for(n)) than one by one with qw_step
+int qw_batch_pays(int n);
 
 // n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
-// width `width` (0: the best; else 1, 4 or 8, which the processor must support). NULL on
-// failure, with the reason in err (a model not compiled, a width the processor lacks, out
-// of memory). Every controller flies in the batch: the cascade in the vector kernel; SE(3),
-// INDI and the sensors vehicle by vehicle through the scalar code.
+// width `width` (0: qw_batch_width_for(n); else 1, 4 or 8, which the processor must
+// support). NULL on failure, with the reason in err (a model not compiled, a width the
+// processor lacks, out of memory). Every controller flies in the batch: the cascade in the
+// vector kernel; SE(3), INDI and the sensors vehicle by vehicle through the scalar code.
 qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz);
 void qw_batch_free(qw_batch* b);
 

@@ -24,4 +24,12 @@ awk -F, 'NR == FNR { if (FNR > 1) for (i = 10; i <= NF; i++) a[FNR, i] = $i; nex
       if (s < 1e-3) s = 1e-3;
       if (d > 1e-9 * s) { printf "row %d column %d: %s against %s\n", FNR, i, $i, a[FNR, i]; bad = 1 } } }
   END { exit bad }' l1/runs.csv l4/runs.csv || fail "width 4 strays from width 1 by more than 1e-9"
+# one seed a point: flown one by one whatever the processor (qw_batch_pays), so byte for
+# byte the QUADWIND_LANES=0 campaign
+sed 's/^seeds = .*/seeds = 1;/' "$C/threads.cfg" >one.cfg
+expect 0 "$QW" sweep one.cfg --jobs 2 --out one
+export QUADWIND_LANES=0
+expect 0 "$QW" sweep one.cfg --jobs 2 --out one0
+unset QUADWIND_LANES
+cmp -s one/runs.csv one0/runs.csv || fail "one seed a point: not flown one by one ($(cmp one/runs.csv one0/runs.csv | head -1))"
 exit $((fails > 0))
