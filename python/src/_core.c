@@ -1211,10 +1211,13 @@ static void eng_leave(BatchObject* b) {
 }
 
 // (re)start the engines from seeds, every vehicle at its start; 0 without them (the
-// per-vehicle path flies: lanes 0, several models, or a model the batch does not fly)
+// per-vehicle path flies: lanes 0, several models, a batch too small to gain, no memory)
 static int eng_start(BatchObject* b, const uint64_t* seeds) {
   b->sync = 0;
   if (b->lanes == 0 || b->n_model != 1) return 0;
+  // the best (lanes None) where a batch of n is no sooner than one by one: one by one (a
+  // choice from n alone, not the threads' shares, so that it never depends on them)
+  if (b->lanes < 0 && !qw_batch_pays(b->n)) return 0;
   int t = b->threads < b->n ? b->threads : b->n;
   if (b->neng != t) {
     eng_free(b);
