@@ -53,13 +53,15 @@ int qw_batch_width_for(int n) {
 
 int qw_batch_pays(int n) { return n >= 1 && qb_cost(n, qw_batch_width_for(n)) < (double)n; }
 
+// the vehicles' chunks: n rounded up to the width (the rows' padding to 8 is not flown)
 static void kernel(qw_batch* b, const qb_cmd* c) {
+  const int end = (b->n + b->width - 1) / b->width * b->width;
   switch (b->width) {
 #if QB_HAVE_X86
-    case 8: qb_step_w8(b, 0, b->np, c); break;
-    case 4: qb_step_w4(b, 0, b->np, c); break;
+    case 8: qb_step_w8(b, 0, end, c); break;
+    case 4: qb_step_w4(b, 0, end, c); break;
 #endif
-    default: qb_step_w1(b, 0, b->np, c); break;
+    default: qb_step_w1(b, 0, end, c); break;
   }
 }
 
