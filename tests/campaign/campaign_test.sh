@@ -32,6 +32,29 @@ mpi_flags() { flags="--oversubscribe"; [ "$(id -u)" -eq 0 ] && flags="$flags --a
 # ckpt_runs DIR: the runs done at DIR's checkpoint
 ckpt_runs() { sed -n 's/^runs_done //p' "$1/checkpoint" 2>/dev/null || echo 0; }
 
+# stop_at N SIG PID PROBE...: once PROBE prints at least N (or PID has ended), SIG to PID;
+# its exit status in rc
+stop_at() {
+  local n=$1 sig=$2 p=$3
+  shift 3
+  for _ in $(seq 1 4000); do
+    [ "$("$@")" -ge "$n" ] && break
+    kill -0 "$p" 2>/dev/null || break
+    sleep 0.005
+  done
+  kill -"$sig" "$p" 2>/dev/null
+  wait "$p"
+  rc=$?
+}
+# resumed CFG DIR LEFT WHAT: DIR's campaign resumes from its earlier runs, flying at most LEFT
+resumed() {
+  expect 0 "$QW" sweep "$1" --jobs 2 --out "$2" --resume
+  grep -q "from an earlier invocation" out.txt || fail "$4: resume did not use the earlier runs"
+  local flown
+  flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
+  [ "$flown" -le "$3" ] || fail "$4: resume flew $flown runs, $3 were left"
+}
+
 case $T in
 threads)
   # --jobs 1 and --jobs 2 give the same bytes; runs.csv in run order
@@ -137,16 +160,7 @@ resume)
   for sig in TERM KILL; do
     d=cut_$sig
     "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d >/dev/null 2>err_$sig.txt &
-    pid=$!
-    # half-way (at least 20 of 200 runs written)
-    for _ in $(seq 1 4000); do
-      [ "$(rows $d/runs.csv)" -ge 20 ] && break
-      kill -0 $pid 2>/dev/null || break
-      sleep 0.005
-    done
-    kill -$sig $pid 2>/dev/null
-    wait $pid
-    rc=$?
+    stop_at 20 $sig $! rows $d/runs.csv  # half-way (at least 20 of 200 runs written)
     n=$(rows $d/runs.csv)
     if [ "$n" -ge 200 ]; then
       fail "SIG$sig: the campaign finished before it could be stopped (machine too fast for this test?)"
@@ -162,10 +176,7 @@ resume)
       [ $rc -eq 137 ] || fail "SIGKILL: exit $rc, expected 137"
     fi
     [ ! -e $d/aggregate.csv ] || fail "SIG$sig: an interrupted campaign has aggregate.csv"
-    expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d --resume
-    grep -q "from an earlier invocation" out.txt || fail "SIG$sig: resume did not use the earlier runs"
-    flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
-    [ "$flown" -le $((200 - n)) ] || fail "SIG$sig: resume flew $flown runs, $((200 - n)) were left"
+    resumed "$C/resume.cfg" $d $((200 - n)) "SIG$sig"
     same ref $d
   done
   # a folder written before the swept columns had units (header 'wind.shear.v_ref'):
@@ -256,23 +267,12 @@ resume_h5)
     for sig in TERM KILL; do
       d=cut_${fmt}_$sig
       QUADWIND_CHECKPOINT_RUNS=7 "$QW" sweep long.cfg --jobs 2 --format $fmt --out $d >/dev/null 2>err_$d.txt &
-      pid=$!
-      for _ in $(seq 1 4000); do
-        [ "$(ckpt_runs $d)" -ge 30 ] && break
-        kill -0 $pid 2>/dev/null || break
-        sleep 0.005
-      done
-      kill -$sig $pid 2>/dev/null
-      wait $pid
-      rc=$?
+      stop_at 30 $sig $! ckpt_runs $d
       n=$(ckpt_runs $d)
       [ "$n" -lt 1000 ] || { fail "$fmt SIG$sig: finished before it could be stopped"; continue; }
       echo "--format $fmt, SIG$sig at checkpoint $n of 1000 runs (exit $rc)"
       [ ! -e $d/aggregate.json ] || fail "$fmt SIG$sig: an interrupted campaign has aggregate.json"
-      expect 0 "$QW" sweep long.cfg --jobs 2 --out $d --resume
-      grep -q "from an earlier invocation" out.txt || fail "$fmt SIG$sig: resume did not use the earlier runs"
-      flown=$(grep -o '^[0-9]* flown' out.txt | cut -d' ' -f1)
-      [ "$flown" -le $((1000 - n)) ] || fail "$fmt SIG$sig: resume flew $flown runs, $((1000 - n)) were left"
+      resumed long.cfg $d $((1000 - n)) "$fmt SIG$sig"
       h5same ref $d
       if [ $fmt = both ]; then same ref $d; h5csv $d $d; fi
       for x in aggregate.csv aggregate.json; do cmp -s ref/$x $d/$x || fail "$fmt SIG$sig: $x differs"; done
