@@ -97,7 +97,7 @@ int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
   int width[MAXV], threads[MAXV], nv = 0;
   width[nv] = 0, threads[nv++] = 1;
   for (int w = 1; w <= 8; w *= 2)
-    if (w != 2 && (have & (1 << w))) width[nv] = w, threads[nv++] = 1;
+    if (have & (1 << w)) width[nv] = w, threads[nv++] = 1;
   int best = qw_batch_best_width();
   for (int c = 2; c <= cores; c++) width[nv] = best, threads[nv++] = c;
   static double r[MAXV][MAXR];

@@ -16,7 +16,7 @@
 #endif
 
 int qw_batch_widths(void) {
-  int w = 1 << 1;
+  int w = 1 << 1 | 1 << 2;
 #if QB_HAVE_X86
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx2")) w |= 1 << 4;
@@ -39,16 +39,15 @@ int qw_batch_best_width(void) {
 
 // each width's vehicle-steps per second over qw_step's on one core, whole 60 s flights of the
 // paper's hover (docs/performance.md, "Batched step"): what a chunk of lanes costs
-static const double qb_speed[9] = {[1] = 0.57, [4] = 2.34, [8] = 3.38};
+static const double qb_speed[9] = {[1] = 0.57, [2] = 1.58, [4] = 2.34, [8] = 3.38};
 
 static double qb_cost(int n, int w) { return (double)((n + w - 1) / w * w) / qb_speed[w]; }
 
 int qw_batch_width_for(int n) {
-  int have = qw_batch_widths();
-  if (!(have & (1 << 4 | 1 << 8))) return 1;
-  if (!(have & (1 << 8))) return 4;
-  if (!(have & (1 << 4))) return 8;
-  return qb_cost(n, 4) < qb_cost(n, 8) ? 4 : 8;
+  int have = qw_batch_widths(), best = 1;
+  for (int w = 2; w <= 8; w *= 2)  // the vector widths: the least cost, the narrower on a tie
+    if ((have & (1 << w)) && (best == 1 || qb_cost(n, w) < qb_cost(n, best))) best = w;
+  return best;
 }
 
 int qw_batch_pays(int n) { return n >= 1 && qb_cost(n, qw_batch_width_for(n)) < (double)n; }
@@ -61,6 +60,7 @@ static void kernel(qw_batch* b, const qb_cmd* c) {
     case 8: qb_step_w8(b, 0, end, c); break;
     case 4: qb_step_w4(b, 0, end, c); break;
 #endif
+    case 2: qb_step_w2(b, 0, end, c); break;
     default: qb_step_w1(b, 0, end, c); break;
   }
 }
@@ -319,7 +319,7 @@ qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t er
   if (n < 1) FAIL("a batch needs at least one vehicle (got %d)", n);
   int widths = qw_batch_widths();
   if (width == 0) width = qw_batch_width_for(n);
-  if (width != 1 && width != 4 && width != 8) FAIL("lane width %d: 1, 4 or 8", width);
+  if (width != 1 && width != 2 && width != 4 && width != 8) FAIL("lane width %d: 1, 2, 4 or 8", width);
   if (!(widths & (1 << width))) FAIL("lane width %d: this processor or build does not run it", width);
   b = calloc(1, sizeof *b);
   if (!b) FAIL("out of memory");

@@ -84,6 +84,7 @@ typedef struct qb_cmd {
 // the kernels: one step of vehicles [j0, j1) (multiples of the width); shared state is
 // read from b and updated by the caller (src/batch.c)
 void qb_step_w1(qw_batch* b, int j0, int j1, const qb_cmd* c);
+void qb_step_w2(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w4(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w8(qw_batch* b, int j0, int j1, const qb_cmd* c);
 

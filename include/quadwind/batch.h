@@ -1,6 +1,7 @@
 // quadwind batched step: many vehicles of one model flown together, in lockstep, as lanes
-// of 8 (AVX-512), 4 (AVX2) or 1 double (portable), the width chosen at run time from what
-// the processor offers (docs/performance.md, "Batched step"). Each vehicle has its own seed
+// of 8 (AVX-512), 4 (AVX2), 2 (SSE2 or NEON, every 64-bit target) or 1 double (scalar), the
+// width chosen at run time from what the processor offers (docs/performance.md, "Batched
+// step"). Each vehicle has its own seed
 // and state; every vehicle's flight equals the same seed flown alone with qw_step (to the
 // vector maths' error bound at widths 4 and 8, bit for bit at width 1). A vehicle that
 // diverges stops alone: its result and state are kept and its lane flies on masked.
@@ -32,7 +33,7 @@ int qw_batch_width_for(int n);
 int qw_batch_pays(int n);
 
 // n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
-// width `width` (0: qw_batch_width_for(n); else 1, 4 or 8, which the processor must
+// width `width` (0: qw_batch_width_for(n); else 1, 2, 4 or 8, which the processor must
 // support). NULL on failure, with the reason in err (a model not compiled, a width the
 // processor lacks, out of memory). Every controller flies in the batch: the cascade in the
 // vector kernel; SE(3), INDI and the sensors vehicle by vehicle through the scalar code.

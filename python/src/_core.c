@@ -1298,8 +1298,8 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
   int lanes = -1;
   if (lo != Py_None) {
     long l = PyLong_Check(lo) ? PyLong_AsLong(lo) : -2;
-    if (l != 0 && l != 1 && l != 4 && l != 8) {
-      PyErr_SetString(PyExc_ValueError, "lanes must be None (the best), 0 (no batched step), 1, 4 or 8");
+    if (l != 0 && l != 1 && l != 2 && l != 4 && l != 8) {
+      PyErr_SetString(PyExc_ValueError, "lanes must be None (the best), 0 (no batched step), 1, 2, 4 or 8");
       return -1;
     }
     if (l > 0 && !(qw_batch_widths() & (1 << l))) {

@@ -63,7 +63,7 @@ def test_batch_best_width_near_one_by_one(threads):
     m = short()
     n = 11
     b = qw.Batch(m, n, seeds=10, threads=threads)
-    assert b.lanes in (1, 4, 8)
+    assert b.lanes in (2, 4, 8)
     b.run()
     ref = one_by_one([m] * n, range(10, 10 + n))
     for i, (state, t, code, summ) in enumerate(ref):

@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
 # lanes_test.sh QUADWIND SOURCE_DIR WORK_DIR: the campaign's lane width forced to each path
-# (QUADWIND_LANES: 0 one vehicle at a time, 1, 4, 8 the batched step's widths this processor
-# has). Width 1 is qw_step bit for bit, so its runs.csv equals the one-by-one campaign's byte
-# for byte; widths 4 and 8 share the vector maths, so theirs equal each other byte for byte,
+# (QUADWIND_LANES: 0 one vehicle at a time, 1, 2, 4, 8 the batched step's widths this
+# processor has; at 1 the campaign flies one by one, width 1 being no sooner). Width 1 is
+# qw_step bit for bit, so its runs.csv equals the one-by-one campaign's byte for byte; widths
+# 2, 4 and 8 share the vector maths, so theirs equal each other byte for byte,
 # and each statistic agrees with width 1 to 1e-9 relative. Exit 0 pass, 1 fail.
 set -u
 QW=$1 SRC=$2 W=$3
 C=$SRC/tests/campaign
 . "$SRC/tests/lib.sh"
-for l in 0 1 4 8; do
+for l in 0 1 2 4 8; do
   export QUADWIND_LANES=$l
   expect 0 "$QW" sweep "$C/threads.cfg" --jobs 2 --out l$l
 done
 unset QUADWIND_LANES
 cmp -s l0/runs.csv l1/runs.csv || fail "width 1 and one by one differ: $(cmp l0/runs.csv l1/runs.csv | head -1)"
 cmp -s l0/aggregate.csv l1/aggregate.csv || fail "aggregate.csv: width 1 and one by one differ"
-# widths the processor lacks run at the best it has, so l4 and l8 are batched whatever it is
+# widths the processor lacks run at the best it has, so l2, l4 and l8 are batched whatever it is
+cmp -s l2/runs.csv l4/runs.csv || fail "widths 2 and 4 differ: $(cmp l2/runs.csv l4/runs.csv | head -1)"
 cmp -s l4/runs.csv l8/runs.csv || fail "widths 4 and 8 differ: $(cmp l4/runs.csv l8/runs.csv | head -1)"
 # every value of width 4 (or the best width) against width 1
 awk -F, 'NR == FNR { if (FNR > 1) for (i = 10; i <= NF; i++) a[FNR, i] = $i; next }

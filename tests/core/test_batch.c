@@ -1,6 +1,6 @@
 // The batched step (include/quadwind/batch.h) against qw_step: every vehicle of a batch
-// flies as the same seed flown alone. Width 1 bit for bit; widths 4 and 8 (each run where
-// the processor has it) to 1e-9 relative in position and attitude. Divergence alone,
+// flies as the same seed flown alone. Width 1 bit for bit; widths 2, 4 and 8 (each run where
+// the processor has it) to 1e-9 relative in position and attitude, and bit for bit each other. Divergence alone,
 // commands at every level, faults, reset; the SE(3) and INDI controllers and the sensors.
 #include "test_util.h"
 
@@ -10,7 +10,7 @@
 
 #define NV 5  // vehicles: not a multiple of 4 or 8, so the padding lanes are flown too
 
-static const int widths[3] = {1, 4, 8};
+static const int widths[4] = {1, 2, 4, 8};
 
 static qw_model model_with(const char* const* kv) {
   qw_model m = qw_model_default();
@@ -103,7 +103,9 @@ static void check_model(const qw_model* m, double seconds) {
   uint64_t seeds[NV];
   for (int j = 0; j < NV; j++) seeds[j] = seed_of(j);
   int have = qw_batch_widths();
-  for (int w = 0; w < 3; w++) {
+  qw_body vec[NV];
+  int have_vec = 0, vec_w = 0;
+  for (int w = 0; w < 4; w++) {
     if (!(have & (1 << widths[w]))) {
       print_message("lane width %d: not on this processor, not tested here\n", widths[w]);
       continue;
@@ -116,6 +118,15 @@ static void check_model(const qw_model* m, double seconds) {
     for (uint64_t i = 0; i < steps; i++)
       if (qw_batch_step(bt) == 0) break;
     for (int j = 0; j < NV; j++) compare(bt, j, &o[j], widths[w] == 1);
+    // the vector widths share their arithmetic: the same bits at 2, 4 and 8
+    for (int j = 0; j < NV && widths[w] > 1; j++) {
+      qw_data d;
+      qw_batch_get(bt, j, &d);
+      if (!have_vec) vec[j] = d.body;
+      else if (memcmp(&vec[j], &d.body, sizeof d.body) != 0)
+        fail_msg("vehicle %d: width %d's state is not the bits of width %d's", j, widths[w], vec_w);
+    }
+    if (widths[w] > 1 && !have_vec) have_vec = 1, vec_w = widths[w];
     qw_batch_free(bt);
   }
   free(o);
@@ -197,7 +208,7 @@ static void test_divergence_alone(void** state) {
   }
   assert_true(diverged > 0 && flying > 0);  // the case tests both
   int have = qw_batch_widths();
-  for (int w = 0; w < 3; w++) {
+  for (int w = 0; w < 4; w++) {
     if (!(have & (1 << widths[w]))) continue;
     qw_batch* bt = qw_batch_new(&m, N, widths[w], NULL, 0);
     assert_non_null(bt);
@@ -250,7 +261,7 @@ static void command_levels(const char* const* kv) {
       }
     }
     assert_int_equal(o[2].rc, QW_DIV_COMMAND);
-    for (int w = 0; w < 3; w++) {
+    for (int w = 0; w < 4; w++) {
       if (!(have & (1 << widths[w]))) continue;
       qw_batch* bt = qw_batch_new(&m, N, widths[w], NULL, 0);
       assert_non_null(bt);

@@ -8,16 +8,16 @@
 #include "quadwind/batch.h"
 #include "quadwind/io.h"
 
-// the batched step on the same model (when it flies it): at width 1 every vehicle equals
+// the batched step on the same model: at width 1 every vehicle equals
 // qw_step bit for bit, at the other widths it must not crash
 static void fly_batch(const qw_model* m) {
   enum { N = 3, STEPS = 20 };
   uint64_t seeds[N] = {1, 2, 3};
   int have = qw_batch_widths();
   for (int w = 1; w <= 8; w *= 2) {
-    if (w == 2 || !(have & (1 << w))) continue;
+    if (!(have & (1 << w))) continue;
     qw_batch* b = qw_batch_new(m, N, w, NULL, 0);
-    if (!b) return;  // a model the batch does not fly
+    if (!b) return;  // out of memory
     qw_batch_reset(b, seeds);
     for (int i = 0; i < STEPS; i++)
       if (qw_batch_step(b) == 0) break;
