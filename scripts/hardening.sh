@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The hardening checks CI runs after the test suite (each part can run alone:
-# scripts/hardening.sh asan|clang|fuzz|tsan|lint|valgrind; no argument: all).
-# Needs: clang libclang-rt-14-dev cppcheck clang-tidy valgrind (see .ci/run).
+# scripts/hardening.sh asan|clang|fuzz|tsan|lint|valgrind|arm64; no argument: all).
+# Needs: clang libclang-rt-14-dev cppcheck clang-tidy valgrind gcc-aarch64-linux-gnu
+# libc6-dev-arm64-cross qemu-user (see .ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 J=$(nproc)
@@ -57,9 +58,21 @@ valgrind_run() {  # memcheck on the tool as a user runs it (the suite's leaks: A
   echo "valgrind: clean"
 }
 
+arm64() {  # the core built for AArch64 (NEON's width 2; no AVX) and run under qemu-user
+  step "AArch64 cross build of the core, the batched step against qw_step under qemu"
+  mkdir -p build-arm64
+  # shellcheck disable=SC2046
+  aarch64-linux-gnu-gcc -std=gnu11 -O2 -ffp-contract=off -fno-fast-math -fno-math-errno \
+    -fno-tree-vectorize -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-format-truncation \
+    -Werror -Iinclude -Isrc $(ls src/*.c) tests/portable/batch_portable.c -lm \
+    -o build-arm64/batch_portable
+  qemu-aarch64 -L /usr/aarch64-linux-gnu build-arm64/batch_portable
+}
+
 case "${1:-all}" in
   asan) asan ;; clang) clang_build ;; fuzz) fuzz ;; tsan) tsan ;; lint) lint ;; valgrind) valgrind_run ;;
-  all) asan; clang_build; fuzz; tsan; lint; valgrind_run ;;
+  arm64) arm64 ;;
+  all) asan; clang_build; fuzz; tsan; lint; valgrind_run; arm64 ;;
   *) echo "usage: scripts/hardening.sh [asan|clang|fuzz|tsan|lint|valgrind]"; exit 2 ;;
 esac
 echo "hardening: ${1:-all} passed"
