@@ -7,7 +7,8 @@
 #include "quadwind/quadwind.h"
 #include "qwio_util.h"
 int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out);  // bench_campaign.c
-int qw_bench_batch(int n, double seconds, int reps, FILE* out);                // bench_batch.c
+int qw_bench_batch(int n, double seconds, int reps, const char* const* kv, int nkv,
+                   FILE* out);  // bench_batch.c
 
 static int cmp(const void* a, const void* b) {
   double x = *(const double*)a, y = *(const double*)b;
@@ -42,23 +43,27 @@ static double one_flight(const qw_model* m, uint64_t seed, double* checksum, int
 #define MAXREPS 64
 
 int main(int argc, char** argv) {
-  int reps = 15;
+  int reps = 15, batch = 0, nkv = 0;
+  const char* kv[32];
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--reps") && i + 1 < argc) {
       reps = atoi(argv[++i]);
+    } else if (!strcmp(argv[i], "--set") && i + 1 < argc && nkv < 32) {  // --batch's model
+      kv[nkv++] = argv[++i];
     } else if (!strcmp(argv[i], "--campaign")) {  // 1000 hover runs of 60 s, 1 and all cores
       return qw_bench_campaign(1000, 60.0, 0, stdout);
     } else if (!strcmp(argv[i], "--batch")) {  // the batched step, each width and core count
       int n = i + 1 < argc && argv[i + 1][0] != '-' ? atoi(argv[++i]) : 64;
-      return qw_bench_batch(n > 0 ? n : 64, 0.0, reps, stdout);
+      batch = n > 0 ? n : 64;
     } else if (!strcmp(argv[i], "--help")) {
-      printf("usage: quadwind-bench [--reps N] [--campaign] [--batch [N]]\n"
+      printf("usage: quadwind-bench [--reps N] [--campaign] [--batch [N] [--set KEY=VALUE]...]\n"
              "Prints full-model closed-loop steps per second on one core (median of N\n"
              "60 s flights of the paper's hover, all wind and aero on, RK4, no logging),\n"
              "and the same for each standard turbulence model. --campaign: throughput of a\n"
              "1000-run hover campaign on 1 and on all cores. --batch: vehicle-steps per second\n"
              "of batches of N (64) vehicles at each lane width and on 1 .. all cores, beside\n"
-             "the single-vehicle step, in one run (--reps rounds, default 15).\n");
+             "the single-vehicle step, in one run (--reps rounds, default 15), on the paper's\n"
+             "hover or that model changed by --set.\n");
       return 0;
     } else {
       fprintf(stderr, "quadwind-bench: unexpected argument '%s'\n", argv[i]);
@@ -66,6 +71,7 @@ int main(int argc, char** argv) {
     }
   }
   if (reps < 1) reps = 1;
+  if (batch) return qw_bench_batch(batch, 0.0, reps, kv, nkv, stdout);
   char key[64], err[256];
   double sink = 0.0;
 

@@ -80,9 +80,14 @@ static double measure(const qw_model* m, int n, int width, long steps, int threa
   return sum;
 }
 
-int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
+int qw_bench_batch(int n, double seconds, int reps, const char* const* kv, int nkv, FILE* out) {
   qw_model m = qw_model_default();
   char key[64], err[256];
+  for (int i = 0; i < nkv; i++)
+    if (qw_param_apply(&m, kv[i], err, sizeof err)) {
+      fprintf(stderr, "quadwind-bench: --set %s: %s\n", kv[i], err);
+      return 2;
+    }
   if (qw_model_compile(&m, key, sizeof key, err, sizeof err)) {
     fprintf(stderr, "quadwind-bench: %s\n", err);
     return 1;
@@ -109,7 +114,9 @@ int qw_bench_batch(int n, double seconds, int reps, FILE* out) {
     qsort(r[v], (size_t)reps, sizeof r[v][0], cmpd);
     med[v] = r[v][reps / 2];
   }
-  fprintf(out, "model: paper hover, everything on (as quadwind-bench); whole %g s flights, "
+  fprintf(out, "model: paper hover, everything on (as quadwind-bench)");
+  for (int i = 0; i < nkv; i++) fprintf(out, "%s %s", i ? "," : "; with", kv[i]);
+  fprintf(out, "; whole %g s flights, "
                "batches of %d vehicles, qw_step on up to 8 flights; median of %d rounds\n",
           (double)steps * m.scenario.dt, n, reps);
   fprintf(out, "single_vehicle_steps_per_second: %.0f (qw_step, one core)\n", med[0]);
