@@ -43,8 +43,10 @@ int qw_control_builtin(const qw_model* m, qw_data* d, qw_command* cmd) {
   return 0;
 }
 
-// close the values v of a command at `level` down to `to` in place
-static void lower(const qw_model* m, qw_data* d, qw_cmd_level level, qw_cmd_level to, double* v) {
+// close the values v of a command at `level` down to `to` in place (at `to` = rotor, the
+// mixer's rotor speeds into omega, which may be v)
+static void lower(const qw_model* m, qw_data* d, qw_cmd_level level, qw_cmd_level to, double* v,
+                  double* omega) {
   if (level == QW_CMD_POSITION && to < level) {
     qw_cascade_position(m, d, v, v);
     level = QW_CMD_VELOCITY;
@@ -64,7 +66,7 @@ static void lower(const qw_model* m, qw_data* d, qw_cmd_level level, qw_cmd_leve
   }
   if (level == QW_CMD_WRENCH && to < level) {
     for (int i = 0; i < 4; i++) d->u[i] = v[i];
-    qw_mixer_solve(m, d->u, v);
+    qw_mixer_solve(m, d->u, omega);
   }
 }
 
@@ -74,7 +76,7 @@ int qw_control_lower(const qw_model* m, qw_data* d, const qw_command* cmd, qw_cm
   if (level < 0 || level >= QW_CMD_LEVELS || to < 0 || to > level) return -1;
   double v[QW_CMD_MAX];
   for (int i = 0; i < QW_CMD_MAX; i++) v[i] = cmd->v[i];
-  lower(m, d, level, to, v);
+  lower(m, d, level, to, v, v);
   out->level = to;
   for (int i = 0; i < QW_CMD_MAX; i++) out->v[i] = v[i];
   return 0;
@@ -145,19 +147,27 @@ static int check(const qw_model* m, qw_data* d, qw_command* c) {
   return r;
 }
 
-// at a controller instant: check cmd, close it to rotor speeds in d->omega_ctrl
+// at a controller instant: check cmd, close it to rotor speeds in d->omega_ctrl (d->cmd is
+// kept as given: a position command's first loop reads it, other levels close a copy of
+// their values; the mixer writes d->omega_ctrl)
 int qw_control_apply(const qw_model* m, qw_data* d, const qw_command* cmd) {
   if (cmd != &d->cmd) d->cmd = *cmd;
   int r = check(m, d, &d->cmd);
   if (r) return r;
-  qw_command c = d->cmd;  // a fixed-size copy (no call)
-  double* v = c.v;
-  lower(m, d, c.level, QW_CMD_ROTOR, v);
-  if (c.level == QW_CMD_ROTOR) qw_rotor_wrench(m, v, d->u);
-  if (m->derived.n_rotor == 4)  // fixed trip count: the quad's copy unrolled
-    for (int i = 0; i < 4; i++) d->omega_ctrl[i] = v[i];
-  else
-    for (int i = 0; i < m->derived.n_rotor; i++) d->omega_ctrl[i] = v[i];
+  qw_cmd_level level = d->cmd.level;
+  const int n = m->derived.n_rotor;
+  double v[QW_CMD_MAX];
+  if (level == QW_CMD_POSITION) {
+    qw_cascade_position(m, d, d->cmd.v, v);
+    level = QW_CMD_VELOCITY;
+  } else if (level == QW_CMD_ROTOR) {
+    qw_rotor_wrench(m, d->cmd.v, d->u);
+    for (int i = 0; i < n; i++) d->omega_ctrl[i] = d->cmd.v[i];
+    return QW_OK;
+  } else {
+    for (int i = 0; i < 4; i++) v[i] = d->cmd.v[i];
+  }
+  lower(m, d, level, QW_CMD_ROTOR, v, d->omega_ctrl);
   return QW_OK;
 }
 
