@@ -219,17 +219,28 @@ void qw_wind_advance(const qw_model* m, qw_data* d) {
 void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double pos[3],
                   qw_wind_sample* w) {
   const qw_wind_state* ws = &d->wind_state;
-  double sh[3] = {0.0, 0.0, 0.0}, gu[3] = {0.0, 0.0, 0.0};  // w written once, at the end
-  mean_wind(m, d, t, -pos[2], sh, gu);
+  // mean_wind's sums in registers: the shear apart, the gusts in gu (w written once, at the end)
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, gu[3] = {0.0, 0.0, 0.0};
+  const qw_shear* sh = &m->wind.shear;
+  if (sh->enabled && t >= sh->t_start) {
+    const double* dir = m->derived.shear_dir;
+    double s = shear_at(m, d, -pos[2]);
+    s0 += s * dir[0];
+    s1 += s * dir[1];
+    s2 += s * dir[2];
+    if (sh->v_vertical != 0.0) s2 -= sh->v_vertical;
+  }
+  time_gusts(&m->derived, t, gu);
   if (m->derived.n_gust_dist > 0) dist_gusts(&m->derived, ws, t, gu);
   const int tu = ws->turb.started;
+  const double shv[3] = {s0, s1, s2};
   for (int i = 0; i < 3; i++) {
     double tb = tu ? ws->turb.earth[i] : 0.0;
-    w->shear[i] = sh[i];
+    w->shear[i] = shv[i];
     w->gust[i] = gu[i];
     w->turb[i] = tb;
     w->turb_uvw[i] = tu ? ws->turb.uvw[i] : 0.0;
     w->turb_pqr[i] = tu ? ws->turb.pqr[i] : 0.0;
-    w->total[i] = sh[i] + gu[i] + tb;
+    w->total[i] = shv[i] + gu[i] + tb;
   }
 }
