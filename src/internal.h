@@ -69,6 +69,15 @@ static inline void qw_dcm_of_quat(const double q[4], double R[3][3]) {
   R[2][2] = 1.0 - 2.0 * (x * x + y * y);
 }
 
+// roll, pitch, yaw (ZYX) of the unit quaternion q: qw_quat_to_euler, inline for the step's
+// outputs
+static inline void qw_euler_of_quat(const double q[4], double e[3]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  e[0] = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  e[1] = asin(qw_clamp(2.0 * (w * y - z * x), -1.0, 1.0));
+  e[2] = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
 // ---------------------------------------------------------------- engine stages
 // (called in the order of qw_step, src/sim.c; tests call them one by one)
 

@@ -29,11 +29,6 @@ void qw_quat_from_euler(double roll, double pitch, double yaw, double q[4]) {
   q[3] = cr * cp * sy - sr * sp * cy;
 }
 
-void qw_quat_to_euler(const double q[4], double e[3]) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  e[0] = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-  e[1] = asin(qw_clamp(2.0 * (w * y - z * x), -1.0, 1.0));
-  e[2] = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-}
+void qw_quat_to_euler(const double q[4], double e[3]) { qw_euler_of_quat(q, e); }
 
 void qw_quat_to_dcm(const double q[4], double R[3][3]) { qw_dcm_of_quat(q, R); }

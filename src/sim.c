@@ -8,7 +8,7 @@
 _Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
 
 static void update_outputs(const qw_model* m, qw_data* d) {
-  qw_quat_to_euler(d->body.quat, d->euler);
+  qw_euler_of_quat(d->body.quat, d->euler);
   qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
 }
