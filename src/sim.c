@@ -96,23 +96,27 @@ int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
     d->ctrl_count = m->derived.ctrl_every;
   }
   d->ctrl_count--;
-  qw_control_delay(m, d);
   // rotors: with a lag, the step is flown on the mean of the exact first-order
   // response over the step, and omega ends the step at the response's end value
   double w_step[QW_ROTOR_MAX];
   const double* w_fly = d->omega;  // the speeds the step is flown on
-  if (m->vehicle.motor_tau > 0.0) {
-    const double a = m->derived.motor_a, mean = m->derived.motor_mean;
-    for (int i = 0; i < n; i++) {
-      double e = d->omega[i] - d->omega_cmd[i];
-      w_step[i] = d->omega_cmd[i] + e * mean;
-      d->omega[i] = d->omega_cmd[i] + e * a;
-    }
-    w_fly = w_step;
-  } else if (n == 4) {  // fixed trip count: the quad's copy unrolled
-    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i];
+  if (n == 4 && m->controller.delay == 0 && !(m->vehicle.motor_tau > 0.0)) {
+    // the quad without delay or lag (the paper's): the controller's speeds commanded and
+    // applied in one copy
+    for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i] = d->omega_ctrl[i];
   } else {
-    for (int i = 0; i < n; i++) d->omega[i] = d->omega_cmd[i];
+    qw_control_delay(m, d);
+    if (m->vehicle.motor_tau > 0.0) {
+      const double a = m->derived.motor_a, mean = m->derived.motor_mean;
+      for (int i = 0; i < n; i++) {
+        double e = d->omega[i] - d->omega_cmd[i];
+        w_step[i] = d->omega_cmd[i] + e * mean;
+        d->omega[i] = d->omega_cmd[i] + e * a;
+      }
+      w_fly = w_step;
+    } else {
+      for (int i = 0; i < n; i++) d->omega[i] = d->omega_cmd[i];
+    }
   }
 
   // the wind's V (speed relative to the mean wind) at the start of the step (src/wind.c)
