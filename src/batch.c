@@ -84,6 +84,7 @@ static void scatter(qw_batch* b, int j, const qw_data* d) {
   for (int k = 0; k < QW_GUST_MAX; k++) qb_row(b, QB_GDIST + k)[j] = d->wind_state.gust_dist[k];
   for (int k = 0; k < m->controller.delay; k++)
     for (int i = 0; i < QW_ROTOR_MAX; i++) qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j] = d->delay_line[k][i];
+  qb_rng_put(b, j, &d->rng);
 }
 
 // d from vehicle j's rows and what the batch shares (d holds the vehicle's cold state)
@@ -124,6 +125,7 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
   for (int k = 0; k < QW_GUST_MAX; k++) d->wind_state.gust_dist[k] = qb_row(b, QB_GDIST + k)[j];
   for (int k = 0; k < m->controller.delay; k++)
     for (int i = 0; i < QW_ROTOR_MAX; i++) d->delay_line[k][i] = qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j];
+  qb_rng_get(b, j, &d->rng);
   d->delay_head = b->delay_head;
   d->wind_state.held_live = b->held_live;
   d->wind_state.turb.started = b->turb_started;
@@ -174,11 +176,13 @@ void qb_lane_turb(qw_batch* b, int j) {
   const qw_model* m = &b->m;
   qw_data* d = &b->lane[j];
   qw_turb_state* ts = &d->wind_state.turb;
+  qb_rng_get(b, j, &d->rng);
   if (ts->started) {
     qw_turb_step(m, ts, qb_row(b, QB_H)[j], qb_row(b, QB_SPEED)[j], m->scenario.dt, &d->rng);
   } else {
     qw_turb_start(m, ts, -qb_row(b, QB_POS + 2)[j], &d->rng);
   }
+  qb_rng_put(b, j, &d->rng);
   for (int i = 0; i < 3; i++) {
     qb_row(b, QB_TURB + i)[j] = ts->uvw[i];
     qb_row(b, QB_TEARTH + i)[j] = ts->earth[i];

@@ -3,6 +3,8 @@
 #ifndef QUADWIND_BATCH_INTERNAL_H
 #define QUADWIND_BATCH_INTERNAL_H
 
+#include <string.h>
+
 #include "internal.h"
 #include "quadwind/batch.h"
 
@@ -33,7 +35,10 @@ enum {
   QB_TEARTH = QB_TURB + 3,            // turbulence in earth NED, m/s
   QB_ST = QB_TEARTH + 3,              // statistics: 7 x (mean, m2, min, max): position error
                                       // x, y, z, roll, pitch, yaw, |position error|
-  QB_ALIVE = QB_ST + 28,              // 1 flying, 0 diverged
+  QB_RNG = QB_ST + 28,                // the generator (qw_rng): s[0..3] (their bits), spare,
+  QB_RNG_SPARE = QB_RNG + 4,          // has_spare (1.0 or 0.0); lane[j].rng holds it only
+  QB_RNG_HAS = QB_RNG_SPARE + 1,      // where the step hands the lane to scalar code
+  QB_ALIVE = QB_RNG_HAS + 1,          // 1 flying, 0 diverged
   QB_DELAY = QB_ALIVE + 1,            // delay line: controller.delay x QW_ROTOR_MAX
   QB_FIELDS = QB_DELAY                // rows without the delay line
 };
@@ -44,8 +49,9 @@ struct qw_batch {
   int n, np, width;       // vehicles, rows' length (n rounded up to the width), lane width
   int nrows;              // rows allocated
   double* soa;            // nrows x np
-  qw_data* lane;          // per vehicle: its cold state (generators, turbulence filters,
-                          // counters) and, once it diverged, its state where it did
+  qw_data* lane;          // per vehicle: its cold state (turbulence filters, counters; its
+                          // generator is in the rows, QB_RNG) and, once it diverged, its
+                          // state where it did
   qw_batch_result* res;   // per vehicle
   qw_data init;           // a benign state a diverged lane flies on from (vehicle 0's start)
   // shared by every vehicle (lockstep)
@@ -70,6 +76,18 @@ struct qw_batch {
 };
 
 static inline double* qb_row(const qw_batch* b, int f) { return b->soa + (size_t)f * (size_t)b->np; }
+
+// vehicle j's generator from its rows, and into them
+static inline void qb_rng_get(const qw_batch* b, int j, qw_rng* r) {
+  for (int k = 0; k < 4; k++) memcpy(&r->s[k], qb_row(b, QB_RNG + k) + j, sizeof r->s[k]);
+  r->spare = qb_row(b, QB_RNG_SPARE)[j];
+  r->has_spare = qb_row(b, QB_RNG_HAS)[j] != 0.0;
+}
+static inline void qb_rng_put(qw_batch* b, int j, const qw_rng* r) {
+  for (int k = 0; k < 4; k++) memcpy(qb_row(b, QB_RNG + k) + j, &r->s[k], sizeof r->s[k]);
+  qb_row(b, QB_RNG_SPARE)[j] = r->spare;
+  qb_row(b, QB_RNG_HAS)[j] = r->has_spare ? 1.0 : 0.0;
+}
 
 // what the kernel is asked: the command level and values (NULL: the built-in controller)
 typedef struct qb_cmd {

@@ -8,6 +8,7 @@
 #include "batch_internal.h"
 #include "lanes.h"
 #include "vmath.h"
+#include "vrng.h"
 #include "wind_internal.h"
 
 // the rotor arrays are filled to the model's rotor count, which the compiler cannot see
@@ -28,6 +29,13 @@ typedef struct chunk {
 
 static inline vd ld(const chunk* c, int f) { return vload(qb_row(c->b, f) + c->j); }
 static inline void st(const chunk* c, int f, vd v) { vstore(qb_row(c->b, f) + c->j, v); }
+// rows of integers (their bits in the doubles' place: the generators')
+static inline vu ldu(const chunk* c, int f) {
+  vu v;
+  memcpy(&v, qb_row(c->b, f) + c->j, sizeof v);
+  return v;
+}
+static inline void stu(const chunk* c, int f, vu v) { memcpy(qb_row(c->b, f) + c->j, &v, sizeof v); }
 
 // sgn as src/aero.c: 1, -1 or 0
 static inline vd vsgn(vd x) {
@@ -538,11 +546,31 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
   }
   if (b->vector_turb && b->turb_started) {
     // the paper's Dryden, explicit parameters (src/dryden_paper.c, qw_turb_advance)
+    // its three normals, drawn in every flying lane at once (src/vrng.h) from the generators'
+    // rows; lane by lane if the lanes disagree on the spare (they cannot while every flying
+    // lane has drawn as many normals). Lanes not flying (diverged, padding) draw nothing.
     vd eta[3];
-    for (int l = 0; l < QW_W; l++) {
-      int j = c->j + l;
-      int fly = j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0;
-      for (int i = 0; i < 3; i++) eta[i][l] = fly ? qw_rng_normal(&b->lane[j].rng) : 0.0;
+    const vi fly = ld(c, QB_ALIVE) != v1(0.0);
+    qv_rng g;
+    for (int k = 0; k < 4; k++) g.s[k] = ldu(c, QB_RNG + k);
+    g.spare = ld(c, QB_RNG_SPARE);
+    g.has = ld(c, QB_RNG_HAS);
+    if (qv_rng_normal3(&g, fly, eta)) {
+      for (int k = 0; k < 4; k++) stu(c, QB_RNG + k, g.s[k]);
+      st(c, QB_RNG_SPARE, g.spare);
+      st(c, QB_RNG_HAS, g.has);
+    } else {
+      for (int l = 0; l < QW_W; l++) {
+        int j = c->j + l;
+        qw_rng r;
+        if (!fly[l]) {
+          for (int i = 0; i < 3; i++) eta[i][l] = 0.0;
+          continue;
+        }
+        qb_rng_get(b, j, &r);
+        for (int i = 0; i < 3; i++) eta[i][l] = qw_rng_normal(&r);
+        qb_rng_put(b, j, &r);
+      }
     }
     const qw_turbulence* tb = &m->wind.turb;
     vd u[3];

@@ -18,7 +18,8 @@ set(QW_CORE_TESTS
   se3
   indi
   batch
-  vmath)
+  vmath
+  vrng)
 
 foreach(name IN LISTS QW_CORE_TESTS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.c)
@@ -42,6 +43,20 @@ if(TARGET test_vmath)
   # 32-byte vectors passed by value without AVX: every such call is inside the test
   target_compile_options(test_vmath PRIVATE -Wno-psabi)
   target_link_options(test_vmath PRIVATE -Wno-psabi)  # the link-time optimiser's too
+endif()
+
+# test_vrng: src/vrng.h at widths 1, 4 and 8, the same file compiled again with QWT_VRNG_W
+# (each width's instruction set set inside, as src/batch_w4.c and batch_w8.c set it)
+if(TARGET test_vrng)
+  foreach(w 1 4 8)
+    add_library(test_vrng_w${w} OBJECT test_vrng.c)
+    target_include_directories(test_vrng_w${w} PRIVATE ${PROJECT_SOURCE_DIR}/src
+                               ${PROJECT_SOURCE_DIR}/include)
+    target_compile_definitions(test_vrng_w${w} PRIVATE QWT_VRNG_W=${w})
+    target_compile_options(test_vrng_w${w} PRIVATE -Wno-psabi)
+    target_sources(test_vrng PRIVATE $<TARGET_OBJECTS:test_vrng_w${w}>)
+  endforeach()
+  target_link_options(test_vrng PRIVATE -Wno-psabi)
 endif()
 
 # the wind internals (qw_turb_advance, qw_turb_variance) for the turbulence test
