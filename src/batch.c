@@ -214,6 +214,7 @@ void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
   // the lane flies on from a benign state, masked
   scatter(b, j, &b->init);
   stats_rows_init(b, j);
+  if (qb_row(b, QB_ALIVE)[j] != 0.0) b->alive--;
   qb_row(b, QB_ALIVE)[j] = 0.0;
 }
 
@@ -387,11 +388,7 @@ static int step(qw_batch* b, const qb_cmd* c) {
     b->stats_t1 = b->time;
     b->stats_n = b->stats_n_next;
   }
-  int alive = 0;
-  const double* a = qb_row(b, QB_ALIVE);
-  for (int j = 0; j < b->n; j++) alive += a[j] != 0.0;
-  b->alive = alive;
-  return alive;
+  return b->alive;  // counted down by qb_lane_diverged
 }
 
 int qw_batch_step(qw_batch* b) {

@@ -60,7 +60,8 @@ static inline vd qv_rng_uniform_(vu x) {
 // one pair of the polar method in the lanes of `draw` (a mask): u f and v f, the two
 // normals qw_rng_normal returns and keeps as the spare; the other lanes' state unchanged,
 // their pair 0
-static inline void qv_rng_polar_(qv_rng* g, vi draw, vd* a, vd* b) {
+static inline __attribute__((always_inline)) void qv_rng_polar_(qv_rng* g, vi draw, vd* a,
+                                                                vd* b) {
   vd u = v1(0.0), v = v1(0.0), q = v1(1.0);
   vi need = draw;
   while (vany(need)) {
