@@ -56,12 +56,12 @@ static inline vi vi1(int64_t x) {
   return r;
 #endif
 }
-static inline vd vload(const double* p) {
-  vd v;
-  memcpy(&v, p, sizeof v);
-  return v;
-}
-static inline void vstore(double* p, vd v) { memcpy(p, &v, sizeof v); }
+// loads and stores of doubles (any 8-byte alignment), typed as doubles: a store through them
+// cannot change a pointer or an integer, so the compiler keeps such values (the batch's row
+// addresses) in registers across them, which it cannot across memcpy's
+typedef double vd_u8 __attribute__((vector_size(8 * QW_W), aligned(8)));
+static inline vd vload(const double* p) { return *(const vd_u8*)p; }
+static inline void vstore(double* p, vd v) { *(vd_u8*)p = v; }
 static inline vi viload(const int64_t* p) {
   vi v;
   memcpy(&v, p, sizeof v);
