@@ -5,6 +5,8 @@
 // lanes stop drawing (they must keep their state and get 0). The generators' state bit for
 // bit at every width; the normals bit for bit at width 1 and within a few ulps (qv_log's
 // error through the sqrt) at 4 and 8. The lanes' spare disagreeing: nothing drawn, 0 back.
+// And the batched step's draws, vector and (the spare disagreeing) lane by lane, against
+// each vehicle flown alone.
 //
 // This file is compiled four times (tests/core/CMakeLists.txt): with QWT_VRNG_W = 1, 4, 8,
 // the draw at that width (qwt_vrng_w1, _w4, _w8, with that width's instruction set, as
@@ -12,6 +14,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "quadwind/batch.h"
 #include "quadwind/quadwind.h"
 
 // r[0..w): the lanes' generators; fly[l]: lane l draws; eta[i][l]: its i-th normal.
@@ -90,6 +93,7 @@ int QWT_CAT(qwt_vrng_w, QWT_VRNG_W)(qw_rng* r, const int* fly, double eta[3][8])
 #include <stdlib.h>
 
 #include "test_util.h"
+#include "batch_internal.h"  // a vehicle's generator in the batch's rows (qb_rng_get, _put)
 
 typedef int (*drawfn)(qw_rng*, const int*, double (*)[8]);
 
@@ -246,10 +250,67 @@ static void test_spare_disagrees(void** state) {
   }
 }
 
+// the batched step's own draws (src/batch_kernel.h) in the paper's hover: every vehicle's
+// generator as its flight alone's, bit for bit at every width; then one vehicle draws one
+// normal more (in the batch and alone), so its spare disagrees with the others' from then on
+// and the kernel draws lane by lane: still every generator as alone, the state bit for bit at
+// width 1, to 1e-9 at 4 and 8
+#define NB 5
+static void test_batch_draws(void** state) {
+  (void)state;
+  qw_model m = qw_model_default();
+  char key[64], err[256];
+  if (qw_model_compile(&m, key, sizeof key, err, sizeof err)) fail_msg("%s", err);
+  const long t_odd = 11000, t_end = 13000;  // the turbulence begins at 10 s (step 10000)
+  uint64_t seeds[NB];
+  for (int j = 0; j < NB; j++) seeds[j] = 500u + 3u * (uint64_t)j;
+  static const int ws[3] = {1, 4, 8};
+  for (int k = 0; k < 3; k++) {
+    int w = ws[k];
+    if (!(qw_batch_widths() & (1 << w))) continue;
+    qw_batch* b = qw_batch_new(&m, NB, w, err, sizeof err);
+    if (!b) fail_msg("qw_batch_new: %s", err);
+    assert_true(b->vector_turb);
+    qw_batch_reset(b, seeds);
+    qw_data* d = calloc(NB, sizeof *d);
+    assert_non_null(d);
+    for (int j = 0; j < NB; j++) qw_reset(&m, &d[j], seeds[j]);
+    for (long i = 0; i < t_end; i++) {
+      if (i == t_odd) {
+        qw_rng r;
+        qb_rng_get(b, 2, &r);
+        qw_rng_normal(&r);
+        qb_rng_put(b, 2, &r);
+        qw_rng_normal(&d[2].rng);
+      }
+      assert_int_equal(qw_batch_step(b), NB);
+      for (int j = 0; j < NB; j++) assert_int_equal(qw_step(&m, &d[j]), QW_OK);
+      if (i == t_odd - 1 || i == t_end - 1)
+        for (int j = 0; j < NB; j++) {
+          qw_data g;
+          assert_int_equal(qw_batch_get(b, j, &g), QW_OK);
+          if (memcmp(g.rng.s, d[j].rng.s, sizeof g.rng.s) != 0 || g.rng.has_spare != d[j].rng.has_spare)
+            fail_msg("width %d step %ld vehicle %d: the generator is not its flight alone's", w, i, j);
+          const double* x = (const double*)&g.body;
+          const double* y = (const double*)&d[j].body;
+          for (int e = 0; e < 13; e++) {
+            if (w == 1 && dbits(x[e]) != dbits(y[e]))
+              fail_msg("width 1 step %ld vehicle %d: state %d %.17g, alone %.17g", i, j, e, x[e], y[e]);
+            if (w > 1 && e < 3 && !(fabs(x[e] - y[e]) <= 1e-9 * fmax(fabs(y[e]), 1.0)))
+              fail_msg("width %d step %ld vehicle %d: position %.17g, alone %.17g", w, i, j, x[e], y[e]);
+          }
+        }
+    }
+    free(d);
+    qw_batch_free(b);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_against_scalar),
       cmocka_unit_test(test_spare_disagrees),
+      cmocka_unit_test(test_batch_draws),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
