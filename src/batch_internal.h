@@ -36,8 +36,8 @@ enum {
   QB_ST = QB_TEARTH + 3,              // statistics: 7 x (mean, m2, min, max): position error
                                       // x, y, z, roll, pitch, yaw, |position error|
   QB_RNG = QB_ST + 28,                // the generator (qw_rng): s[0..3] (their bits), spare,
-  QB_RNG_SPARE = QB_RNG + 4,          // has_spare (1.0 or 0.0); lane[j].rng holds it only
-  QB_RNG_HAS = QB_RNG_SPARE + 1,      // where the step hands the lane to scalar code
+  QB_RNG_SPARE = QB_RNG + 4,          // has_spare (1.0 or 0.0); copied into lane[j].rng
+  QB_RNG_HAS = QB_RNG_SPARE + 1,      // only where scalar code draws or reads it
   QB_ALIVE = QB_RNG_HAS + 1,          // 1 flying, 0 diverged
   QB_DELAY = QB_ALIVE + 1,            // delay line: controller.delay x QW_ROTOR_MAX
   QB_FIELDS = QB_DELAY                // rows without the delay line

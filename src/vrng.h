@@ -85,8 +85,8 @@ static inline __attribute__((always_inline)) void qv_rng_polar_(qv_rng* g, vi dr
 // spare (they do when each has drawn the same count): 1 and eta drawn, else 0 and nothing
 // drawn (the caller draws lane by lane).
 static inline int qv_rng_normal3(qv_rng* g, vi fly, vd eta[3]) {
-  // (masks by comparisons and &: gcc 12 -O2 evaluated vall(~fly | held) wrongly here at
-  // width 1)
+  // (by vany of ands: at width 1, gcc 12.2 -O2 got `vall(~fly | held)` wrong here, true for
+  // fly = -1, held = 0; -fno-tree-vrp or clang got it right)
   const int held = vany(fly & (g->has != v1(0.0))), bare = vany(fly & (g->has == v1(0.0)));
   if (held && bare) return 0;
   if (!held && !bare) {  // no lane flying
