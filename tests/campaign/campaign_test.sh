@@ -218,9 +218,14 @@ layouts)
   # byte, and the same runs.h5 datasets
   need_h5
   expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 1 --format both --out l1x1
-  # which of the unstable (kd = 12) runs diverge in 2 s hangs on the last bits: 30 flown
-  # alone or at lane width 1, 31 at widths 4 and 8 (their vector maths, the normals' log too)
-  grep -Eq "320 runs \(8 points x 40 seeds\), 3[01] diverged" out.txt || fail "summary: $(cat out.txt)"
+  # which of the unstable (kd = 12) runs diverge in 2 s hangs on the last bits (one by one
+  # and width 1 against the vector widths' maths): the summary's count is runs.csv's, and
+  # the campaign has both outcomes
+  nd=$(sed -n 's/.*320 runs (8 points x 40 seeds), \([0-9]*\) diverged.*/\1/p' out.txt)
+  kd=$(column diverged l1x1/runs.csv)
+  rd=$(tail -n +2 l1x1/runs.csv | cut -d, -f"$kd" | grep -c '^1$')
+  { [ -n "$nd" ] && [ "$nd" = "$rd" ] && [ "$nd" -gt 0 ] && [ "$nd" -lt 320 ]; } \
+    || fail "summary: $(cat out.txt) (runs.csv: $rd diverged)"
   h5csv l1x1 l1x1
   sorted_ok l1x1/runs.csv || fail "runs.csv is not in run order"
   expect 0 "$QW" sweep "$C/layouts.cfg" --jobs 2 --format both --out l1x2
