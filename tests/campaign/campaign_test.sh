@@ -155,18 +155,21 @@ mpi)
   [ ! -e bad ] || fail "MPI bad input created its folder"
   ;;
 resume)
-  # the reference, uninterrupted
+  # the references, uninterrupted
   expect 0 "$QW" sweep "$C/resume.cfg" --jobs 2 --out ref
+  # 1000 runs to stop: a batch flies up to 64 runs at once, so 200 are only four blocks
+  sed 's/^seeds = 100;/seeds = 500;/' "$C/resume.cfg" > long.cfg
+  expect 0 "$QW" sweep long.cfg --jobs 2 --out ref_long
   for sig in TERM KILL; do
     d=cut_$sig
-    "$QW" sweep "$C/resume.cfg" --jobs 2 --out $d >/dev/null 2>err_$sig.txt &
-    stop_at 20 $sig $! rows $d/runs.csv  # half-way (at least 20 of 200 runs written)
+    "$QW" sweep long.cfg --jobs 2 --out $d >/dev/null 2>err_$sig.txt &
+    stop_at 20 $sig $! rows $d/runs.csv  # early (at least 20 of 1000 runs written)
     n=$(rows $d/runs.csv)
-    if [ "$n" -ge 200 ]; then
+    if [ "$n" -ge 1000 ]; then
       fail "SIG$sig: the campaign finished before it could be stopped (machine too fast for this test?)"
       continue
     fi
-    echo "SIG$sig after $n of 200 runs (exit $rc)"
+    echo "SIG$sig after $n of 1000 runs (exit $rc)"
     if [ $sig = TERM ]; then
       [ $rc -eq 143 ] || fail "SIGTERM: exit $rc, expected 143"
       grep -q "stopped by SIGTERM" err_$sig.txt || fail "SIGTERM: no message: $(cat err_$sig.txt)"
@@ -176,8 +179,8 @@ resume)
       [ $rc -eq 137 ] || fail "SIGKILL: exit $rc, expected 137"
     fi
     [ ! -e $d/aggregate.csv ] || fail "SIG$sig: an interrupted campaign has aggregate.csv"
-    resumed "$C/resume.cfg" $d $((200 - n)) "SIG$sig"
-    same ref $d
+    resumed long.cfg $d $((1000 - n)) "SIG$sig"
+    same ref_long $d
   done
   # a folder written before the swept columns had units (header 'wind.shear.v_ref'):
   # resumed, and rewritten with the units at the end
