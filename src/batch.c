@@ -39,7 +39,7 @@ int qw_batch_best_width(void) {
 
 // each width's vehicle-steps per second over qw_step's on one core, whole 60 s flights of the
 // paper's hover (docs/performance.md, "Batched step"): what a chunk of lanes costs
-static const double qb_speed[9] = {[1] = 0.57, [2] = 1.58, [4] = 2.34, [8] = 3.38};
+static const double qb_speed[9] = {[1] = 0.58, [2] = 1.13, [4] = 2.71, [8] = 4.25};
 
 static double qb_cost(int n, int w) { return (double)((n + w - 1) / w * w) / qb_speed[w]; }
 
