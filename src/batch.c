@@ -41,7 +41,10 @@ int qw_batch_best_width(void) {
 // paper's hover (docs/performance.md, "Batched step"): what a chunk of lanes costs
 static const double qb_speed[9] = {[1] = 0.58, [2] = 1.13, [4] = 2.71, [8] = 4.25};
 
-static double qb_cost(int n, int w) { return (double)((n + w - 1) / w * w) / qb_speed[w]; }
+static double qb_cost(int n, int w) {
+  const int lanes = (n + w - 1) / w * w;  // the chunks' lanes
+  return (double)lanes / qb_speed[w];
+}
 
 int qw_batch_width_for(int n) {
   int have = qw_batch_widths(), best = 1;
