@@ -112,11 +112,10 @@ static void* worker(void* arg) {
   int batched = 0;  // the current point flies as a batch
   const char* lanes_env = getenv("QUADWIND_LANES");
   int lanes_off = lanes_env && *lanes_env && atoi(lanes_env) <= 0;
-  // one seed a point (or two where only width 8 runs): one by one is sooner. Decided for the
-  // whole campaign, from its seeds a point, so that a run's arithmetic does not depend on the
-  // block it lands in.
-  int64_t group = sh->c->seeds < QWC_BLOCK ? sh->c->seeds : QWC_BLOCK;
-  if (!qw_batch_pays((int)group)) lanes_off = 1;
+  // one by one where no vector width runs (width 1 is qw_step's bits, and slower) or with one
+  // seed a point (a lone run in a chunk of lanes is slower than alone): decided for the whole
+  // campaign, never by block or thread, so that no run's arithmetic depends on them
+  if (sh->c->seeds < 2 || qw_batch_width_for(2) == 1) lanes_off = 1;
   qw_batch* bt = NULL;
   int64_t pos[QWC_BLOCK];
   uint64_t seeds[QWC_BLOCK];

@@ -34,7 +34,7 @@ int qw_batch_widths(void) {
 
 int qw_batch_best_width(void) {
   int w = qw_batch_widths();
-  return w & (1 << 8) ? 8 : w & (1 << 4) ? 4 : 1;
+  return w & (1 << 8) ? 8 : w & (1 << 4) ? 4 : w & (1 << 2) ? 2 : 1;
 }
 
 // each width's vehicle-steps per second over qw_step's on one core, whole 60 s flights of the
@@ -53,7 +53,6 @@ int qw_batch_width_for(int n) {
   return best;
 }
 
-int qw_batch_pays(int n) { return n >= 1 && qb_cost(n, qw_batch_width_for(n)) < (double)n; }
 
 // the vehicles' chunks: n rounded up to the width (the rows' padding to 8 is not flown)
 static void kernel(qw_batch* b, const qb_cmd* c) {

@@ -27,10 +27,9 @@ int qw_batch_best_width(void);
 // the width that flies n vehicles soonest (a chunk of lanes costs the same however few of
 // its lanes fly), from the widths' measured speeds; only among the vector widths where the
 // processor has one, so that the choice never changes a result (widths 4 and 8 give the same
-// bits; width 1 gives qw_step's). qw_batch_new's width 0 is this.
+// bits; width 1 gives qw_step's). qw_batch_new's width 0 is this. 1 only where no vector
+// width runs (QUADWIND_LANES=1): flying one by one with qw_step is then the same and sooner.
 int qw_batch_width_for(int n);
-// n vehicles fly sooner as a batch (at qw_batch_width_for(n)) than one by one with qw_step
-int qw_batch_pays(int n);
 
 // n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
 // width `width` (0: qw_batch_width_for(n); else 1, 2, 4 or 8, which the processor must
@@ -72,7 +71,8 @@ uint64_t qw_batch_steps(const qw_batch* b);
 
 // the state of vehicle i as a qw_data: its state now, or where it diverged. The fields the
 // step keeps (body, rotors, controller memory, wind state, outputs euler and wind) are
-// filled; d->sensed is the true state. QW_OK, or -1 for an i out of range.
+// filled; d->sensed is the true state, or with sensors.enabled the vehicle's own readings
+// at the last step's start (as qw_step's). QW_OK, or -1 for an i out of range.
 int qw_batch_get(const qw_batch* b, int i, qw_data* d);
 
 // what one vehicle's flight gave so far

@@ -1215,9 +1215,8 @@ static void eng_leave(BatchObject* b) {
 static int eng_start(BatchObject* b, const uint64_t* seeds) {
   b->sync = 0;
   if (b->lanes == 0 || b->n_model != 1) return 0;
-  // the best (lanes None) where a batch of n is no sooner than one by one: one by one (a
-  // choice from n alone, not the threads' shares, so that it never depends on them)
-  if (b->lanes < 0 && !qw_batch_pays(b->n)) return 0;
+  // the best (lanes None) where no vector width runs: one by one, width 1's bits and sooner
+  if (b->lanes < 0 && qw_batch_width_for(b->n) == 1) return 0;
   int t = b->threads < b->n ? b->threads : b->n;
   if (b->neng != t) {
     eng_free(b);

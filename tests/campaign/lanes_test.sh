@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # lanes_test.sh QUADWIND SOURCE_DIR WORK_DIR: the campaign's lane width forced to each path
 # (QUADWIND_LANES: 0 one vehicle at a time, 1, 2, 4, 8 the batched step's widths this
-# processor has; at 1 the campaign flies one by one, width 1 being no sooner). Width 1 is
-# qw_step bit for bit, so its runs.csv equals the one-by-one campaign's byte for byte; widths
+# processor has; at 1, no vector width, the campaign flies one by one, so l0 = l1 says only
+# that; width 1 of the batch itself is checked against qw_step in test_batch); widths
 # 2, 4 and 8 share the vector maths, so theirs equal each other byte for byte,
 # and each statistic agrees with width 1 to 1e-9 relative. Exit 0 pass, 1 fail.
 set -u
@@ -16,7 +16,8 @@ done
 unset QUADWIND_LANES
 cmp -s l0/runs.csv l1/runs.csv || fail "width 1 and one by one differ: $(cmp l0/runs.csv l1/runs.csv | head -1)"
 cmp -s l0/aggregate.csv l1/aggregate.csv || fail "aggregate.csv: width 1 and one by one differ"
-# widths the processor lacks run at the best it has, so l2, l4 and l8 are batched whatever it is
+# widths the processor lacks run at the best it has, so l2, l4 and l8 are batched whatever it
+# is (threads.cfg has 6 seeds a point; one seed a point flies one by one, below)
 cmp -s l2/runs.csv l4/runs.csv || fail "widths 2 and 4 differ: $(cmp l2/runs.csv l4/runs.csv | head -1)"
 cmp -s l4/runs.csv l8/runs.csv || fail "widths 4 and 8 differ: $(cmp l4/runs.csv l8/runs.csv | head -1)"
 # every value of width 4 (or the best width) against width 1
@@ -26,8 +27,8 @@ awk -F, 'NR == FNR { if (FNR > 1) for (i = 10; i <= NF; i++) a[FNR, i] = $i; nex
       if (s < 1e-3) s = 1e-3;
       if (d > 1e-9 * s) { printf "row %d column %d: %s against %s\n", FNR, i, $i, a[FNR, i]; bad = 1 } } }
   END { exit bad }' l1/runs.csv l4/runs.csv || fail "width 4 strays from width 1 by more than 1e-9"
-# one seed a point: flown one by one whatever the processor (qw_batch_pays), so byte for
-# byte the QUADWIND_LANES=0 campaign
+# one seed a point: flown one by one whatever the processor, so byte for byte the
+# QUADWIND_LANES=0 campaign
 sed 's/^seeds = .*/seeds = 1;/' "$C/threads.cfg" >one.cfg
 expect 0 "$QW" sweep one.cfg --jobs 2 --out one
 export QUADWIND_LANES=0

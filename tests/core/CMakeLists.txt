@@ -45,10 +45,10 @@ if(TARGET test_vmath)
   target_link_options(test_vmath PRIVATE -Wno-psabi)  # the link-time optimiser's too
 endif()
 
-# test_vrng: src/vrng.h at widths 1, 4 and 8, the same file compiled again with QWT_VRNG_W
+# test_vrng: src/vrng.h at widths 1, 2, 4 and 8, the same file compiled again with QWT_VRNG_W
 # (each width's instruction set set inside, as src/batch_w4.c and batch_w8.c set it)
 if(TARGET test_vrng)
-  foreach(w 1 4 8)
+  foreach(w 1 2 4 8)
     add_library(test_vrng_w${w} OBJECT test_vrng.c)
     target_include_directories(test_vrng_w${w} PRIVATE ${PROJECT_SOURCE_DIR}/src
                                ${PROJECT_SOURCE_DIR}/include)

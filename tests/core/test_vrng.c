@@ -8,8 +8,8 @@
 // And the batched step's draws, vector and (the spare disagreeing) lane by lane, against
 // each vehicle flown alone.
 //
-// This file is compiled four times (tests/core/CMakeLists.txt): with QWT_VRNG_W = 1, 4, 8,
-// the draw at that width (qwt_vrng_w1, _w4, _w8, with that width's instruction set, as
+// This file is compiled five times (tests/core/CMakeLists.txt): with QWT_VRNG_W = 1, 2, 4,
+// 8, the draw at that width (qwt_vrng_w1, _w2, _w4, _w8, with that width's instruction set, as
 // src/batch_w4.c and batch_w8.c set it), and once without, the tests.
 #include <stdint.h>
 #include <string.h>
@@ -20,6 +20,7 @@
 // r[0..w): the lanes' generators; fly[l]: lane l draws; eta[i][l]: its i-th normal.
 // Returns qv_rng_normal3's result; r is updated as the vector state is stored back.
 int qwt_vrng_w1(qw_rng* r, const int* fly, double eta[3][8]);
+int qwt_vrng_w2(qw_rng* r, const int* fly, double eta[3][8]);
 int qwt_vrng_w4(qw_rng* r, const int* fly, double eta[3][8]);
 int qwt_vrng_w8(qw_rng* r, const int* fly, double eta[3][8]);
 
@@ -98,7 +99,7 @@ int QWT_CAT(qwt_vrng_w, QWT_VRNG_W)(qw_rng* r, const int* fly, double eta[3][8])
 typedef int (*drawfn)(qw_rng*, const int*, double (*)[8]);
 
 static int have_width(int w) {
-  if (w == 1) return 1;
+  if (w == 1 || w == 2) return 1;
 #if defined(__x86_64__) || defined(_M_X64)
   __builtin_cpu_init();
   if (w == 4) return __builtin_cpu_supports("avx2");
@@ -204,9 +205,9 @@ static void check_width(int w, drawfn draw) {
 
 static void test_against_scalar(void** state) {
   (void)state;
-  static const int ws[3] = {1, 4, 8};
-  static const drawfn fns[3] = {qwt_vrng_w1, qwt_vrng_w4, qwt_vrng_w8};
-  for (int k = 0; k < 3; k++) {
+  static const int ws[4] = {1, 2, 4, 8};
+  static const drawfn fns[4] = {qwt_vrng_w1, qwt_vrng_w2, qwt_vrng_w4, qwt_vrng_w8};
+  for (int k = 0; k < 4; k++) {
     if (!have_width(ws[k])) {
       print_message("width %d: not on this processor, not tested here\n", ws[k]);
       continue;
@@ -218,9 +219,9 @@ static void test_against_scalar(void** state) {
 // the flying lanes disagree on the spare: 0, nothing drawn; lanes not flying may disagree
 static void test_spare_disagrees(void** state) {
   (void)state;
-  static const int ws[3] = {1, 4, 8};
-  static const drawfn fns[3] = {qwt_vrng_w1, qwt_vrng_w4, qwt_vrng_w8};
-  for (int k = 1; k < 3; k++) {
+  static const int ws[4] = {1, 2, 4, 8};
+  static const drawfn fns[4] = {qwt_vrng_w1, qwt_vrng_w2, qwt_vrng_w4, qwt_vrng_w8};
+  for (int k = 1; k < 4; k++) {
     int w = ws[k];
     if (!have_width(w)) continue;
     qw_rng v[8], before[8];
@@ -264,8 +265,8 @@ static void test_batch_draws(void** state) {
   const long t_odd = 11000, t_end = 13000;  // the turbulence begins at 10 s (step 10000)
   uint64_t seeds[NB];
   for (int j = 0; j < NB; j++) seeds[j] = 500u + 3u * (uint64_t)j;
-  static const int ws[3] = {1, 4, 8};
-  for (int k = 0; k < 3; k++) {
+  static const int ws[4] = {1, 2, 4, 8};
+  for (int k = 0; k < 4; k++) {
     int w = ws[k];
     if (!(qw_batch_widths() & (1 << w))) continue;
     qw_batch* b = qw_batch_new(&m, NB, w, err, sizeof err);
