@@ -71,6 +71,24 @@ static void kernel(qw_batch* b, const qb_cmd* c) {
 
 static void sensed_truth(qw_data* d);
 
+// vehicle j's controller rows from d: its output, the wrench, the loops' commands, the PIDs
+static void scatter_control(qw_batch* b, int j, const qw_data* d) {
+  for (int i = 0; i < QW_ROTOR_MAX; i++) qb_row(b, QB_OMEGA_CTRL + i)[j] = d->omega_ctrl[i];
+  for (int i = 0; i < 4; i++) qb_row(b, QB_U + i)[j] = d->u[i];
+  for (int i = 0; i < 3; i++) {
+    qb_row(b, QB_VEL_CMD + i)[j] = d->vel_cmd[i];
+    qb_row(b, QB_ATT_CMD + i)[j] = d->att_cmd[i];
+    qb_row(b, QB_RATE_CMD + i)[j] = d->rate_cmd[i];
+    const qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
+    for (int k = 0; k < 2; k++) {
+      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
+      qb_row(b, f)[j] = p[k]->integ;
+      qb_row(b, f + 1)[j] = p[k]->d_filt;
+      qb_row(b, f + 2)[j] = p[k]->prev;
+    }
+  }
+}
+
 // vehicle j's rows from d
 static void scatter(qw_batch* b, int j, const qw_data* d) {
   const qw_model* m = &b->m;
@@ -79,20 +97,10 @@ static void scatter(qw_batch* b, int j, const qw_data* d) {
   for (int i = 0; i < QW_ROTOR_MAX; i++) {
     qb_row(b, QB_OMEGA + i)[j] = d->omega[i];
     qb_row(b, QB_OMEGA_CMD + i)[j] = d->omega_cmd[i];
-    qb_row(b, QB_OMEGA_CTRL + i)[j] = d->omega_ctrl[i];
   }
+  scatter_control(b, j, d);
   for (int i = 0; i < 3; i++) {
     qb_row(b, QB_EULER + i)[j] = d->euler[i];
-    const qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
-    for (int k = 0; k < 2; k++) {
-      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
-      qb_row(b, f)[j] = p[k]->integ;
-      qb_row(b, f + 1)[j] = p[k]->d_filt;
-      qb_row(b, f + 2)[j] = p[k]->prev;
-    }
-    qb_row(b, QB_VEL_CMD + i)[j] = d->vel_cmd[i];
-    qb_row(b, QB_ATT_CMD + i)[j] = d->att_cmd[i];
-    qb_row(b, QB_RATE_CMD + i)[j] = d->rate_cmd[i];
     qb_row(b, QB_SHEAR + i)[j] = d->wind.shear[i];
     qb_row(b, QB_GUST + i)[j] = d->wind.gust[i];
     qb_row(b, QB_HELD + i)[j] = d->wind_state.held[i];
@@ -100,7 +108,6 @@ static void scatter(qw_batch* b, int j, const qw_data* d) {
     qb_row(b, QB_TURB + i)[j] = d->wind_state.turb.uvw[i];
     qb_row(b, QB_TEARTH + i)[j] = d->wind_state.turb.earth[i];
   }
-  for (int i = 0; i < 4; i++) qb_row(b, QB_U + i)[j] = d->u[i];
   qb_row(b, QB_SPEED)[j] = d->wind_state.speed;
   qb_row(b, QB_H)[j] = d->wind_state.h;
   for (int k = 0; k < QW_GUST_MAX; k++) qb_row(b, QB_GDIST + k)[j] = d->wind_state.gust_dist[k];
@@ -276,21 +283,7 @@ void qb_lane_control(qw_batch* b, int j, const qb_cmd* c) {
     qb_lane_diverged(b, j, r, b->step);
     return;
   }
-  // the rows the step and the outputs read
-  for (int i = 0; i < m->derived.n_rotor; i++) qb_row(b, QB_OMEGA_CTRL + i)[j] = d->omega_ctrl[i];
-  for (int i = 0; i < 4; i++) qb_row(b, QB_U + i)[j] = d->u[i];
-  for (int i = 0; i < 3; i++) {
-    qb_row(b, QB_VEL_CMD + i)[j] = d->vel_cmd[i];
-    qb_row(b, QB_ATT_CMD + i)[j] = d->att_cmd[i];
-    qb_row(b, QB_RATE_CMD + i)[j] = d->rate_cmd[i];
-    const qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
-    for (int k = 0; k < 2; k++) {
-      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
-      qb_row(b, f)[j] = p[k]->integ;
-      qb_row(b, f + 1)[j] = p[k]->d_filt;
-      qb_row(b, f + 2)[j] = p[k]->prev;
-    }
-  }
+  scatter_control(b, j, d);  // the rows the step and the outputs read
 }
 
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
