@@ -47,7 +47,7 @@ set(QW_CORE_SOURCES
   src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c src/reference.c
   src/linalg.c src/model.c src/params.c src/sim.c src/stats.c
   src/control.c src/control_se3.c src/control_indi.c src/sensors.c
-  src/batch.c src/batch_w1.c src/batch_w2.c src/batch_w4.c src/batch_w8.c)
+  src/batch.c src/batch_params.c src/batch_w1.c src/batch_w2.c src/batch_w4.c src/batch_w8.c)
 # (src/batch_w4.c and batch_w8.c set their own targets, AVX2 and AVX-512, on x86-64 only;
 # src/batch.c picks the width at run time, so the library runs where they are absent)
 

@@ -215,8 +215,13 @@ static void stats_of(const qw_batch* b, int j, qw_stats* s) {
 
 // ---------------------------------------------------------------- per-vehicle work
 
+// the benign state of vehicle j's model (j < n), or of the first
+static const qw_data* init_of(const qw_batch* b, int j) {
+  return &b->inits[j < b->n ? b->lm[j] - b->models : 0];
+}
+
 void qb_lane_turb(qw_batch* b, int j) {
-  const qw_model* m = &b->m;
+  const qw_model* m = b->lm[j];
   qw_data* d = &b->lane[j];
   qw_turb_state* ts = &d->wind_state.turb;
   qb_rng_get(b, j, &d->rng);
@@ -232,26 +237,26 @@ void qb_lane_turb(qw_batch* b, int j) {
   }
 }
 
-void qb_lane_mixer(const qw_batch* b, const double u[4], double* omega) {
-  qw_mixer_solve(&b->m, u, omega);
+void qb_lane_mixer(const qw_batch* b, int j, const double u[4], double* omega) {
+  qw_mixer_solve(qb_model_of(b, j), u, omega);
 }
 
 int qb_lane_check(qw_batch* b, int j, qw_command* c) {
   qw_data* d = &b->lane[j];
   d->step = b->step;
-  return qw_control_check(&b->m, d, c);
+  return qw_control_check(b->lm[j], d, c);
 }
 
 // the sensors at the step's start (src/sim.c, qw_step1, and qw_step2's vel_prev)
 static void lane_sense(qw_batch* b, int j) {
   qw_data* d = &b->lane[j];
   gather_body(b, j, d);
-  qw_sensors_update(&b->m, d);
+  qw_sensors_update(b->lm[j], d);
   for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
 }
 
 void qb_lane_control(qw_batch* b, int j, const qb_cmd* c) {
-  const qw_model* m = &b->m;
+  const qw_model* m = b->lm[j];
   qw_data* d = &b->lane[j];
   // what the controller reads (its own state, the sensors' and the INDI filters, is d's)
   if (!b->lane_sense) {
@@ -299,7 +304,7 @@ void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
   r->n_clamped = d->n_clamped;
   stats_of(b, j, &r->stats);
   // the lane flies on from a benign state, masked
-  scatter(b, j, &b->init);
+  scatter(b, j, init_of(b, j));
   stats_rows_init(b, j);
   if (qb_row(b, QB_ALIVE)[j] != 0.0) b->alive--;
   qb_row(b, QB_ALIVE)[j] = 0.0;
@@ -307,16 +312,43 @@ void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
 
 // ---------------------------------------------------------------- the batch
 
-qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz) {
+// vehicle j's model: ms[j], or one for all
+static const qw_model* model_arg(const qw_model* one, const qw_model* const* ms, int j) {
+  return ms ? ms[j] : one;
+}
+
+typedef struct vp {
+  const qw_model* m;
+  int j;
+} vp;
+static int vp_cmp(const void* a, const void* b) {
+  const vp *x = a, *y = b;
+  if (x->m != y->m) return (uintptr_t)x->m < (uintptr_t)y->m ? -1 : 1;
+  return x->j < y->j ? -1 : x->j > y->j;
+}
+
+// the batch of n vehicles: of model `one`, or each of its own, ms[j]
+static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n, int width,
+                           char* err, size_t err_sz) {
 #define FAIL(...)                                 \
   do {                                            \
     if (err) snprintf(err, err_sz, __VA_ARGS__);  \
+    free(order);                                  \
     qw_batch_free(b);                             \
     return NULL;                                  \
   } while (0)
   qw_batch* b = NULL;
-  if (!m || m->derived.compiled != QW_COMPILED) FAIL("the model is not compiled (qw_model_compile)");
+  vp* order = NULL;
   if (n < 1) FAIL("a batch needs at least one vehicle (got %d)", n);
+  for (int j = 0; j < n; j++) {
+    const qw_model* mj = model_arg(one, ms, j);
+    if (!mj || mj->derived.compiled != QW_COMPILED)
+      FAIL("vehicle %d: the model is not compiled (qw_model_compile)", j);
+    if (j > 0 && mj != model_arg(one, ms, j - 1) && !qw_batch_compatible(model_arg(one, ms, 0), mj))
+      FAIL("vehicle %d: its model differs from vehicle 0's in more than the values a batch lets "
+           "each vehicle have (qw_batch_compatible)", j);
+  }
+  const qw_model* m = model_arg(one, ms, 0);
   int widths = qw_batch_widths();
   if (width == 0) width = qw_batch_width_for(n);
   if (width != 1 && width != 2 && width != 4 && width != 8) FAIL("lane width %d: 1, 2, 4 or 8", width);
@@ -332,13 +364,52 @@ qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t er
   b->soa = aligned_alloc(64, (bytes + 63) / 64 * 64);
   b->lane = calloc((size_t)n, sizeof *b->lane);
   b->res = calloc((size_t)n, sizeof *b->res);
-  if (!b->soa || !b->lane || !b->res) FAIL("out of memory (%d vehicles)", n);
+  b->lm = calloc((size_t)n, sizeof *b->lm);
+  order = calloc((size_t)n, sizeof *order);
+  if (!b->soa || !b->lane || !b->res || !b->lm || !order) FAIL("out of memory (%d vehicles)", n);
   memset(b->soa, 0, bytes);
+  // the distinct models (by address), vehicle 0's first
+  for (int j = 0; j < n; j++) order[j] = (vp){model_arg(one, ms, j), j};
+  qsort(order, (size_t)n, sizeof *order, vp_cmp);
+  int nm = 1;
+  for (int j = 1; j < n; j++) nm += order[j].m != order[j - 1].m;
+  b->models = calloc((size_t)nm, sizeof *b->models);
+  b->inits = calloc((size_t)nm, sizeof *b->inits);
+  if (!b->models || !b->inits) FAIL("out of memory (%d models)", nm);
+  b->models[0] = *m;
+  b->nmodels = 1;
+  for (int a = 0; a < n;) {
+    int e = a + 1;
+    while (e < n && order[e].m == order[a].m) e++;
+    qw_model* mine = &b->models[0];
+    if (order[a].m != m) {
+      mine = &b->models[b->nmodels++];
+      *mine = *order[a].m;
+    }
+    for (int i = a; i < e; i++) b->lm[order[i].j] = mine;
+    a = e;
+  }
+  free(order);
+  order = NULL;
+  b->all_axes_identity = 1;
+  for (int k = 0; k < b->nmodels; k++) {
+    qw_reset(&b->models[k], &b->inits[k], 0);
+    if (!b->models[k].derived.turb_axes_identity) b->all_axes_identity = 0;
+    if (b->models[k].wind.shear.v_vertical != 0.0) b->any_v_vertical = 1;
+  }
+  b->par_each = b->nmodels > 1;
+  // the parameters: one block a chunk, each lane's own, or the one model's values
+  size_t blocks = b->par_each ? (size_t)(b->np / width) : 1, lanes = b->par_each ? (size_t)width : 1;
+  size_t pbytes = blocks * QP_COUNT * lanes * sizeof(double);
+  b->par = aligned_alloc(64, (pbytes + 63) / 64 * 64);
+  if (!b->par) FAIL("out of memory (%d vehicles)", n);
+  for (size_t c = 0; c < blocks; c++)
+    for (size_t l = 0; l < lanes; l++)
+      qb_params_fill(qb_model_of(b, (int)(c * lanes + l)), b->par + c * QP_COUNT * lanes + l, (int)lanes);
   const qw_turbulence* tb = &m->wind.turb;
   b->lane_sense = m->sensors.enabled;
   b->lane_ctrl = b->lane_sense || m->controller.type != QW_CTRL_CASCADE;
   b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
-  qw_reset(&b->m, &b->init, 0);
   uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
   if (!seeds) FAIL("out of memory");
   for (int j = 0; j < n; j++) seeds[j] = (uint64_t)j;
@@ -348,19 +419,46 @@ qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t er
 #undef FAIL
 }
 
+qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz) {
+  if (!m) {
+    if (err) snprintf(err, err_sz, "the model is not compiled (qw_model_compile)");
+    return NULL;
+  }
+  return batch_new(m, NULL, n, width, err, err_sz);
+}
+
+qw_batch* qw_batch_new_each(const qw_model* const* ms, int n, int width, char* err, size_t err_sz) {
+  if (!ms) {
+    if (err) snprintf(err, err_sz, "no models");
+    return NULL;
+  }
+  return batch_new(NULL, ms, n, width, err, err_sz);
+}
+
 void qw_batch_free(qw_batch* b) {
   if (!b) return;
   free(b->soa);
   free(b->lane);
   free(b->res);
+  free(b->lm);
+  free(b->models);
+  free(b->inits);
+  free(b->par);
   free(b);
 }
 
 int qw_batch_size(const qw_batch* b) { return b->n; }
 int qw_batch_width(const qw_batch* b) { return b->width; }
 const qw_model* qw_batch_model(const qw_batch* b) { return &b->m; }
+const qw_model* qw_batch_model_of(const qw_batch* b, int i) {
+  return i >= 0 && i < b->n ? b->lm[i] : NULL;
+}
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b) {
-  return (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result);
+  size_t own = (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result) +
+               sizeof(*b->lm) + (b->par_each ? QP_COUNT * sizeof(double) : 0);
+  // the distinct models and their starts, shared out
+  size_t shared = (size_t)b->nmodels * (sizeof(qw_model) + sizeof(qw_data));
+  return own + (shared + (size_t)b->n - 1) / (size_t)b->n;
 }
 double qw_batch_time(const qw_batch* b) { return b->time; }
 uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }
@@ -369,12 +467,12 @@ int qw_batch_ctrl_due(const qw_batch* b) { return b->ctrl_count == 0; }
 int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   for (int j = 0; j < b->np; j++) {
     if (j < b->n) {
-      qw_reset(&b->m, &b->lane[j], seeds[j]);
+      qw_reset(b->lm[j], &b->lane[j], seeds[j]);
       scatter(b, j, &b->lane[j]);
       memset(&b->res[j], 0, sizeof b->res[j]);
       qw_stats_init(&b->res[j].stats);
     } else {
-      scatter(b, j, &b->init);
+      scatter(b, j, init_of(b, j));
     }
     stats_rows_init(b, j);
     qb_row(b, QB_ALIVE)[j] = j < b->n ? 1.0 : 0.0;

@@ -43,9 +43,52 @@ enum {
   QB_FIELDS = QB_DELAY                // rows without the delay line
 };
 
+// per-vehicle parameters (src/batch_params.c): the model values the kernel reads, as it
+// forms them, in blocks of QP_COUNT rows of one chunk's lanes (qw_batch.par)
+enum {
+  QP_V_REF = 0, QP_ALPHA, QP_LN_H_REF, QP_LN_Z0, QP_LN_H_REF_Z0, QP_Z0, QP_V_VERTICAL,
+  QP_SHEAR_DIR,                          // 3: earth NED
+  QP_MIX = QP_SHEAR_DIR + 3,             // 4 x QW_ROTOR_MAX: qw_derived.mix
+  QP_NEG_K_FLAP = QP_MIX + 4 * QW_ROTOR_MAX, QP_L_FLAP, QP_NEG_L_FLAP,
+  QP_DRAG_Q,                             // 3: rho/2 c_drag area
+  QP_ARM = QP_DRAG_Q + 3, QP_INV_MASS, QP_GRAVITY, QP_MASS,
+  QP_J_DIFF,                             // 3: J_z - J_y, J_x - J_z, J_y - J_x
+  QP_INV_J = QP_J_DIFF + 3,              // 3
+  QP_PID = QP_INV_J + 3,                 // 6 loops (velocity x, y, z; rate p, q, r) of:
+  QP_KP = 0, QP_NEG_KD, QP_KI, QP_I_LIMIT, QP_OUT_LIMIT, QP_PID_N,
+  QP_D_ALPHA = QP_PID + 6 * QP_PID_N,
+  QP_POS_KP, QP_VEL_MAX = QP_POS_KP + 3, QP_ATT_KP = QP_VEL_MAX + 3, QP_RATE_MAX = QP_ATT_KP + 3,
+  QP_TORQUE_MAX = QP_RATE_MAX + 3, QP_TILT_MAX = QP_TORQUE_MAX + 3, QP_THRUST_MAX,
+  QP_UNMIX,                              // QW_ROTOR_MAX x 4: qw_derived.unmix
+  QP_W2_LO = QP_UNMIX + 4 * QW_ROTOR_MAX,  // QW_ROTOR_MAX
+  QP_W2_HI = QP_W2_LO + QW_ROTOR_MAX,      // QW_ROTOR_MAX
+  QP_FF_VELOCITY = QP_W2_HI + QW_ROTOR_MAX, QP_YAW_CMD, QP_MOTOR_A, QP_MOTOR_MEAN,
+  QP_V_FIXED, QP_V_FLOOR,
+  QP_TURB_TAU_L,                         // 3: L_u, 2/3 L_v, 2/3 L_w (tau = this / V)
+  QP_TURB_VAR = QP_TURB_TAU_L + 3,       // 3
+  QP_TURB_AXES = QP_TURB_VAR + 3,        // 3 x 3: qw_derived.turb_axes
+  QP_TURB_IDENTITY = QP_TURB_AXES + 9,   // 1: turb_axes is the identity (not applied)
+  QP_MAX_RATE, QP_COS_MAX_TILT, QP_MAX_POS_ERR2, QP_GROUND_H,
+  QP_COUNT
+};
+
+// m's parameters into p[k * stride] (src/batch_params.c)
+void qb_params_fill(const qw_model* m, double* p, int stride);
+
 // the batch
 struct qw_batch {
-  qw_model m;             // the batch's own copy of the model
+  qw_model m;             // the batch's own copy of its first vehicle's model: what every
+                          // vehicle shares is read from it (qw_batch_compatible)
+  qw_model* models;       // the distinct models, copied (models[0] is m)
+  qw_data* inits;         // each one's start from seed 0: a benign state for a lane that
+                          // does not fly (diverged, or padding)
+  int nmodels;
+  const qw_model** lm;    // per vehicle: its model, in models (the scalar code reads it)
+  double* par;            // the parameters: one block of QP_COUNT x width (every vehicle
+                          // of one model), or one per chunk (par_each)
+  int par_each;
+  int any_v_vertical;     // some vehicle has a vertical mean wind
+  int all_axes_identity;  // every vehicle's turbulence axes are the identity
   int n, np, width;       // vehicles, rows' length (n rounded up to the width), lane width
   int nrows;              // rows allocated
   double* soa;            // nrows x np
@@ -53,7 +96,6 @@ struct qw_batch {
                           // generator is in the rows, QB_RNG) and, once it diverged, its
                           // state where it did
   qw_batch_result* res;   // per vehicle
-  qw_data init;           // a benign state a diverged lane flies on from (vehicle 0's start)
   // shared by every vehicle (lockstep)
   uint64_t step;
   double time;
@@ -77,6 +119,11 @@ struct qw_batch {
   double stats_n_next;    // stats_n after this step's sample
   double stats_ref[3];    // the reference at the step's end, earth NED, m
 };
+
+// vehicle j's model (j < n), or the first (padding)
+static inline const qw_model* qb_model_of(const qw_batch* b, int j) {
+  return j < b->n ? b->lm[j] : &b->m;
+}
 
 static inline double* qb_row(const qw_batch* b, int f) { return b->soa + (size_t)f * (size_t)b->np; }
 
@@ -108,7 +155,7 @@ void qb_step_w8(qw_batch* b, int j0, int j1, const qb_cmd* c);
 
 // per-vehicle work the kernels hand to scalar code (src/batch.c)
 void qb_lane_turb(qw_batch* b, int j);                        // turbulence step or onset
-void qb_lane_mixer(const qw_batch* b, const double u[4], double* omega);
+void qb_lane_mixer(const qw_batch* b, int j, const double u[4], double* omega);
 int qb_lane_check(qw_batch* b, int j, qw_command* c);         // the command check
 // a controller instant of vehicle j through the scalar controller (b->lane_ctrl)
 void qb_lane_control(qw_batch* b, int j, const qb_cmd* c);

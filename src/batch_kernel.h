@@ -23,9 +23,17 @@
 // one chunk of QW_W vehicles: its rows at column j
 typedef struct chunk {
   qw_batch* b;
-  const qw_model* m;
+  const qw_model* m;   // what every vehicle shares (the first's model)
+  const double* par;   // the lanes' parameters (QP_*): the chunk's block, or (each = 0)
+                       // the one model's, a value each
   int j;
+  int each;            // each lane its own parameters
 } chunk;
+
+// parameter k of the chunk's lanes (src/batch_params.c)
+static inline vd P(const chunk* c, int k) {
+  return c->each ? vload(c->par + (size_t)k * QW_W) : v1(c->par[k]);
+}
 
 static inline vd ld(const chunk* c, int f) { return vload(qb_row(c->b, f) + c->j); }
 static inline void st(const chunk* c, int f, vd v) { vstore(qb_row(c->b, f) + c->j, v); }
@@ -72,14 +80,13 @@ static inline vd cached_log(const vd lc[3], vd h) {
 }
 
 // the shear's horizontal speed at h (wind_internal.h, qw_shear_eval with the cached logs)
-static inline vd shear_speed(const qw_model* m, const vd lc[3], vd h) {
-  const qw_shear* s = &m->wind.shear;
-  if (s->profile == QW_SHEAR_POWER) {
-    vd r = v1(s->v_ref) * qv_exp(v1(s->alpha) * (cached_log(lc, h) - v1(m->derived.ln_h_ref)));
+static inline vd shear_speed(const chunk* c, const vd lc[3], vd h) {
+  if (c->m->wind.shear.profile == QW_SHEAR_POWER) {
+    vd r = P(c, QP_V_REF) * qv_exp(P(c, QP_ALPHA) * (cached_log(lc, h) - P(c, QP_LN_H_REF)));
     return vsel(h <= v1(0.0), v1(0.0), r);
   }
-  vd r = v1(s->v_ref) * (cached_log(lc, h) - v1(m->derived.ln_z0)) / v1(m->derived.ln_h_ref_z0);
-  return vsel(h <= v1(s->z0), v1(0.0), r);
+  vd r = P(c, QP_V_REF) * (cached_log(lc, h) - P(c, QP_LN_Z0)) / P(c, QP_LN_H_REF_Z0);
+  return vsel(h <= P(c, QP_Z0), v1(0.0), r);
 }
 
 // the mean wind at stage time t and height h plus the held wind (src/wind.c, qw_wind_stage);
@@ -90,9 +97,9 @@ static inline void stage_wind(const chunk* c, double t, const double* gst, vd h,
   const qw_shear* sh = &m->wind.shear;
   w[0] = w[1] = w[2] = v1(0.0);
   if (sh->enabled && t >= sh->t_start) {
-    vd s = shear_speed(m, lc, h);
-    for (int i = 0; i < 3; i++) w[i] = w[i] + s * v1(m->derived.shear_dir[i]);
-    if (sh->v_vertical != 0.0) w[2] = w[2] - v1(sh->v_vertical);
+    vd s = shear_speed(c, lc, h);
+    for (int i = 0; i < 3; i++) w[i] = w[i] + s * P(c, QP_SHEAR_DIR + i);
+    if (c->b->any_v_vertical) w[2] = w[2] - P(c, QP_V_VERTICAL);  // x - +0 is x
   }
   const qw_gust_packed* g = m->derived.gust_time;
   for (int k = 0; k < m->derived.n_gust_time; k++)
@@ -105,23 +112,22 @@ static inline void stage_wind(const chunk* c, double t, const double* gst, vd h,
 // ---------------------------------------------------------------- dynamics
 
 // U1..U4 from the rotor speeds (src/rigid_body.c, qw_rotor_wrench)
-static inline void rotor_wrench(const qw_model* m, const vd* om, vd U[4]) {
-  const qw_derived* der = &m->derived;
-  const int n = der->n_rotor;
+static inline void rotor_wrench(const chunk* c, const vd* om, vd U[4]) {
+  const int n = c->m->derived.n_rotor;
   vd w2[QW_ROTOR_MAX];
   for (int i = 0; i < 4; i++) w2[i] = om[i] * om[i];  // n >= 4 (qw_model_compile)
   for (int i = 4; i < n; i++) w2[i] = om[i] * om[i];
   for (int k = 0; k < 4; k++) {
-    vd s = v1(der->mix[k][0]) * w2[0];
-    for (int i = 1; i < n; i++) s = s + v1(der->mix[k][i]) * w2[i];
+    vd s = P(c, QP_MIX + k * QW_ROTOR_MAX) * w2[0];
+    for (int i = 1; i < n; i++) s = s + P(c, QP_MIX + k * QW_ROTOR_MAX + i) * w2[i];
     U[k] = s;
   }
 }
 
 // the state derivative (src/rigid_body.c, qw_body_deriv_u, with src/aero.c)
-static inline void body_deriv(const qw_model* m, const vd* x, const vd U[4], const vd w[3],
+static inline void body_deriv(const chunk* c, const vd* x, const vd U[4], const vd w[3],
                               vd* dx) {
-  const qw_vehicle* v = &m->vehicle;
+  const qw_model* m = c->m;
   const vd* Q = x + 6;
   vd qw = Q[0], qx = Q[1], qy = Q[2], qz = Q[3];
   vd R[3][3];
@@ -141,35 +147,32 @@ static inline void body_deriv(const qw_model* m, const vd* x, const vd U[4], con
   if (m->aero.flapping) {
     vd vkb[3], fhe[3];
     for (int i = 0; i < 3; i++) vkb[i] = R[0][i] * vk[0] + R[1][i] * vk[1] + R[2][i] * vk[2];
-    vd fhb[3] = {v1(-v->k_flap) * vkb[0], v1(-v->k_flap) * vkb[1], v1(0.0)};
+    vd fhb[3] = {P(c, QP_NEG_K_FLAP) * vkb[0], P(c, QP_NEG_K_FLAP) * vkb[1], v1(0.0)};
     for (int i = 0; i < 3; i++) fhe[i] = R[i][0] * fhb[0] + R[i][1] * fhb[1] + R[i][2] * fhb[2];
     for (int i = 0; i < 3; i++) fa[i] = fa[i] + fhe[i];
-    ma[0] = ma[0] + v1(v->l_flap) * fhb[1];
-    ma[1] = ma[1] + v1(-v->l_flap) * fhb[0];
+    ma[0] = ma[0] + P(c, QP_L_FLAP) * fhb[1];
+    ma[1] = ma[1] + P(c, QP_NEG_L_FLAP) * fhb[0];
   }
   if (m->aero.drag) {
-    double half_rho = 0.5 * m->env.rho;
     for (int i = 0; i < 3; i++) {
-      vd q = v1(half_rho * v->c_drag[i] * v->area[i]) * vk[i] * vk[i];
+      vd q = P(c, QP_DRAG_Q + i) * vk[i] * vk[i];
       fa[i] = fa[i] - q * vsgn(vk[i]);
       if (m->aero.drag_moment == QW_DRAG_MOMENT_PAPER)
-        ma[i] = ma[i] + q * v1(v->arm);
+        ma[i] = ma[i] + q * P(c, QP_ARM);
       else if (m->aero.drag_moment == QW_DRAG_MOMENT_SIGNED)
-        ma[i] = ma[i] + q * v1(v->arm) * vsgn(vk[i]);
+        ma[i] = ma[i] + q * P(c, QP_ARM) * vsgn(vk[i]);
     }
   }
-  vd inv_m = v1(m->derived.inv_mass);
+  vd inv_m = P(c, QP_INV_MASS);
   for (int i = 0; i < 3; i++) {
     dx[i] = x[3 + i];
     dx[3 + i] = (-U[0] * R[i][2] + fa[i]) * inv_m;
   }
-  dx[5] = dx[5] + v1(m->env.gravity);
+  dx[5] = dx[5] + P(c, QP_GRAVITY);
   vd p = x[10], q = x[11], r = x[12];
-  const double* J = v->inertia;
-  const double* iJ = m->derived.inv_inertia;
-  dx[10] = (U[1] + ma[0] - v1(J[2] - J[1]) * q * r) * v1(iJ[0]);
-  dx[11] = (U[2] + ma[1] - v1(J[0] - J[2]) * p * r) * v1(iJ[1]);
-  dx[12] = (U[3] + ma[2] - v1(J[1] - J[0]) * p * q) * v1(iJ[2]);
+  dx[10] = (U[1] + ma[0] - P(c, QP_J_DIFF) * q * r) * P(c, QP_INV_J);
+  dx[11] = (U[2] + ma[1] - P(c, QP_J_DIFF + 1) * p * r) * P(c, QP_INV_J + 1);
+  dx[12] = (U[3] + ma[2] - P(c, QP_J_DIFF + 2) * p * q) * P(c, QP_INV_J + 2);
   vd h = v1(0.5);
   dx[6] = h * (-Q[1] * p - Q[2] * q - Q[3] * r);
   dx[7] = h * (Q[0] * p + Q[2] * r - Q[3] * q);
@@ -187,7 +190,7 @@ typedef struct istep {
 static inline void deriv(const istep* s, double t, const double* gst, const vd* x, vd* dx) {
   vd w[3];
   stage_wind(s->c, t, gst, -x[2], s->lc, s->held, w);
-  body_deriv(s->c->m, x, s->U, w, dx);
+  body_deriv(s->c, x, s->U, w, dx);
 }
 
 // src/integrator.c, rk4; call k of the step (its gusts in s->gst[k])
@@ -236,36 +239,38 @@ static inline void integrate(const istep* s, vd* x) {
 
 // ---------------------------------------------------------------- controller
 
-// src/controller.c, pid_update; g shared, state rows f (integ, d_filt, prev)
-static inline vd pid(const chunk* c, const qw_pid* g, int f, int primed, vd e, vd y,
-                     double dt, double inv_dt, double alpha) {
+// src/controller.c, pid_update; gains at parameter g (QP_PID + QP_PID_N x loop), state
+// rows f (integ, d_filt, prev)
+static inline vd pid(const chunk* c, int g, int f, int primed, vd e, vd y, double dt,
+                     double inv_dt) {
   vd integ = ld(c, f), d_filt = ld(c, f + 1);
   if (primed) {
     vd raw = (y - ld(c, f + 2)) * v1(inv_dt);
-    d_filt = d_filt + v1(alpha) * (raw - d_filt);
+    d_filt = d_filt + P(c, QP_D_ALPHA) * (raw - d_filt);
     st(c, f + 1, d_filt);
   }
   st(c, f + 2, y);
-  vd p = v1(g->kp) * e;
-  vd d = v1(-g->kd) * d_filt;
+  const vd ki = P(c, g + QP_KI), i_limit = P(c, g + QP_I_LIMIT), out_limit = P(c, g + QP_OUT_LIMIT);
+  vd p = P(c, g + QP_KP) * e;
+  vd d = P(c, g + QP_NEG_KD) * d_filt;
   vd i_new = integ + e * v1(dt);
-  vd i_term = v1(g->ki) * i_new;
-  vi over = vabs(i_term) > v1(g->i_limit);
+  vd i_term = ki * i_new;
+  vi over = vabs(i_term) > i_limit;
   if (vany(over)) {
-    vd it = vcopysign(v1(g->i_limit), i_term);
+    vd it = vcopysign(i_limit, i_term);
     i_term = vsel(over, it, i_term);
-    i_new = vsel(over, g->ki != 0.0 ? it / v1(g->ki) : v1(0.0), i_new);
+    i_new = vsel(over, vsel(ki != v1(0.0), it / ki, v1(0.0)), i_new);
   }
   vd u = p + i_term + d;
-  vi sat = (vabs(u) > v1(g->out_limit)) & (u * e > v1(0.0));
+  vi sat = (vabs(u) > out_limit) & (u * e > v1(0.0));
   if (vany(sat)) {
-    vd u2 = p + v1(g->ki) * integ + d;
+    vd u2 = p + ki * integ + d;
     u = vsel(sat, u2, u);
     st(c, f, vsel(sat, integ, i_new));
   } else {
     st(c, f, i_new);
   }
-  return vclamp(u, v1(-g->out_limit), v1(g->out_limit));
+  return vclamp(u, -out_limit, out_limit);
 }
 
 // remainder(a, 2 pi) (src/controller.c, wrap_pi): exact as remainder for |a| <= 5 pi away
@@ -293,18 +298,19 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   const qw_derived* der = &m->derived;
   if (level == QW_CMD_POSITION) {
     for (int i = 0; i < 3; i++) {
-      vd x = v1(k->pos_kp[i]) * (v[i] - ld(c, QB_POS + i)) + v[4 + i];
-      v[i] = vclamp(x, v1(-k->vel_max[i]), v1(k->vel_max[i]));
+      vd x = P(c, QP_POS_KP + i) * (v[i] - ld(c, QB_POS + i)) + v[4 + i];
+      v[i] = vclamp(x, -P(c, QP_VEL_MAX + i), P(c, QP_VEL_MAX + i));
     }
     level = QW_CMD_VELOCITY;
   }
   if (level == QW_CMD_VELOCITY) {
-    const double dt = der->ctrl_dt, alpha = der->d_alpha, g = m->env.gravity;
+    const vd g = P(c, QP_GRAVITY);
     vd u[3];
     for (int i = 0; i < 3; i++) {
       st(c, QB_VEL_CMD + i, v[i]);
       vd vel = ld(c, QB_VEL + i);
-      u[i] = pid(c, &k->vel[i], QB_VPID + 3 * i, c->b->vpid_primed, v[i] - vel, vel, dt, der->ctrl_inv_dt, alpha);
+      u[i] = pid(c, QP_PID + QP_PID_N * i, QB_VPID + 3 * i, c->b->vpid_primed, v[i] - vel, vel,
+                 der->ctrl_dt, der->ctrl_inv_dt);
     }
     vd q0 = ld(c, QB_QUAT), q1 = ld(c, QB_QUAT + 1), q2 = ld(c, QB_QUAT + 2), q3 = ld(c, QB_QUAT + 3);
     vd hc = v1(1.0) - v1(2.0) * (q2 * q2 + q3 * q3), hs = v1(2.0) * (q0 * q3 + q1 * q2);
@@ -316,8 +322,8 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     vd pitch, roll;
     switch (k->tilt_unit) {
       case QW_TILT_ACCEL:
-        pitch = qv_atan2(-fwd, v1(g));
-        roll = qv_atan2(right * qv_cos(pitch), v1(g));
+        pitch = qv_atan2(-fwd, g);
+        roll = qv_atan2(right * qv_cos(pitch), g);
         break;
       case QW_TILT_RAD:
         pitch = -fwd;
@@ -330,15 +336,16 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
         break;
     }
     vd tilt = vsqrt(pitch * pitch + roll * roll);
-    vi big = tilt > v1(k->tilt_max);
+    const vd tilt_max = P(c, QP_TILT_MAX);
+    vi big = tilt > tilt_max;
     if (vany(big)) {
-      pitch = vsel(big, pitch * (v1(k->tilt_max) / tilt), pitch);
-      roll = vsel(big, roll * (v1(k->tilt_max) / tilt), roll);
+      pitch = vsel(big, pitch * (tilt_max / tilt), pitch);
+      roll = vsel(big, roll * (tilt_max / tilt), roll);
     }
     vd tc = v1(1.0) - v1(2.0) * (q1 * q1 + q2 * q2);
     tc = vsel(tc < v1(0.2), v1(0.2), tc);
-    vd thrust = v1(m->vehicle.mass) * (v1(g) - u[2]) / tc;
-    v[0] = vclamp(thrust, v1(0.0), v1(der->thrust_max));
+    vd thrust = P(c, QP_MASS) * (g - u[2]) / tc;
+    v[0] = vclamp(thrust, v1(0.0), P(c, QP_THRUST_MAX));
     v[1] = roll;
     v[2] = pitch;
     level = QW_CMD_ATTITUDE;
@@ -348,8 +355,8 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     for (int i = 0; i < 3; i++) st(c, QB_ATT_CMD + i, v[i + 1]);
     vd e[3] = {v[1] - ld(c, QB_EULER), v[2] - ld(c, QB_EULER + 1), wrap_pi(v[3] - ld(c, QB_EULER + 2))};
     for (int i = 0; i < 3; i++) {
-      vd r = v1(k->att_kp[i]) * e[i];
-      v[i + 1] = vclamp(r, v1(-k->rate_max[i]), v1(k->rate_max[i]));
+      vd r = P(c, QP_ATT_KP + i) * e[i];
+      v[i + 1] = vclamp(r, -P(c, QP_RATE_MAX + i), P(c, QP_RATE_MAX + i));
     }
     level = QW_CMD_RATES;
   }
@@ -357,9 +364,9 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     for (int i = 0; i < 3; i++) {
       st(c, QB_RATE_CMD + i, v[i + 1]);
       vd rate = ld(c, QB_RATE + i);
-      vd f = pid(c, &k->rate[i], QB_RPID + 3 * i, c->b->rpid_primed, v[i + 1] - rate, rate, der->ctrl_dt,
-                 der->ctrl_inv_dt, der->d_alpha);
-      v[i + 1] = f * v1(der->torque_max[i]);
+      vd f = pid(c, QP_PID + QP_PID_N * (3 + i), QB_RPID + 3 * i, c->b->rpid_primed,
+                 v[i + 1] - rate, rate, der->ctrl_dt, der->ctrl_inv_dt);
+      v[i + 1] = f * P(c, QP_TORQUE_MAX + i);
     }
     level = QW_CMD_WRENCH;
   }
@@ -367,19 +374,19 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   if (level == QW_CMD_WRENCH) {
     for (int i = 0; i < 4; i++) st(c, QB_U + i, v[i]);
     // the mixer (src/mixer.c): unsaturated lanes here, the others by qw_mixer_solve
-    const double(*A)[4] = (const double(*)[4])der->unmix;
     vd w2[QW_ROTOR_MAX];
     vi ok = vi1(-1);
     for (int i = 0; i < n; i++) {
-      w2[i] = v1(A[i][0]) * v[0] + v1(A[i][1]) * v[1] + v1(A[i][2]) * v[2] + v1(A[i][3]) * v[3];
-      ok &= (w2[i] >= v1(der->rotor_w2_lo[i])) & (w2[i] <= v1(der->rotor_w2_hi[i]));
+      const int a = QP_UNMIX + 4 * i;
+      w2[i] = P(c, a) * v[0] + P(c, a + 1) * v[1] + P(c, a + 2) * v[2] + P(c, a + 3) * v[3];
+      ok &= (w2[i] >= P(c, QP_W2_LO + i)) & (w2[i] <= P(c, QP_W2_HI + i));
     }
     for (int i = 0; i < n; i++) om[i] = vsqrt(w2[i]);
     if (!vall(ok))
       for (int l = 0; l < QW_W; l++)
         if (!ok[l]) {
           double u4[4] = {v[0][l], v[1][l], v[2][l], v[3][l]}, o[QW_ROTOR_MAX];
-          qb_lane_mixer(c->b, u4, o);
+          qb_lane_mixer(c->b, c->j + l, u4, o);
           for (int i = 0; i < n; i++) om[i][l] = o[i];
         }
     return;
@@ -387,13 +394,13 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   // rotor level: the command is the rotor speeds
   for (int i = 0; i < n; i++) om[i] = v[i];
   vd U[4];
-  rotor_wrench(m, om, U);
+  rotor_wrench(c, om, U);
   for (int i = 0; i < 4; i++) st(c, QB_U + i, U[i]);
 }
 
 // a benign command at `level` for a lane that does not fly (diverged, or padding)
-static inline void benign(const qw_batch* b, qw_cmd_level level, qw_command* q) {
-  const qw_model* m = &b->m;
+static inline void benign(const qw_batch* b, int j, qw_cmd_level level, qw_command* q) {
+  const qw_model* m = qb_model_of(b, j);
   memset(q, 0, sizeof *q);
   q->level = level;
   switch (level) {
@@ -431,9 +438,9 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
     level = QW_CMD_POSITION;
     for (int i = 0; i < 3; i++) {
       v[i] = v1(b->ref_pos[i]);
-      v[4 + i] = v1(m->controller.ff_velocity * b->ref_vel[i]);
+      v[4 + i] = P(c, QP_FF_VELOCITY) * v1(b->ref_vel[i]);
     }
-    v[3] = v1(m->scenario.yaw_cmd);
+    v[3] = P(c, QP_YAW_CMD);
     v[7] = v1(0.0);
   } else {
     // given commands, or the open loop's rotor speeds: checked vehicle by vehicle
@@ -449,15 +456,15 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
           size_t nv = cmd->stride < QW_CMD_MAX ? cmd->stride : QW_CMD_MAX;
           for (size_t i = 0; i < nv; i++) q.v[i] = row[i];
         } else {
-          for (int i = 0; i < n; i++) q.v[i] = m->scenario.open_loop_omega[i];
+          for (int i = 0; i < n; i++) q.v[i] = b->lm[j]->scenario.open_loop_omega[i];
         }
         int r = qb_lane_check(b, j, &q);
         if (r) {
           qb_lane_diverged(b, j, r, b->step);
-          benign(b, level, &q);
+          benign(b, j, level, &q);
         }
       } else {
-        benign(b, level, &q);
+        benign(b, j, level, &q);
       }
       for (int i = 0; i < QW_CMD_MAX; i++) v[i][l] = q.v[i];
     }
@@ -470,8 +477,9 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
 // ---------------------------------------------------------------- the step
 
 // nr: the rotor count, a constant in the quadrotor's copy
-static inline __attribute__((always_inline)) void chunk_step(const chunk* c, const qb_cmd* cmd,
-                                                             const int nr) {
+static inline __attribute__((always_inline)) void chunk_step(const chunk* c0, const qb_cmd* cmd,
+                                                             const int nr, const int each) {
+  const chunk cc = {c0->b, c0->m, c0->par, c0->j, each}, *c = &cc;
   qw_batch* b = c->b;
   const qw_model* m = c->m;
   const qw_scenario* s = &m->scenario;
@@ -493,11 +501,11 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
   // rotors (src/sim.c)
   vd om[QW_ROTOR_MAX], wf[QW_ROTOR_MAX];
   if (m->vehicle.motor_tau > 0.0) {
-    double r = s->dt / m->vehicle.motor_tau, a = exp(-r), mean = (1.0 - a) / r;
+    const vd a = P(c, QP_MOTOR_A), mean = P(c, QP_MOTOR_MEAN);
     for (int i = 0; i < n; i++) {
       vd e = ld(c, QB_OMEGA + i) - ocmd[i];
-      wf[i] = ocmd[i] + e * v1(mean);
-      om[i] = ocmd[i] + e * v1(a);
+      wf[i] = ocmd[i] + e * mean;
+      om[i] = ocmd[i] + e * a;
     }
   } else {
     for (int i = 0; i < n; i++) wf[i] = om[i] = ocmd[i];
@@ -530,15 +538,15 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
     }
     const qw_turbulence* tb = &m->wind.turb;
     if (tb->speed == QW_TURB_V_FIXED) {
-      speed = v1(tb->v_fixed);
+      speed = P(c, QP_V_FIXED);
     } else {
       vd vr = vsqrt(vr2);
-      speed = vsel(vr > v1(tb->v_floor), vr, v1(tb->v_floor));
+      speed = vsel(vr > P(c, QP_V_FLOOR), vr, P(c, QP_V_FLOOR));
     }
     st(c, QB_SPEED, speed);
   }
   for (int i = 0; i < 3; i++) is.held[i] = ld(c, QB_HELD + i);
-  rotor_wrench(m, wf, is.U);
+  rotor_wrench(c, wf, is.U);
   integrate(&is, x);
   for (int i = 0; i < 13; i++) st(c, QB_POS + i, x[i]);
   const double t1 = (double)(b->step + 1) * s->dt, t0 = t1 - s->dt;  // the step's end
@@ -579,21 +587,23 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
         qb_rng_put(b, j, &r);
       }
     }
-    const qw_turbulence* tb = &m->wind.turb;
     vd u[3];
     for (int i = 0; i < 3; i++) {
-      vd tau = v1((i == 0 ? 1.0 : 2.0 / 3.0) * tb->length[i]) / speed;
+      vd tau = P(c, QP_TURB_TAU_L + i) / speed;
       vd a = qv_exp(v1(-s->dt) / tau);
-      vd var = v1(der->turb_var[i]);
+      vd var = P(c, QP_TURB_VAR + i);
       u[i] = a * ld(c, QB_TURB + i) + vsqrt(var * (v1(1.0) - a * a)) * eta[i];
       st(c, QB_TURB + i, u[i]);
     }
-    if (der->turb_axes_identity) {
+    if (b->all_axes_identity) {
       for (int i = 0; i < 3; i++) st(c, QB_TEARTH + i, u[i]);
-    } else {
-      const double(*A)[3] = der->turb_axes;
-      for (int i = 0; i < 3; i++)
-        st(c, QB_TEARTH + i, v1(A[i][0]) * u[0] + v1(A[i][1]) * u[1] + v1(A[i][2]) * u[2]);
+    } else {  // the lanes whose axes are the identity take u as it is (src/turbulence.c)
+      const vi ident = P(c, QP_TURB_IDENTITY) != v1(0.0);
+      for (int i = 0; i < 3; i++) {
+        const int a = QP_TURB_AXES + 3 * i;
+        vd e = P(c, a) * u[0] + P(c, a + 1) * u[1] + P(c, a + 2) * u[2];
+        st(c, QB_TEARTH + i, vsel(ident, u[i], e));
+      }
     }
   } else if (b->turb_live_end) {
     // the other models, every onset, and the paper's with MIL parameters: vehicle by vehicle
@@ -636,9 +646,9 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
     const qw_shear* sh = &m->wind.shear;
     vd sw[3] = {v1(0.0), v1(0.0), v1(0.0)};
     if (sh->enabled && t1 >= sh->t_start) {
-      vd sp = shear_speed(m, is.lc, -x[2]);
-      for (int i = 0; i < 3; i++) sw[i] = sw[i] + sp * v1(der->shear_dir[i]);
-      if (sh->v_vertical != 0.0) sw[2] = sw[2] - v1(sh->v_vertical);
+      vd sp = shear_speed(c, is.lc, -x[2]);
+      for (int i = 0; i < 3; i++) sw[i] = sw[i] + sp * P(c, QP_SHEAR_DIR + i);
+      if (b->any_v_vertical) sw[2] = sw[2] - P(c, QP_V_VERTICAL);
     }
     for (int i = 0; i < 3; i++) {
       st(c, QB_SHEAR + i, sw[i]);
@@ -658,10 +668,10 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
     err2 = err2 + e * e;
   }
   vi rate_bad = vi1(0);
-  for (int i = 0; i < 3; i++) rate_bad |= vabs(x[10 + i]) > v1(s->max_rate);
-  vi tilt_bad = ct < v1(der->cos_max_tilt);
-  vi pos_bad = s->kind != QW_SCN_OPEN_LOOP ? err2 > v1(s->max_pos_error * s->max_pos_error) : vi1(0);
-  vi ground = -x[2] <= v1(s->ground_h);
+  for (int i = 0; i < 3; i++) rate_bad |= vabs(x[10 + i]) > P(c, QP_MAX_RATE);
+  vi tilt_bad = ct < P(c, QP_COS_MAX_TILT);
+  vi pos_bad = s->kind != QW_SCN_OPEN_LOOP ? err2 > P(c, QP_MAX_POS_ERR2) : vi1(0);
+  vi ground = -x[2] <= P(c, QP_GROUND_H);
   vi bad = ~fin | tilt_bad | pos_bad | rate_bad | ground;
   vd alive = ld(c, QB_ALIVE);
   if (vany(bad & (alive != v1(0.0)))) {
@@ -707,13 +717,17 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* c, con
 }
 
 void QB_STEP(qw_batch* b, int j0, int j1, const qb_cmd* cmd) {
-  chunk c = {b, &b->m, 0};
+  chunk c = {b, &b->m, b->par, 0, b->par_each};
   const int n = b->m.derived.n_rotor;
   for (int j = j0; j < j1; j += QW_W) {
     c.j = j;
-    if (n == 4)
-      chunk_step(&c, cmd, 4);
-    else
-      chunk_step(&c, cmd, n);
+    if (b->par_each) {
+      c.par = b->par + (size_t)(j / QW_W) * QP_COUNT * QW_W;
+      chunk_step(&c, cmd, n, 1);
+    } else if (n == 4) {
+      chunk_step(&c, cmd, 4, 0);
+    } else {
+      chunk_step(&c, cmd, n, 0);
+    }
   }
 }

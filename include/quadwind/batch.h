@@ -37,11 +37,28 @@ int qw_batch_width_for(int n);
 // processor lacks, out of memory). Every controller flies in the batch: the cascade in the
 // vector kernel; SE(3), INDI and the sensors vehicle by vehicle through the scalar code.
 qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz);
+// n vehicles each of its own compiled model, ms[j] for vehicle j (the same pointer may be
+// given to many; each distinct one is copied): the points of a sweep flown together. Every
+// model must be qw_batch_compatible with ms[0]; each vehicle's flight is then the one it has
+// in a batch of its model alone, bit for bit at the same width. NULL on failure, as
+// qw_batch_new, naming the first vehicle whose model does not fit.
+qw_batch* qw_batch_new_each(const qw_model* const* ms, int n, int width, char* err, size_t err_sz);
+// 1 if vehicles of the compiled models a and b can fly in one batch: they differ only in
+// values each vehicle may have of its own (docs/performance.md, "Parameter points in a
+// batch": the vehicle's mass, inertia, arm, rotor constants and limits, flapping and drag;
+// air density and gravity; the shear's speed, height, roughness, direction, exponent and
+// vertical wind; the turbulence's intensities, lengths, severity and speed bounds; every
+// controller gain and limit; the yaw command, initial state and divergence bounds; the
+// sensors' noise). The rest (the scenario's timing and reference, the gust schedule, which
+// models and controller are on, the rotor layout, the delay) must be the same. 0 otherwise.
+int qw_batch_compatible(const qw_model* a, const qw_model* b);
 void qw_batch_free(qw_batch* b);
 
 int qw_batch_size(const qw_batch* b);   // n
 int qw_batch_width(const qw_batch* b);  // the lane width in use
-const qw_model* qw_batch_model(const qw_batch* b);
+const qw_model* qw_batch_model(const qw_batch* b);  // vehicle 0's
+// vehicle i's model (NULL for an i out of range)
+const qw_model* qw_batch_model_of(const qw_batch* b, int i);
 // memory per vehicle: its rows, its cold state (a qw_data) and its result, bytes; constant in
 // the flight's duration
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b);

@@ -18,6 +18,7 @@ set(QW_CORE_TESTS
   se3
   indi
   batch
+  batch_points
   vmath
   vrng)
 
