@@ -1,6 +1,7 @@
 // quadwind campaign: running the flights. Worker threads take blocks of up to
-// QWC_BLOCK runs, fly each block's runs of one parameter point together as one batch
-// (the vector lanes of include/quadwind/batch.h) and push each finished record into a
+// QWC_BLOCK runs, fly each block's runs that can fly together (of one parameter point, or of
+// points that differ only in values each vehicle may have of its own) as one batch (the
+// vector lanes of include/quadwind/batch.h) and push each finished record into a
 // bounded queue; the main thread
 // drains it. On rank 0 the records pass through a bounded reorder window and
 // reach the caller in run order; no run is handed out that would not fit in
@@ -10,7 +11,7 @@
 // ranks of unequal speed finish together); the other ranks' main threads ask
 // for work when their threads are about to run dry and send their records to
 // rank 0, and only rank 0's main thread calls back the caller.
-// One const qw_model per worker and parameter point, one qw_data per run: the
+// One const qw_model per point of a worker's block, one qw_data per run: the
 // memory of a worker does not grow with the flight or the campaign.
 #include <errno.h>
 #include <pthread.h>
@@ -102,68 +103,137 @@ static void push(qwc_pool* sh, const qwc_rec* r) {
   pthread_mutex_unlock(&sh->mu);
 }
 
-// a worker: blocks of up to QWC_BLOCK pending runs; the runs of one parameter point in a
-// block fly together as one batch (include/quadwind/batch.h), or one by one where the
-// campaign has too few seeds a point to gain (QUADWIND_LANES=0: always one by one)
+// 1 if runs of different points can fly in one batch: the first point and the next along
+// some axis differ only in values each vehicle may have of its own (qw_batch_compatible)
+static int points_share(const qwc_campaign* c) {
+  if (qwc_campaign_points(c) < 2) return 0;
+  qw_model* m = malloc(2 * sizeof *m);
+  if (!m) return 0;
+  char err[512];
+  int share = 0;
+  if (qwc_campaign_model(c, 0, &m[0], err, sizeof err) == 0)
+    for (int k = 0; k < (c->zip ? 1 : c->naxes) && !share; k++) {
+      if (!c->zip && c->ax[k].n < 2) continue;
+      if (qwc_campaign_model(c, c->zip ? 1 : c->stride[k], &m[1], err, sizeof err) == 0)
+        share = qw_batch_compatible(&m[0], &m[1]);
+    }
+  free(m);
+  return share;
+}
+
+// a worker's models: one per point of its block, and the batches' models by run
+typedef struct wmodels {
+  qw_model pm[QWC_BLOCK];        // the block's points' models
+  int64_t point[QWC_BLOCK];      // their points
+  uint64_t key[QWC_BLOCK];       // their batch keys (qw_batch_key)
+  int cls[QWC_BLOCK];            // their class: the first point of the block they fly with
+  const qw_model* ms[QWC_BLOCK]; // a batch's vehicles' models
+} wmodels;
+
+// a worker: blocks of up to QWC_BLOCK pending runs; the runs of the block that can fly
+// together (of one point, or of points that differ only in what each vehicle may have of its
+// own: qw_batch_compatible) fly as one batch (include/quadwind/batch.h), or every run one by
+// one where the campaign gains nothing from the lanes (QUADWIND_LANES=0: always)
 static void* worker(void* arg) {
   qwc_pool* sh = arg;
-  qw_model m;
-  int64_t cur = -1;
-  int batched = 0;  // the current point flies as a batch
+  const qwc_campaign* cg = sh->c;
   const char* lanes_env = getenv("QUADWIND_LANES");
   int lanes_off = lanes_env && *lanes_env && atoi(lanes_env) <= 0;
-  // one by one where no vector width runs (width 1 is qw_step's bits, and slower) or with one
-  // seed a point (a lone run in a chunk of lanes is slower than alone): decided for the whole
-  // campaign, never by block or thread, so that no run's arithmetic depends on them
-  if (sh->c->seeds < 2 || qw_batch_width_for(2) == 1) lanes_off = 1;
-  qw_batch* bt = NULL;
+  // one by one where no vector width runs (width 1 is qw_step's bits, and slower), or where
+  // every batch would be of one run (one seed a point, and no two points fly together):
+  // decided for the whole campaign, never by block or thread, so that no run's arithmetic
+  // depends on them
+  if (qw_batch_width_for(2) == 1 || (cg->seeds < 2 && !points_share(cg))) lanes_off = 1;
+  wmodels* wm = malloc(sizeof *wm);
+  if (!wm) {
+    fail(sh, "out of memory (a worker's models)");
+    lanes_off = 1;
+  }
+  qw_batch* bt = NULL;  // kept for the next block while it flies the same single point
+  int64_t bt_point = -1;
   int64_t pos[QWC_BLOCK];
   uint64_t seeds[QWC_BLOCK];
   qwc_rec recs[QWC_BLOCK];
-  for (int halted = 0; !halted;) {
+  int pidx[QWC_BLOCK];  // each run's point, in wm
+  int order[QWC_BLOCK];
+  for (int halted = !wm; !halted;) {
     int k = take(sh, QWC_BLOCK, pos);
     if (k == 0) break;
-    for (int a = 0; a < k && !halted;) {
-      int64_t point = qwc_pool_run(sh, pos[a]) / sh->c->seeds;
-      int e = a + 1;  // [a, e): the block's runs of this point
-      while (e < k && qwc_pool_run(sh, pos[e]) / sh->c->seeds == point) e++;
-      if (point != cur) {
+    // the block's points and their models
+    int np = 0;
+    for (int i = 0; i < k && !halted; i++) {
+      int64_t point = qwc_pool_run(sh, pos[i]) / cg->seeds;
+      int p = np - 1;
+      while (p >= 0 && wm->point[p] != point) p--;
+      if (p < 0) {
         char err[512];
-        if (qwc_campaign_model(sh->c, point, &m, err, sizeof err)) {
+        p = np++;
+        wm->point[p] = point;
+        if (qwc_campaign_model(cg, point, &wm->pm[p], err, sizeof err)) {
           fail(sh, err);
           halted = 1;
           break;
         }
-        cur = point;
-        qw_batch_free(bt);
-        bt = NULL;
-        batched = !lanes_off;
+        wm->key[p] = qw_batch_key(&wm->pm[p]);
+        wm->cls[p] = p;
+        for (int q = 0; q < p && !lanes_off; q++)
+          if (wm->cls[q] == q && wm->key[q] == wm->key[p] && qw_batch_compatible(&wm->pm[q], &wm->pm[p])) {
+            wm->cls[p] = q;
+            break;
+          }
       }
-      int n = e - a;
-      if (batched && (!bt || qw_batch_size(bt) != n)) {
-        qw_batch_free(bt);
-        bt = qw_batch_new(&m, n, 0, NULL, 0);
-        if (!bt) batched = 0;  // out of memory for the batch: one by one
+      pidx[i] = p;
+      seeds[i] = qwc_campaign_seed_of(cg, qwc_pool_run(sh, pos[i]));
+      memset(&recs[i], 0, sizeof recs[i]);
+    }
+    if (halted) break;
+    if (lanes_off) {
+      for (int i = 0; i < k && !halted; i++)
+        if (qwc_campaign_fly(&wm->pm[pidx[i]], seeds[i], &sh->halt, &recs[i])) halted = 1;
+    } else {
+      // each class as one batch, its runs in block order
+      for (int c = 0; c < np && !halted; c++) {
+        if (wm->cls[c] != c) continue;
+        int n = 0, single = 1;
+        for (int i = 0; i < k; i++)
+          if (wm->cls[pidx[i]] == c) {
+            order[n] = i;
+            wm->ms[n++] = &wm->pm[pidx[i]];
+            if (pidx[i] != c) single = 0;
+          }
+        if (!(single && bt && bt_point == wm->point[c] && qw_batch_size(bt) == n)) {
+          qw_batch_free(bt);
+          bt = single ? qw_batch_new(&wm->pm[c], n, 0, NULL, 0) : qw_batch_new_each(wm->ms, n, 0, NULL, 0);
+          bt_point = single ? wm->point[c] : -1;
+        }
+        uint64_t cs[QWC_BLOCK];
+        qwc_rec cr[QWC_BLOCK];
+        for (int i = 0; i < n; i++) {
+          cs[i] = seeds[order[i]];
+          memset(&cr[i], 0, sizeof cr[i]);
+        }
+        if (bt) {
+          if (qwc_campaign_fly_batch(bt, cs, &sh->halt, cr)) halted = 1;
+        } else {  // out of memory for the batch: one by one
+          for (int i = 0; i < n && !halted; i++)
+            if (qwc_campaign_fly(wm->ms[i], cs[i], &sh->halt, &cr[i])) halted = 1;
+        }
+        for (int i = 0; i < n; i++) recs[order[i]] = cr[i];
+        if (!single) {  // a batch of many points is not kept
+          qw_batch_free(bt);
+          bt = NULL;
+          bt_point = -1;
+        }
       }
-      for (int i = 0; i < n; i++) {
-        memset(&recs[i], 0, sizeof recs[i]);
-        seeds[i] = qwc_campaign_seed_of(sh->c, qwc_pool_run(sh, pos[a + i]));
-      }
-      if (batched) {
-        if (qwc_campaign_fly_batch(bt, seeds, &sh->halt, recs)) halted = 1;
-      } else {
-        for (int i = 0; i < n && !halted; i++)
-          if (qwc_campaign_fly(&m, seeds[i], &sh->halt, &recs[i])) halted = 1;
-      }
-      if (halted) break;
-      for (int i = 0; i < n; i++) {
-        recs[i].run = qwc_pool_run(sh, pos[a + i]);
-        push(sh, &recs[i]);
-      }
-      a = e;
+    }
+    if (halted) break;
+    for (int i = 0; i < k; i++) {
+      recs[i].run = qwc_pool_run(sh, pos[i]);
+      push(sh, &recs[i]);
     }
   }
   qw_batch_free(bt);
+  free(wm);
   pthread_mutex_lock(&sh->mu);
   sh->alive--;
   pthread_cond_signal(&sh->not_empty);

@@ -454,11 +454,8 @@ const qw_model* qw_batch_model_of(const qw_batch* b, int i) {
   return i >= 0 && i < b->n ? b->lm[i] : NULL;
 }
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b) {
-  size_t own = (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result) +
-               sizeof(*b->lm) + (b->par_each ? QP_COUNT * sizeof(double) : 0);
-  // the distinct models and their starts, shared out
-  size_t shared = (size_t)b->nmodels * (sizeof(qw_model) + sizeof(qw_data));
-  return own + (shared + (size_t)b->n - 1) / (size_t)b->n;
+  return (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result) +
+         sizeof(*b->lm) + (b->par_each ? QP_COUNT * sizeof(double) : 0);
 }
 double qw_batch_time(const qw_batch* b) { return b->time; }
 uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }

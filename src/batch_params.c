@@ -74,6 +74,17 @@ int qw_batch_compatible(const qw_model* a, const qw_model* b) {
   return memcmp(&na, &nb, sizeof na) == 0;
 }
 
+uint64_t qw_batch_key(const qw_model* m) {
+  if (!m) return 0;
+  static _Thread_local qw_model nm;
+  memcpy(&nm, m, sizeof nm);
+  normalise(&nm);
+  const unsigned char* p = (const unsigned char*)&nm;
+  uint64_t h = 0xcbf29ce484222325u;  // FNV-1a
+  for (size_t i = 0; i < sizeof nm; i++) h = (h ^ p[i]) * 0x100000001b3u;
+  return h;
+}
+
 // m's parameters into p[k * stride], k < QP_COUNT, each as the kernel would form it from m
 void qb_params_fill(const qw_model* m, double* p, int stride) {
 #define SET(k, x) p[(size_t)(k) * (size_t)stride] = (x)

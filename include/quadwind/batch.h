@@ -52,6 +52,9 @@ qw_batch* qw_batch_new_each(const qw_model* const* ms, int n, int width, char* e
 // sensors' noise). The rest (the scenario's timing and reference, the gust schedule, which
 // models and controller are on, the rotor layout, the delay) must be the same. 0 otherwise.
 int qw_batch_compatible(const qw_model* a, const qw_model* b);
+// a 64-bit digest of what qw_batch_compatible compares: compatible models have equal keys
+// (models with equal keys still need qw_batch_compatible), for grouping many points quickly
+uint64_t qw_batch_key(const qw_model* m);
 void qw_batch_free(qw_batch* b);
 
 int qw_batch_size(const qw_batch* b);   // n
@@ -59,8 +62,9 @@ int qw_batch_width(const qw_batch* b);  // the lane width in use
 const qw_model* qw_batch_model(const qw_batch* b);  // vehicle 0's
 // vehicle i's model (NULL for an i out of range)
 const qw_model* qw_batch_model_of(const qw_batch* b, int i);
-// memory per vehicle: its rows, its cold state (a qw_data) and its result, bytes; constant in
-// the flight's duration
+// memory per vehicle: its rows, its cold state (a qw_data), its result and, in a batch of
+// many models, its parameters, bytes; constant in the flight's duration. Each distinct model
+// adds a qw_model and a qw_data once.
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b);
 
 // every vehicle to its start from seeds[0..n-1] (qw_reset's state for each seed); the
