@@ -288,9 +288,10 @@ def wind(model, seed=1, duration=None, dt=None, rate=None, at=None, vel=None, pa
     return Wind(names, data)
 
 
-def sweep(base, grid=None, seeds=(1,), threads=1, pandas=None):
+def sweep(base, grid=None, seeds=(1,), threads=1, pandas=None, lanes=None):
     """A campaign from Python (quadwind sweep): every combination of grid's values (a dict
-    key -> list), each with every seed, flown on threads; returns the runs table with a
+    key -> list), each with every seed, flown on threads (points that can share the batched
+    step fly together in it, as Batch's; lanes as Batch's); returns the runs table with a
     column per swept key."""
     import itertools
 
@@ -306,7 +307,8 @@ def sweep(base, grid=None, seeds=(1,), threads=1, pandas=None):
             rows.append((combo, int(s)))
     if not models:
         raise ValueError("sweep: no runs (empty grid or seeds)")
-    b = Batch(models, seeds=np.array([s for _, s in rows], dtype=np.uint64), threads=threads)
+    b = Batch(models, seeds=np.array([s for _, s in rows], dtype=np.uint64), threads=threads,
+              lanes=lanes)
     b.run()
     t = b._table()
     out = {}

@@ -1081,6 +1081,7 @@ typedef struct {
   int n_model;
   qw_model* models;    // n_model compiled models
   int* model_of;       // n: vehicle -> model
+  int share;           // the models can fly in one batched step (qw_batch_compatible)
   qw_data* data;       // n
   qw_stats* stats;     // n
   uint64_t* end;       // n: steps of each vehicle's scenario
@@ -1088,7 +1089,8 @@ typedef struct {
   struct pool* pool;   // threads - 1 workers, started at the first step on threads
   int n_rotor;         // common rotor count (0: differs)
   // the batched step (include/quadwind/batch.h): one engine per thread over consecutive
-  // vehicles, used while every vehicle is at the same step of one model
+  // vehicles, used while every vehicle is at the same step and the models share (one model, or
+// models that differ only in what each vehicle may have of its own: qw_batch_compatible)
   int lanes;           // lane width asked (-1: the best; 0: never batched)
   int neng;            // engines (0: none)
   qw_batch* eng[QWPY_MAX_THREADS];
@@ -1191,7 +1193,6 @@ static void eng_out(BatchObject* b) {
 // data[] and stats[] from the engines, each vehicle as the per-vehicle path leaves it
 // (after qw_step1 while it flies); the engines keep flying them
 static void eng_pull(BatchObject* b) {
-  const qw_model* m = &b->models[0];
   for (int w = 0; w < b->neng; w++)
     for (int j = 0, i = b->eng_lo[w]; i < b->eng_lo[w + 1]; j++, i++) {
       qw_batch_result r;
@@ -1199,7 +1200,7 @@ static void eng_pull(BatchObject* b) {
       qw_batch_result_of(b->eng[w], j, &r);
       b->stats[i] = r.stats;
       b->data[i].diverged = r.diverged;
-      if (!r.diverged) qw_step1(m, &b->data[i]);
+      if (!r.diverged) qw_step1(&b->models[b->model_of[i]], &b->data[i]);
     }
 }
 
@@ -1211,10 +1212,11 @@ static void eng_leave(BatchObject* b) {
 }
 
 // (re)start the engines from seeds, every vehicle at its start; 0 without them (the
-// per-vehicle path flies: lanes 0, several models, a batch too small to gain, no memory)
+// per-vehicle path flies: lanes 0, models that cannot share a batch, no vector width, no
+// memory)
 static int eng_start(BatchObject* b, const uint64_t* seeds) {
   b->sync = 0;
-  if (b->lanes == 0 || b->n_model != 1) return 0;
+  if (b->lanes == 0 || !b->share) return 0;
   // the best (lanes None) where no vector width runs: one by one, width 1's bits and sooner
   if (b->lanes < 0 && qw_batch_width_for(b->n) == 1) return 0;
   int t = b->threads < b->n ? b->threads : b->n;
@@ -1223,8 +1225,18 @@ static int eng_start(BatchObject* b, const uint64_t* seeds) {
     for (int w = 0; w < t; w++) {
       b->eng_lo[w] = (int)((long long)b->n * w / t);
       b->eng_lo[w + 1] = (int)((long long)b->n * (w + 1) / t);
-      b->eng[w] = qw_batch_new(&b->models[0], b->eng_lo[w + 1] - b->eng_lo[w],
-                               b->lanes < 0 ? 0 : b->lanes, NULL, 0);
+      const int lo = b->eng_lo[w], nw = b->eng_lo[w + 1] - lo, lanes = b->lanes < 0 ? 0 : b->lanes;
+      if (b->n_model == 1) {
+        b->eng[w] = qw_batch_new(&b->models[0], nw, lanes, NULL, 0);
+      } else {  // each vehicle its own model
+        const qw_model** ms = PyMem_RawMalloc((size_t)nw * sizeof *ms);
+        b->eng[w] = NULL;
+        if (ms) {
+          for (int j = 0; j < nw; j++) ms[j] = &b->models[b->model_of[lo + j]];
+          b->eng[w] = qw_batch_new_each(ms, nw, lanes, NULL, 0);
+          PyMem_RawFree(ms);
+        }
+      }
       if (!b->eng[w]) {
         b->neng = w;
         eng_free(b);
@@ -1374,6 +1386,9 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
     self->end[i] = run_steps(&self->models[self->model_of[i]]);
     if (self->models[self->model_of[i]].derived.n_rotor != self->n_rotor) self->n_rotor = 0;
   }
+  self->share = 1;
+  for (int k = 1; k < n_model && self->share; k++)
+    self->share = qw_batch_compatible(&self->models[0], &self->models[k]);
   npy_intp d2[2] = {n, QWPY_STATE}, d1 = n;
   self->state = owned(2, d2, NPY_DOUBLE);
   d2[1] = 3;

@@ -76,6 +76,48 @@ def test_batch_best_width_near_one_by_one(threads):
     assert np.array_equal(one.state, b.state)
 
 
+def points(n, duration=13.0):
+    """A sweep's points that can share a batch: the shear's speed, the mass, a gain."""
+    out = []
+    for i in range(n):
+        m = short(duration=duration)
+        m["scenario.stats_t0"] = 1.0
+        m["wind.shear.v_ref"] = 2.0 + 1.5 * i
+        m["vehicle.mass"] = m["vehicle.mass"] * (1.0 + 0.01 * i)
+        m["controller.vel_x.kp"] = m["controller.vel_x.kp"] * (1.0 + 0.05 * i)
+        out.append(m)
+    return out
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_batch_points_fly_batched(threads):
+    """Each vehicle its own parameter point flies on the batched step (qw_batch_new_each):
+    bit for bit Sim at width 1; within 1e-9 at the best width, with the same bits whatever
+    the thread count. Models that differ in what a batch shares fly one by one."""
+    models = points(6)
+    seeds = np.arange(6, dtype=np.uint64) + 50
+    ref = one_by_one(models, seeds)
+    b1 = qw.Batch(models, seeds=seeds, threads=threads, lanes=1)
+    assert b1.lanes == 1
+    b1.run()
+    for i, (state, t, code, summ) in enumerate(ref):
+        assert np.array_equal(b1.state[i], state), i
+        assert b1.summary(i) == summ, i
+    b = qw.Batch(models, seeds=seeds, threads=threads)
+    assert b.lanes in (2, 4, 8)
+    b.run()
+    for i, (state, t, code, summ) in enumerate(ref):
+        assert np.allclose(b.state[i][:3], state[:3], rtol=0, atol=1e-9 * max(1.0, abs(state[:3]).max()))
+        assert b.time[i] == t and b.code[i] == code
+    one = qw.Batch(models, seeds=seeds, threads=1)
+    one.run()
+    assert np.array_equal(one.state, b.state)
+    assert len({tuple(x) for x in np.round(b.state[:, :3], 6)}) == 6  # the points flew apart
+    apart = points(3)
+    apart[1]["aero.case"] = "drag"
+    assert qw.Batch(apart, seeds=1).lanes == 0
+
+
 def test_batch_partial_reset_leaves_the_lockstep():
     """A reset of some vehicles: those fly again from their start, the others go on, on
     the one-by-one path, exactly as a batch that never was batched."""
@@ -164,14 +206,19 @@ def test_arrays_are_owned_views_without_copy():
 
 def test_sweep_table():
     base = short()
-    t = qw.sweep(base, {"wind.shear.v_ref": [2.0, 6.0]}, seeds=[1, 2], threads=2, pandas=False)
+    grid = {"wind.shear.v_ref": [2.0, 6.0]}
+    t = qw.sweep(base, grid, seeds=[1, 2], threads=2, pandas=False)
+    t1 = qw.sweep(base, grid, seeds=[1, 2], threads=2, pandas=False, lanes=1)
     assert list(t["wind.shear.v_ref"]) == [2.0, 2.0, 6.0, 6.0]
     assert list(t["seed"]) == [1, 2, 1, 2]
     for i, (v, s) in enumerate([(2.0, 1), (2.0, 2), (6.0, 1), (6.0, 2)]):
         m = base.copy()
         m["wind.shear.v_ref"] = v
         summ = qw.Sim(m).run(seed=s).summary
-        assert t["position_std_m"][i, 0] == summ["position_std_m"]["x"]
+        # the points fly together on the batched step: width 1 is Sim's bits, the best
+        # width within the vector maths' bound
+        assert t1["position_std_m"][i, 0] == summ["position_std_m"]["x"]
+        assert t["position_std_m"][i, 0] == pytest.approx(summ["position_std_m"]["x"], rel=1e-9)
     # more wind, larger error (the statistics respond to the sweep)
     assert t["position_std_m"][2:, 0].mean() > t["position_std_m"][:2, 0].mean()
 
