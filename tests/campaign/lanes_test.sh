@@ -20,13 +20,17 @@ cmp -s l0/aggregate.csv l1/aggregate.csv || fail "aggregate.csv: width 1 and one
 # is (threads.cfg has 6 seeds a point; one seed a point, below)
 cmp -s l2/runs.csv l4/runs.csv || fail "widths 2 and 4 differ: $(cmp l2/runs.csv l4/runs.csv | head -1)"
 cmp -s l4/runs.csv l8/runs.csv || fail "widths 4 and 8 differ: $(cmp l4/runs.csv l8/runs.csv | head -1)"
+# near A B: every statistic of runs.csv B within 1e-9 relative of A's (1e-3 floor)
+near() {
+  awk -F, 'NR == FNR { if (FNR > 1) for (i = 10; i <= NF; i++) a[FNR, i] = $i; next }
+    FNR > 1 { for (i = 10; i <= NF; i++) {
+        x = $i + 0; y = a[FNR, i] + 0; d = x - y; if (d < 0) d = -d; s = y < 0 ? -y : y;
+        if (s < 1e-3) s = 1e-3;
+        if (d > 1e-9 * s) { printf "row %d column %d: %s against %s\n", FNR, i, $i, a[FNR, i]; bad = 1 } } }
+    END { exit bad }' "$1" "$2"
+}
 # every value of width 4 (or the best width) against width 1
-awk -F, 'NR == FNR { if (FNR > 1) for (i = 10; i <= NF; i++) a[FNR, i] = $i; next }
-  FNR > 1 { for (i = 10; i <= NF; i++) {
-      x = $i + 0; y = a[FNR, i] + 0; d = x - y; if (d < 0) d = -d; s = y < 0 ? -y : y;
-      if (s < 1e-3) s = 1e-3;
-      if (d > 1e-9 * s) { printf "row %d column %d: %s against %s\n", FNR, i, $i, a[FNR, i]; bad = 1 } } }
-  END { exit bad }' l1/runs.csv l4/runs.csv || fail "width 4 strays from width 1 by more than 1e-9"
+near l1/runs.csv l4/runs.csv || fail "width 4 strays from width 1 by more than 1e-9"
 # one seed a point, and no two points that fly together (aero.case differs in what the
 # vehicles of a batch share): flown one by one whatever the processor, so byte for byte the
 # QUADWIND_LANES=0 campaign
@@ -55,10 +59,5 @@ cmp -s one2/runs.csv one4/runs.csv || fail "points together: widths 2 and 4 diff
 cmp -s one4/runs.csv one8/runs.csv || fail "points together: widths 4 and 8 differ ($(cmp one4/runs.csv one8/runs.csv | head -1))"
 cmp -s one_j1/runs.csv one8/runs.csv || fail "points together: 1 and 2 threads differ ($(cmp one_j1/runs.csv one8/runs.csv | head -1))"
 [ "$(wc -l <one0/runs.csv)" -eq 11 ] || fail "one0/runs.csv: $(wc -l <one0/runs.csv) lines, not 11"
-awk -F, 'NR == FNR { if (FNR > 1) for (i = 10; i <= NF; i++) a[FNR, i] = $i; next }
-  FNR > 1 { for (i = 10; i <= NF; i++) {
-      x = $i + 0; y = a[FNR, i] + 0; d = x - y; if (d < 0) d = -d; s = y < 0 ? -y : y;
-      if (s < 1e-3) s = 1e-3;
-      if (d > 1e-9 * s) { printf "row %d column %d: %s against %s\n", FNR, i, $i, a[FNR, i]; bad = 1 } } }
-  END { exit bad }' one0/runs.csv one4/runs.csv || fail "points together: width 4 strays from one by one by more than 1e-9"
+near one0/runs.csv one4/runs.csv || fail "points together: width 4 strays from one by one by more than 1e-9"
 exit $((fails > 0))
