@@ -408,7 +408,7 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
       qb_params_fill(qb_model_of(b, (int)(c * lanes + l)), b->par + c * QP_COUNT * lanes + l, (int)lanes);
   const qw_turbulence* tb = &m->wind.turb;
   b->lane_sense = m->sensors.enabled;
-  b->lane_ctrl = b->lane_sense || m->controller.type != QW_CTRL_CASCADE;
+  b->lane_ctrl = b->lane_sense || m->controller.type == QW_CTRL_INDI;
   b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
   uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
   if (!seeds) FAIL("out of memory");
@@ -516,6 +516,11 @@ static int step(qw_batch* b, const qb_cmd* c) {
   // what every vehicle shares this step (src/sim.c, qw_step1; src/wind.c)
   b->ctrl_due = b->ctrl_count == 0;
   qw_reference(s, b->time, b->ref_pos, b->ref_vel);
+  if (m->controller.type == QW_CTRL_SE3 && b->ctrl_due)  // src/control_se3.c
+    for (int i = 0; i < 3; i++)
+      b->ref_acc[i] = s->ref_amp[i] != 0.0
+                          ? -s->ref_amp[i] * qw_sq(s->ref_omega[i]) * sin(s->ref_omega[i] * b->time + s->ref_phase[i])
+                          : 0.0;
   double h = s->dt, t = b->time;
   if (der->n_gust_time > 0) {
     stage_gusts(b, 0, t, h);
@@ -551,7 +556,10 @@ static int step(qw_batch* b, const qb_cmd* c) {
 
   // the shared state after the step
   if (b->ctrl_due) {
-    qw_cmd_level level = c->v ? c->level : (s->kind == QW_SCN_OPEN_LOOP ? QW_CMD_ROTOR : QW_CMD_POSITION);
+    qw_cmd_level level = c->v                              ? c->level
+                         : s->kind == QW_SCN_OPEN_LOOP         ? QW_CMD_ROTOR
+                         : m->controller.type == QW_CTRL_SE3   ? QW_CMD_WRENCH
+                                                               : QW_CMD_POSITION;
     if (level >= QW_CMD_VELOCITY) b->vpid_primed = 1;
     if (level >= QW_CMD_RATES) b->rpid_primed = 1;
     b->ctrl_count = der->ctrl_every;

@@ -69,6 +69,10 @@ enum {
   QP_TURB_AXES = QP_TURB_VAR + 3,        // 3 x 3: qw_derived.turb_axes
   QP_TURB_IDENTITY = QP_TURB_AXES + 9,   // 1: turb_axes is the identity (not applied)
   QP_MAX_RATE, QP_COS_MAX_TILT, QP_MAX_POS_ERR2, QP_GROUND_H,
+  QP_INERTIA,                            // 3: J_x, J_y, J_z
+  QP_SE3_KX = QP_INERTIA + 3,            // 3 each: controller.se3
+  QP_SE3_KV = QP_SE3_KX + 3, QP_SE3_KR = QP_SE3_KV + 3, QP_SE3_KW = QP_SE3_KR + 3,
+  QP_COS_YAW = QP_SE3_KW + 3, QP_SIN_YAW,  // of scenario.yaw_cmd
   QP_COUNT
 };
 
@@ -106,11 +110,12 @@ struct qw_batch {
   int held_live;          // the held wind is live
   int vector_turb;        // the paper's Dryden with explicit parameters: in the kernel
   int lane_ctrl;          // the controller runs vehicle by vehicle through the scalar code
-                          // (SE(3), INDI, or sensors on); its state is then each lane's qw_data
+                          // (INDI, or sensors on); its state is then each lane's qw_data
   int lane_sense;         // sensors on: each vehicle's sensors step by step (src/sensors.c)
   int delay_head;
   int alive;              // vehicles still flying
   double ref_pos[3], ref_vel[3];  // the reference at the step's start, earth NED
+  double ref_acc[3];      // and its acceleration as the SE(3) controller forms it, m/s^2
   double gst[3][3][QW_GUST_MAX];  // time-domain gust values at each rk4 call's t, t+h/2, t+h
   double gust_end[3];     // the time-domain gusts at the step's end, earth NED, m/s
   // statistics: the window's samples so far (the same for every vehicle flying)

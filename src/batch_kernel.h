@@ -111,6 +111,21 @@ static inline void stage_wind(const chunk* c, double t, const double* gst, vd h,
 
 // ---------------------------------------------------------------- dynamics
 
+// body to earth of the unit quaternion Q (src/internal.h, qw_dcm_of_quat)
+static inline void dcm(const vd* Q, vd R[3][3]) {
+  vd qw = Q[0], qx = Q[1], qy = Q[2], qz = Q[3];
+  vd one = v1(1.0), two = v1(2.0);
+  R[0][0] = one - two * (qy * qy + qz * qz);
+  R[0][1] = two * (qx * qy - qw * qz);
+  R[0][2] = two * (qx * qz + qw * qy);
+  R[1][0] = two * (qx * qy + qw * qz);
+  R[1][1] = one - two * (qx * qx + qz * qz);
+  R[1][2] = two * (qy * qz - qw * qx);
+  R[2][0] = two * (qx * qz - qw * qy);
+  R[2][1] = two * (qy * qz + qw * qx);
+  R[2][2] = one - two * (qx * qx + qy * qy);
+}
+
 // U1..U4 from the rotor speeds (src/rigid_body.c, qw_rotor_wrench)
 static inline void rotor_wrench(const chunk* c, const vd* om, vd U[4]) {
   const int n = c->m->derived.n_rotor;
@@ -129,18 +144,8 @@ static inline void body_deriv(const chunk* c, const vd* x, const vd U[4], const 
                               vd* dx) {
   const qw_model* m = c->m;
   const vd* Q = x + 6;
-  vd qw = Q[0], qx = Q[1], qy = Q[2], qz = Q[3];
   vd R[3][3];
-  vd one = v1(1.0), two = v1(2.0);
-  R[0][0] = one - two * (qy * qy + qz * qz);
-  R[0][1] = two * (qx * qy - qw * qz);
-  R[0][2] = two * (qx * qz + qw * qy);
-  R[1][0] = two * (qx * qy + qw * qz);
-  R[1][1] = one - two * (qx * qx + qz * qz);
-  R[1][2] = two * (qy * qz - qw * qx);
-  R[2][0] = two * (qx * qz - qw * qy);
-  R[2][1] = two * (qy * qz + qw * qx);
-  R[2][2] = one - two * (qx * qx + qy * qy);
+  dcm(Q, R);
   vd vk[3] = {x[3] - w[0], x[4] - w[1], x[5] - w[2]};
   vd fa[3], ma[3];
   for (int i = 0; i < 3; i++) fa[i] = ma[i] = v1(0.0);
@@ -398,6 +403,60 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   for (int i = 0; i < 4; i++) st(c, QB_U + i, U[i]);
 }
 
+static inline void vcross(const vd a[3], const vd b[3], vd c[3]) {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static inline vd vnorm3(const vd a[3]) { return vsqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+// the SE(3) controller's wrench from the true state (src/control_se3.c, qw_se3_update, operation
+// for operation: no transcendental function of a lane, so the same bits at every width)
+static inline void se3(const chunk* c, vd wrench[4]) {
+  const qw_batch* b = c->b;
+  const vd mass = P(c, QP_MASS), g = P(c, QP_GRAVITY);
+  vd Q[4], R[3][3];
+  for (int i = 0; i < 4; i++) Q[i] = ld(c, QB_QUAT + i);
+  dcm(Q, R);
+  vd A[3];
+  for (int i = 0; i < 3; i++) {
+    vd ex = ld(c, QB_POS + i) - v1(b->ref_pos[i]), ev = ld(c, QB_VEL + i) - v1(b->ref_vel[i]);
+    A[i] = mass * (-P(c, QP_SE3_KX + i) * ex - P(c, QP_SE3_KV + i) * ev + v1(b->ref_acc[i]));
+  }
+  A[2] = A[2] - mass * g;
+  vd b3d[3], b2d[3], b1d[3], cy[3] = {P(c, QP_COS_YAW), P(c, QP_SIN_YAW), v1(0.0)};
+  vd na = vnorm3(A);
+  vi big = na > v1(1e-9);
+  for (int i = 0; i < 3; i++) b3d[i] = vsel(big, -A[i] / na, R[i][2]);
+  vcross(b3d, cy, b2d);
+  vd n2 = vnorm3(b2d);
+  vi along = n2 < v1(1e-9);
+  if (vany(along)) {  // heading along b3d: keep the current b1's
+    vd b1[3] = {R[0][0], R[1][0], R[2][0]}, alt[3];
+    vcross(b3d, b1, alt);
+    vd n2a = vnorm3(alt);
+    for (int i = 0; i < 3; i++) b2d[i] = vsel(along, alt[i], b2d[i]);
+    n2 = vsel(along, n2a, n2);
+  }
+  for (int i = 0; i < 3; i++) b2d[i] = b2d[i] / n2;
+  vcross(b2d, b3d, b1d);
+  const vd* Rd[3] = {b1d, b2d, b3d};  // Rd[col][row]: the columns b1d, b2d, b3d
+  wrench[0] = -(A[0] * R[0][2] + A[1] * R[1][2] + A[2] * R[2][2]);
+  vd E[3][3];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) E[i][j] = Rd[i][0] * R[0][j] + Rd[i][1] * R[1][j] + Rd[i][2] * R[2][j];
+  vd eR[3] = {v1(0.5) * (E[2][1] - E[1][2]), v1(0.5) * (E[0][2] - E[2][0]), v1(0.5) * (E[1][0] - E[0][1])};
+  vd W[3], JW[3], WJW[3];
+  for (int i = 0; i < 3; i++) {
+    W[i] = ld(c, QB_RATE + i);
+    JW[i] = P(c, QP_INERTIA + i) * W[i];
+  }
+  vcross(W, JW, WJW);
+  for (int i = 0; i < 3; i++)
+    wrench[i + 1] = -P(c, QP_INERTIA + i) * (P(c, QP_SE3_KR + i) * eR[i] + P(c, QP_SE3_KW + i) * W[i]) + WJW[i];
+}
+
 // a benign command at `level` for a lane that does not fly (diverged, or padding)
 static inline void benign(const qw_batch* b, int j, qw_cmd_level level, qw_command* q) {
   const qw_model* m = qb_model_of(b, j);
@@ -424,7 +483,7 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
   const qw_model* m = c->m;
   qw_batch* b = c->b;
   const int n = m->derived.n_rotor;
-  if (b->lane_ctrl) {  // SE(3), INDI, sensors: vehicle by vehicle (src/batch.c)
+  if (b->lane_ctrl) {  // INDI, sensors: vehicle by vehicle (src/batch.c)
     for (int l = 0; l < QW_W; l++) {
       int j = c->j + l;
       if (j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0) qb_lane_control(b, j, cmd);
@@ -433,7 +492,32 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
   }
   vd v[QW_CMD_MAX];
   qw_cmd_level level;
-  if (!cmd->v && m->scenario.kind != QW_SCN_OPEN_LOOP) {
+  if (!cmd->v && m->scenario.kind != QW_SCN_OPEN_LOOP && m->controller.type == QW_CTRL_SE3) {
+    // SE(3)'s wrench, checked against the limits (qw_control_apply): vehicle by vehicle only
+    // where a lane's is not finite or past a limit
+    level = QW_CMD_WRENCH;
+    for (int i = 4; i < QW_CMD_MAX; i++) v[i] = v1(0.0);
+    se3(c, v);
+    vi ok = (v[0] >= v1(0.0)) & (v[0] <= P(c, QP_THRUST_MAX));
+    for (int i = 0; i < 3; i++)
+      ok &= (v[i + 1] >= -P(c, QP_TORQUE_MAX + i)) & (v[i + 1] <= P(c, QP_TORQUE_MAX + i));
+    const vd alive = ld(c, QB_ALIVE);
+    if (!vall(ok | (alive == v1(0.0))))
+      for (int l = 0; l < QW_W; l++) {
+        int j = c->j + l;
+        if (ok[l] || j >= b->n || alive[l] == 0.0) continue;
+        qw_command q;
+        memset(&q, 0, sizeof q);
+        q.level = level;
+        for (int i = 0; i < 4; i++) q.v[i] = v[i][l];
+        int r = qb_lane_check(b, j, &q);
+        if (r) {
+          qb_lane_diverged(b, j, r, b->step);
+          benign(b, j, level, &q);
+        }
+        for (int i = 0; i < 4; i++) v[i][l] = q.v[i];
+      }
+  } else if (!cmd->v && m->scenario.kind != QW_SCN_OPEN_LOOP) {
     // the built-in cascade's command (qw_control_builtin): finite, no limits at its level
     level = QW_CMD_POSITION;
     for (int i = 0; i < 3; i++) {

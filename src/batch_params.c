@@ -164,5 +164,14 @@ void qb_params_fill(const qw_model* m, double* p, int stride) {
   SET(QP_COS_MAX_TILT, d->cos_max_tilt);
   SET(QP_MAX_POS_ERR2, s->max_pos_error * s->max_pos_error);
   SET(QP_GROUND_H, s->ground_h);
+  for (int i = 0; i < 3; i++) {
+    SET(QP_INERTIA + i, v->inertia[i]);
+    SET(QP_SE3_KX + i, k->se3.kx[i]);
+    SET(QP_SE3_KV + i, k->se3.kv[i]);
+    SET(QP_SE3_KR + i, k->se3.kr[i]);
+    SET(QP_SE3_KW + i, k->se3.kw[i]);
+  }
+  SET(QP_COS_YAW, cos(s->yaw_cmd));
+  SET(QP_SIN_YAW, sin(s->yaw_cmd));
 #undef SET
 }

@@ -207,6 +207,8 @@ static void test_points_paths(void** state) {
        "wind.turbulence.speed=fixed", "wind.turbulence.v_fixed=3", NULL},
       {"vehicle.layout=hex", "vehicle.motor_tau=0", "aero.drag_moment=signed", NULL},
       {"controller.frequency=250", "controller.delay=3", "controller.tilt_unit=accel", NULL},
+      {"controller.type=se3", NULL},
+      {"controller.type=se3", "scenario.kind=track", "scenario.ref_amp=1,1,-1", "controller.on_limit=stop", NULL},
       {"controller.type=se3", "sensors.enabled=1", NULL},
       {"controller.type=indi", NULL},
       // strong turbulence, tight bounds: vehicles diverge, each at its own step
