@@ -113,6 +113,11 @@ static void scatter(qw_batch* b, int j, const qw_data* d) {
   for (int k = 0; k < QW_GUST_MAX; k++) qb_row(b, QB_GDIST + k)[j] = d->wind_state.gust_dist[k];
   for (int k = 0; k < m->controller.delay; k++)
     for (int i = 0; i < QW_ROTOR_MAX; i++) qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j] = d->delay_line[k][i];
+  for (int k = 0; k < 3; k++)
+    for (int i = 0; i < 2; i++) {
+      qb_row(b, QB_INDI + 2 * k + i)[j] = d->indi.rate_f[k][i];
+      qb_row(b, QB_INDI + 6 + 2 * k + i)[j] = d->indi.moment_f[k][i];
+    }
   qb_rng_put(b, j, &d->rng);
 }
 
@@ -154,6 +159,18 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
   for (int k = 0; k < QW_GUST_MAX; k++) d->wind_state.gust_dist[k] = qb_row(b, QB_GDIST + k)[j];
   for (int k = 0; k < m->controller.delay; k++)
     for (int i = 0; i < QW_ROTOR_MAX; i++) d->delay_line[k][i] = qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j];
+  if (b->indi_vec) {  // the filters from the rows; phi as qw_indi_rates computed it
+    for (int k = 0; k < 3; k++)
+      for (int i = 0; i < 2; i++) {
+        d->indi.rate_f[k][i] = qb_row(b, QB_INDI + 2 * k + i)[j];
+        d->indi.moment_f[k][i] = qb_row(b, QB_INDI + 6 + 2 * k + i)[j];
+      }
+    d->indi.primed = b->indi_primed;
+    if (b->indi_primed) {
+      const qw_indi_gains* g = &qb_model_of(b, j)->controller.indi;
+      qw_indi_filter_phi(g->f_cut, g->zeta, m->derived.ctrl_dt, d->indi.phi);
+    }
+  }
   qb_rng_get(b, j, &d->rng);
   d->delay_head = b->delay_head;
   d->wind_state.held_live = b->held_live;
@@ -408,7 +425,8 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
       qb_params_fill(qb_model_of(b, (int)(c * lanes + l)), b->par + c * QP_COUNT * lanes + l, (int)lanes);
   const qw_turbulence* tb = &m->wind.turb;
   b->lane_sense = m->sensors.enabled;
-  b->lane_ctrl = b->lane_sense || m->controller.type == QW_CTRL_INDI;
+  b->lane_ctrl = b->lane_sense;
+  b->indi_vec = !b->lane_ctrl && m->controller.type == QW_CTRL_INDI;
   b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
   uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
   if (!seeds) FAIL("out of memory");
@@ -479,7 +497,7 @@ int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   b->time = 0.0;
   b->ctrl_count = 0;
   b->ctrl_due = 0;
-  b->vpid_primed = b->rpid_primed = 0;
+  b->vpid_primed = b->rpid_primed = b->indi_primed = 0;
   b->turb_started = d0->wind_state.turb.started;
   b->held_live = d0->wind_state.held_live;
   b->delay_head = 0;
@@ -561,7 +579,10 @@ static int step(qw_batch* b, const qb_cmd* c) {
                          : m->controller.type == QW_CTRL_SE3   ? QW_CMD_WRENCH
                                                                : QW_CMD_POSITION;
     if (level >= QW_CMD_VELOCITY) b->vpid_primed = 1;
-    if (level >= QW_CMD_RATES) b->rpid_primed = 1;
+    if (level >= QW_CMD_RATES) {
+      if (b->indi_vec) b->indi_primed = 1;
+      else b->rpid_primed = 1;
+    }
     b->ctrl_count = der->ctrl_every;
   }
   b->ctrl_count--;

@@ -39,7 +39,9 @@ enum {
   QB_RNG_SPARE = QB_RNG + 4,          // has_spare (1.0 or 0.0); copied into lane[j].rng
   QB_RNG_HAS = QB_RNG_SPARE + 1,      // only where scalar code draws or reads it
   QB_ALIVE = QB_RNG_HAS + 1,          // 1 flying, 0 diverged
-  QB_DELAY = QB_ALIVE + 1,            // delay line: controller.delay x QW_ROTOR_MAX
+  QB_INDI = QB_ALIVE + 1,             // INDI filters: 3 x (rate, its derivative), then
+                                      // 3 x (rotor moment, its derivative) (qw_indi_state)
+  QB_DELAY = QB_INDI + 12,            // delay line: controller.delay x QW_ROTOR_MAX
   QB_FIELDS = QB_DELAY                // rows without the delay line
 };
 
@@ -73,7 +75,9 @@ enum {
   QP_SE3_KX = QP_INERTIA + 3,            // 3 each: controller.se3
   QP_SE3_KV = QP_SE3_KX + 3, QP_SE3_KR = QP_SE3_KV + 3, QP_SE3_KW = QP_SE3_KR + 3,
   QP_COS_YAW = QP_SE3_KW + 3, QP_SIN_YAW,  // of scenario.yaw_cmd
-  QP_COUNT
+  QP_INDI_PHI,                           // 2 x 2: the INDI filter's transition (qw_indi_state)
+  QP_INDI_K = QP_INDI_PHI + 4,           // 3: controller.indi.k_rate
+  QP_COUNT = QP_INDI_K + 3
 };
 
 // m's parameters into p[k * stride] (src/batch_params.c)
@@ -110,7 +114,9 @@ struct qw_batch {
   int held_live;          // the held wind is live
   int vector_turb;        // the paper's Dryden with explicit parameters: in the kernel
   int lane_ctrl;          // the controller runs vehicle by vehicle through the scalar code
-                          // (INDI, or sensors on); its state is then each lane's qw_data
+                          // (sensors on); its state is then each lane's qw_data
+  int indi_vec;           // INDI in the kernel (its filters in QB_INDI)
+  int indi_primed;        // the INDI filters hold a sample
   int lane_sense;         // sensors on: each vehicle's sensors step by step (src/sensors.c)
   int delay_head;
   int alive;              // vehicles still flying

@@ -365,6 +365,43 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     }
     level = QW_CMD_RATES;
   }
+  if (level == QW_CMD_RATES && k->type == QW_CTRL_INDI) {
+    // the INDI rate loop (src/control_indi.c, qw_indi_rates) on the true rates and rotor speeds
+    const int n = der->n_rotor;
+    vd mo[3], w2[QW_ROTOR_MAX];
+    for (int i = 0; i < n; i++) {
+      vd o = ld(c, QB_OMEGA + i);
+      w2[i] = o * o;
+    }
+    for (int r = 0; r < 3; r++) {
+      mo[r] = v1(0.0);
+      for (int i = 0; i < n; i++) mo[r] = mo[r] + P(c, QP_MIX + (r + 1) * QW_ROTOR_MAX + i) * w2[i];
+    }
+    if (!c->b->indi_primed)  // the filters at rest at the current sample
+      for (int r = 0; r < 3; r++) {
+        st(c, QB_INDI + 2 * r, ld(c, QB_RATE + r));
+        st(c, QB_INDI + 6 + 2 * r, mo[r]);
+        st(c, QB_INDI + 2 * r + 1, v1(0.0));
+        st(c, QB_INDI + 6 + 2 * r + 1, v1(0.0));
+      }
+    const vd p00 = P(c, QP_INDI_PHI), p01 = P(c, QP_INDI_PHI + 1), p10 = P(c, QP_INDI_PHI + 2),
+             p11 = P(c, QP_INDI_PHI + 3);
+    for (int r = 0; r < 3; r++) {
+      vd u[2] = {ld(c, QB_RATE + r), mo[r]}, x0[2], x1[2];
+      for (int f = 0; f < 2; f++) {  // filter_step: the rate's, then the moment's
+        const int row = QB_INDI + 6 * f + 2 * r;
+        vd dx = ld(c, row) - u[f], vv = ld(c, row + 1);
+        x0[f] = u[f] + p00 * dx + p01 * vv;
+        x1[f] = p10 * dx + p11 * vv;
+        st(c, row, x0[f]);
+        st(c, row + 1, x1[f]);
+      }
+      st(c, QB_RATE_CMD + r, v[r + 1]);
+      vd alpha_cmd = P(c, QP_INDI_K + r) * (v[r + 1] - x0[0]);
+      v[r + 1] = x0[1] + P(c, QP_INERTIA + r) * (alpha_cmd - x1[0]);
+    }
+    level = QW_CMD_WRENCH;
+  }
   if (level == QW_CMD_RATES) {
     for (int i = 0; i < 3; i++) {
       st(c, QB_RATE_CMD + i, v[i + 1]);

@@ -171,6 +171,11 @@ void qb_params_fill(const qw_model* m, double* p, int stride) {
     SET(QP_SE3_KR + i, k->se3.kr[i]);
     SET(QP_SE3_KW + i, k->se3.kw[i]);
   }
+  double phi[2][2];
+  qw_indi_filter_phi(k->indi.f_cut, k->indi.zeta, d->ctrl_dt, phi);
+  for (int r = 0; r < 2; r++)
+    for (int c = 0; c < 2; c++) SET(QP_INDI_PHI + 2 * r + c, phi[r][c]);
+  for (int i = 0; i < 3; i++) SET(QP_INDI_K + i, k->indi.k_rate[i]);
   SET(QP_COS_YAW, cos(s->yaw_cmd));
   SET(QP_SIN_YAW, sin(s->yaw_cmd));
 #undef SET

@@ -289,6 +289,40 @@ static void test_command_levels(void** state) {
   command_levels(sensed);
 }
 
+// qw_batch_get gives a state qw_step flies on from: half a flight in the batch at width 1,
+// the rest alone, bit for bit the whole flight alone (for each controller in the kernel: the
+// cascade's PIDs, SE(3), INDI's filters)
+static void test_get_flies_on(void** state) {
+  (void)state;
+  static const char* const cases[][4] = {
+      {"controller.frequency=250", NULL},
+      {"controller.type=se3", NULL},
+      {"controller.type=indi", NULL},
+      {"controller.type=indi", "controller.frequency=250", "controller.delay=2", NULL},
+  };
+  enum { N = 3, HALF = 11000 };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    qw_model m = model_with(cases[k]);
+    uint64_t seeds[N] = {3, 4, 5};
+    qw_batch* bt = qw_batch_new(&m, N, 1, NULL, 0);
+    assert_non_null(bt);
+    qw_batch_reset(bt, seeds);
+    for (int i = 0; i < HALF; i++) qw_batch_step(bt);
+    for (int j = 0; j < N; j++) {
+      qw_data a, b;
+      qw_reset(&m, &a, seeds[j]);
+      assert_int_equal(qw_batch_get(bt, j, &b), QW_OK);
+      for (int i = 0; i < 2 * HALF; i++) {
+        assert_int_equal(qw_step(&m, &a), QW_OK);
+        if (i >= HALF) assert_int_equal(qw_step(&m, &b), QW_OK);
+      }
+      if (memcmp(&a.body, &b.body, sizeof a.body) != 0)
+        fail_msg("%s: vehicle %d flown on from qw_batch_get differs from its flight alone", cases[k][0], j);
+    }
+    qw_batch_free(bt);
+  }
+}
+
 // a reset starts over: the same flights again; what the batch refuses, it says
 static void test_reset_and_refusals(void** state) {
   (void)state;
@@ -335,6 +369,7 @@ int main(void) {
       cmocka_unit_test(test_lane_controllers),
       cmocka_unit_test(test_divergence_alone),
       cmocka_unit_test(test_command_levels),
+      cmocka_unit_test(test_get_flies_on),
       cmocka_unit_test(test_reset_and_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
