@@ -139,7 +139,7 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
       p[k]->integ = qb_row(b, f)[j];
       p[k]->d_filt = qb_row(b, f + 1)[j];
       p[k]->prev = qb_row(b, f + 2)[j];
-      if (!b->lane_ctrl) p[k]->primed = k ? b->rpid_primed : b->vpid_primed;
+      p[k]->primed = k ? b->rpid_primed : b->vpid_primed;
     }
     d->vel_cmd[i] = qb_row(b, QB_VEL_CMD + i)[j];
     d->att_cmd[i] = qb_row(b, QB_ATT_CMD + i)[j];
@@ -270,42 +270,10 @@ static void lane_sense(qw_batch* b, int j) {
   gather_body(b, j, d);
   qw_sensors_update(b->lm[j], d);
   for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
-}
-
-void qb_lane_control(qw_batch* b, int j, const qb_cmd* c) {
-  const qw_model* m = b->lm[j];
-  qw_data* d = &b->lane[j];
-  // what the controller reads (its own state, the sensors' and the INDI filters, is d's)
-  if (!b->lane_sense) {
-    gather_body(b, j, d);
-    sensed_truth(d);
-  }
-  for (int i = 0; i < 3; i++) {
-    d->ref_pos[i] = b->ref_pos[i];
-    d->ref_vel[i] = b->ref_vel[i];
-  }
-  d->step = b->step;
-  d->time = b->time;
-  d->ctrl_due = 1;
-  // the command (src/sim.c, qw_step2), checked and closed to rotor speeds
-  const qw_command* cmd = &d->cmd;
-  qw_command q;
-  if (c->v) {
-    memset(&q, 0, sizeof q);
-    q.level = c->level;
-    const double* row = c->v + (size_t)j * c->stride;
-    size_t nv = c->stride < QW_CMD_MAX ? c->stride : QW_CMD_MAX;
-    for (size_t i = 0; i < nv; i++) q.v[i] = row[i];
-    cmd = &q;
-  } else {
-    qw_control_builtin(m, d, &d->cmd);
-  }
-  int r = qw_control_apply(m, d, cmd);
-  if (r) {
-    qb_lane_diverged(b, j, r, b->step);
-    return;
-  }
-  scatter_control(b, j, d);  // the rows the step and the outputs read
+  // the rows the kernel's controller reads (batch_kernel.h, ldy)
+  const double* y = (const double*)&d->sensed.body;
+  for (int i = 0; i < 13; i++) qb_row(b, QB_SENSE + i)[j] = y[i];
+  for (int i = 0; i < 3; i++) qb_row(b, QB_SENSE + 13 + i)[j] = d->sensed.euler[i];
 }
 
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
@@ -425,8 +393,7 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
       qb_params_fill(qb_model_of(b, (int)(c * lanes + l)), b->par + c * QP_COUNT * lanes + l, (int)lanes);
   const qw_turbulence* tb = &m->wind.turb;
   b->lane_sense = m->sensors.enabled;
-  b->lane_ctrl = b->lane_sense;
-  b->indi_vec = !b->lane_ctrl && m->controller.type == QW_CTRL_INDI;
+  b->indi_vec = m->controller.type == QW_CTRL_INDI;
   b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
   uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
   if (!seeds) FAIL("out of memory");

@@ -41,7 +41,10 @@ enum {
   QB_ALIVE = QB_RNG_HAS + 1,          // 1 flying, 0 diverged
   QB_INDI = QB_ALIVE + 1,             // INDI filters: 3 x (rate, its derivative), then
                                       // 3 x (rotor moment, its derivative) (qw_indi_state)
-  QB_DELAY = QB_INDI + 12,            // delay line: controller.delay x QW_ROTOR_MAX
+  QB_SENSE = QB_INDI + 12,            // sensors on: what the controller sees at the step's
+                                      // start (qw_sensed): position, velocity, quaternion,
+                                      // rates as QB_POS .. QB_RATE, then roll, pitch, yaw
+  QB_DELAY = QB_SENSE + 16,           // delay line: controller.delay x QW_ROTOR_MAX
   QB_FIELDS = QB_DELAY                // rows without the delay line
 };
 
@@ -113,8 +116,6 @@ struct qw_batch {
   int turb_live_end;      // it has by the step's end
   int held_live;          // the held wind is live
   int vector_turb;        // the paper's Dryden with explicit parameters: in the kernel
-  int lane_ctrl;          // the controller runs vehicle by vehicle through the scalar code
-                          // (sensors on); its state is then each lane's qw_data
   int indi_vec;           // INDI in the kernel (its filters in QB_INDI)
   int indi_primed;        // the INDI filters hold a sample
   int lane_sense;         // sensors on: each vehicle's sensors step by step (src/sensors.c)
@@ -168,8 +169,6 @@ void qb_step_w8(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_lane_turb(qw_batch* b, int j);                        // turbulence step or onset
 void qb_lane_mixer(const qw_batch* b, int j, const double u[4], double* omega);
 int qb_lane_check(qw_batch* b, int j, qw_command* c);         // the command check
-// a controller instant of vehicle j through the scalar controller (b->lane_ctrl)
-void qb_lane_control(qw_batch* b, int j, const qb_cmd* c);
 // end vehicle j's flight with code after `steps` steps (its lane then flies on masked)
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps);
 

@@ -45,6 +45,13 @@ static inline vu ldu(const chunk* c, int f) {
 }
 static inline void stu(const chunk* c, int f, vu v) { memcpy(qb_row(c->b, f) + c->j, &v, sizeof v); }
 
+// row f of the state as the controller sees it (QB_POS .. QB_RATE, QB_EULER): the sensed
+// rows with the sensors on (src/batch.c, lane_sense), else the true state
+static inline vd ldy(const chunk* c, int f) {
+  if (!c->b->lane_sense) return ld(c, f);
+  return ld(c, f >= QB_EULER ? QB_SENSE + 13 + (f - QB_EULER) : QB_SENSE + f);
+}
+
 // sgn as src/aero.c: 1, -1 or 0
 static inline vd vsgn(vd x) {
   return vsel(x > v1(0.0), v1(1.0), vsel(x < v1(0.0), v1(-1.0), v1(0.0)));
@@ -303,7 +310,7 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   const qw_derived* der = &m->derived;
   if (level == QW_CMD_POSITION) {
     for (int i = 0; i < 3; i++) {
-      vd x = P(c, QP_POS_KP + i) * (v[i] - ld(c, QB_POS + i)) + v[4 + i];
+      vd x = P(c, QP_POS_KP + i) * (v[i] - ldy(c, QB_POS + i)) + v[4 + i];
       v[i] = vclamp(x, -P(c, QP_VEL_MAX + i), P(c, QP_VEL_MAX + i));
     }
     level = QW_CMD_VELOCITY;
@@ -313,11 +320,11 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     vd u[3];
     for (int i = 0; i < 3; i++) {
       st(c, QB_VEL_CMD + i, v[i]);
-      vd vel = ld(c, QB_VEL + i);
+      vd vel = ldy(c, QB_VEL + i);
       u[i] = pid(c, QP_PID + QP_PID_N * i, QB_VPID + 3 * i, c->b->vpid_primed, v[i] - vel, vel,
                  der->ctrl_dt, der->ctrl_inv_dt);
     }
-    vd q0 = ld(c, QB_QUAT), q1 = ld(c, QB_QUAT + 1), q2 = ld(c, QB_QUAT + 2), q3 = ld(c, QB_QUAT + 3);
+    vd q0 = ldy(c, QB_QUAT), q1 = ldy(c, QB_QUAT + 1), q2 = ldy(c, QB_QUAT + 2), q3 = ldy(c, QB_QUAT + 3);
     vd hc = v1(1.0) - v1(2.0) * (q2 * q2 + q3 * q3), hs = v1(2.0) * (q0 * q3 + q1 * q2);
     vd hn = vsqrt(hc * hc + hs * hs);
     vi pos = hn > v1(0.0);
@@ -358,7 +365,7 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   if (level == QW_CMD_ATTITUDE) {
     st(c, QB_U, v[0]);
     for (int i = 0; i < 3; i++) st(c, QB_ATT_CMD + i, v[i + 1]);
-    vd e[3] = {v[1] - ld(c, QB_EULER), v[2] - ld(c, QB_EULER + 1), wrap_pi(v[3] - ld(c, QB_EULER + 2))};
+    vd e[3] = {v[1] - ldy(c, QB_EULER), v[2] - ldy(c, QB_EULER + 1), wrap_pi(v[3] - ldy(c, QB_EULER + 2))};
     for (int i = 0; i < 3; i++) {
       vd r = P(c, QP_ATT_KP + i) * e[i];
       v[i + 1] = vclamp(r, -P(c, QP_RATE_MAX + i), P(c, QP_RATE_MAX + i));
@@ -379,7 +386,7 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     }
     if (!c->b->indi_primed)  // the filters at rest at the current sample
       for (int r = 0; r < 3; r++) {
-        st(c, QB_INDI + 2 * r, ld(c, QB_RATE + r));
+        st(c, QB_INDI + 2 * r, ldy(c, QB_RATE + r));
         st(c, QB_INDI + 6 + 2 * r, mo[r]);
         st(c, QB_INDI + 2 * r + 1, v1(0.0));
         st(c, QB_INDI + 6 + 2 * r + 1, v1(0.0));
@@ -387,7 +394,7 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
     const vd p00 = P(c, QP_INDI_PHI), p01 = P(c, QP_INDI_PHI + 1), p10 = P(c, QP_INDI_PHI + 2),
              p11 = P(c, QP_INDI_PHI + 3);
     for (int r = 0; r < 3; r++) {
-      vd u[2] = {ld(c, QB_RATE + r), mo[r]}, x0[2], x1[2];
+      vd u[2] = {ldy(c, QB_RATE + r), mo[r]}, x0[2], x1[2];
       for (int f = 0; f < 2; f++) {  // filter_step: the rate's, then the moment's
         const int row = QB_INDI + 6 * f + 2 * r;
         vd dx = ld(c, row) - u[f], vv = ld(c, row + 1);
@@ -405,7 +412,7 @@ static inline void lower(const chunk* c, qw_cmd_level level, vd* v, vd* om) {
   if (level == QW_CMD_RATES) {
     for (int i = 0; i < 3; i++) {
       st(c, QB_RATE_CMD + i, v[i + 1]);
-      vd rate = ld(c, QB_RATE + i);
+      vd rate = ldy(c, QB_RATE + i);
       vd f = pid(c, QP_PID + QP_PID_N * (3 + i), QB_RPID + 3 * i, c->b->rpid_primed,
                  v[i + 1] - rate, rate, der->ctrl_dt, der->ctrl_inv_dt);
       v[i + 1] = f * P(c, QP_TORQUE_MAX + i);
@@ -454,11 +461,11 @@ static inline void se3(const chunk* c, vd wrench[4]) {
   const qw_batch* b = c->b;
   const vd mass = P(c, QP_MASS), g = P(c, QP_GRAVITY);
   vd Q[4], R[3][3];
-  for (int i = 0; i < 4; i++) Q[i] = ld(c, QB_QUAT + i);
+  for (int i = 0; i < 4; i++) Q[i] = ldy(c, QB_QUAT + i);
   dcm(Q, R);
   vd A[3];
   for (int i = 0; i < 3; i++) {
-    vd ex = ld(c, QB_POS + i) - v1(b->ref_pos[i]), ev = ld(c, QB_VEL + i) - v1(b->ref_vel[i]);
+    vd ex = ldy(c, QB_POS + i) - v1(b->ref_pos[i]), ev = ldy(c, QB_VEL + i) - v1(b->ref_vel[i]);
     A[i] = mass * (-P(c, QP_SE3_KX + i) * ex - P(c, QP_SE3_KV + i) * ev + v1(b->ref_acc[i]));
   }
   A[2] = A[2] - mass * g;
@@ -486,7 +493,7 @@ static inline void se3(const chunk* c, vd wrench[4]) {
   vd eR[3] = {v1(0.5) * (E[2][1] - E[1][2]), v1(0.5) * (E[0][2] - E[2][0]), v1(0.5) * (E[1][0] - E[0][1])};
   vd W[3], JW[3], WJW[3];
   for (int i = 0; i < 3; i++) {
-    W[i] = ld(c, QB_RATE + i);
+    W[i] = ldy(c, QB_RATE + i);
     JW[i] = P(c, QP_INERTIA + i) * W[i];
   }
   vcross(W, JW, WJW);
@@ -520,13 +527,6 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
   const qw_model* m = c->m;
   qw_batch* b = c->b;
   const int n = m->derived.n_rotor;
-  if (b->lane_ctrl) {  // INDI, sensors: vehicle by vehicle (src/batch.c)
-    for (int l = 0; l < QW_W; l++) {
-      int j = c->j + l;
-      if (j < b->n && qb_row(b, QB_ALIVE)[j] != 0.0) qb_lane_control(b, j, cmd);
-    }
-    return;
-  }
   vd v[QW_CMD_MAX];
   qw_cmd_level level;
   if (!cmd->v && m->scenario.kind != QW_SCN_OPEN_LOOP && m->controller.type == QW_CTRL_SE3) {

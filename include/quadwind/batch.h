@@ -34,9 +34,9 @@ int qw_batch_width_for(int n);
 // n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
 // width `width` (0: qw_batch_width_for(n); else 1, 2, 4 or 8, which the processor must
 // support). NULL on failure, with the reason in err (a model not compiled, a width the
-// processor lacks, out of memory). Every controller flies in the batch: the cascade in the
-// vector kernel with SE(3) and INDI; with the sensors on, the controller and the sensors
-// vehicle by vehicle through the scalar code.
+// processor lacks, out of memory). Every controller flies in the batch, in the vector
+// kernel (the cascade, SE(3), INDI); with the sensors on, the sensors run vehicle by vehicle
+// through the scalar code and the kernel's controller reads their readings.
 qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz);
 // n vehicles each of its own compiled model, ms[j] for vehicle j (the same pointer may be
 // given to many; each distinct one is copied): the points of a sweep flown together. Every

@@ -291,7 +291,7 @@ static void test_command_levels(void** state) {
 
 // qw_batch_get gives a state qw_step flies on from: half a flight in the batch at width 1,
 // the rest alone, bit for bit the whole flight alone (for each controller in the kernel: the
-// cascade's PIDs, SE(3), INDI's filters)
+// cascade's PIDs, SE(3), INDI's filters; and the sensors' state)
 static void test_get_flies_on(void** state) {
   (void)state;
   static const char* const cases[][4] = {
@@ -299,6 +299,7 @@ static void test_get_flies_on(void** state) {
       {"controller.type=se3", NULL},
       {"controller.type=indi", NULL},
       {"controller.type=indi", "controller.frequency=250", "controller.delay=2", NULL},
+      {"sensors.enabled=1", "sensors.pos_rate=50", "controller.type=indi", NULL},
   };
   enum { N = 3, HALF = 11000 };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
