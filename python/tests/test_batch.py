@@ -40,9 +40,9 @@ def test_batch_run_equals_one_by_one(threads, lanes):
 @pytest.mark.parametrize("keys", [{"controller.type": "se3"}, {"controller.type": "indi"},
                                   {"sensors.enabled": True}])
 def test_batch_lane_controllers_equal_one_by_one(keys):
-    """SE(3), INDI and the sensors fly on the batched step too (SE(3) and INDI in the
-    kernel; with the sensors, vehicle by vehicle through the scalar controller): bit for bit
-    Sim at width 1."""
+    """SE(3), INDI and the sensors fly on the batched step too (the controllers in the
+    kernel; the sensors vehicle by vehicle through the scalar code): bit for bit Sim at
+    width 1."""
     m = short(duration=6.0)
     m["scenario.stats_t0"] = 1.0
     for k, v in keys.items():
