@@ -70,6 +70,7 @@ static void kernel(qw_batch* b, const qb_cmd* c) {
 // ---------------------------------------------------------------- lanes and qw_data
 
 static void sensed_truth(qw_data* d);
+static void builtin_cmd(const qw_batch* b, int j, qw_data* d);
 
 // vehicle j's controller rows from d: its output, the wrench, the loops' commands, the PIDs
 static void scatter_control(qw_batch* b, int j, const qw_data* d) {
@@ -188,6 +189,29 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
     d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
   }
   if (!b->lane_sense) sensed_truth(d);  // with sensors, d's own (qb_lane_sense)
+  if (b->cmd_kind == 1) builtin_cmd(b, j, d);
+}
+
+// the model's own controller's command at the last instant, as qw_step keeps it in d->cmd
+// (src/control.c, qw_control_builtin; checked and clamped, for SE(3)'s wrench)
+static void builtin_cmd(const qw_batch* b, int j, qw_data* d) {
+  const qw_model* m = qb_model_of(b, j);
+  qw_command* c = &d->cmd;
+  memset(c, 0, sizeof *c);
+  if (m->scenario.kind == QW_SCN_OPEN_LOOP) {  // checked: as the rotors were given them
+    c->level = QW_CMD_ROTOR;
+    for (int i = 0; i < m->derived.n_rotor; i++) c->v[i] = qb_row(b, QB_OMEGA_CTRL + i)[j];
+  } else if (m->controller.type == QW_CTRL_SE3) {
+    c->level = QW_CMD_WRENCH;
+    for (int i = 0; i < 4; i++) c->v[i] = qb_row(b, QB_U + i)[j];
+  } else {
+    c->level = QW_CMD_POSITION;
+    for (int i = 0; i < 3; i++) {
+      c->v[i] = b->cmd_ref_pos[i];
+      c->v[4 + i] = m->controller.ff_velocity * b->cmd_ref_vel[i];
+    }
+    c->v[3] = m->scenario.yaw_cmd;
+  }
 }
 
 // what the controller sees with the sensors off (src/sensors.c, qw_sensors_truth, but for the
@@ -465,6 +489,7 @@ int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   b->ctrl_count = 0;
   b->ctrl_due = 0;
   b->vpid_primed = b->rpid_primed = b->indi_primed = 0;
+  b->cmd_kind = 0;
   b->turb_started = d0->wind_state.turb.started;
   b->held_live = d0->wind_state.held_live;
   b->delay_head = 0;
@@ -541,6 +566,11 @@ static int step(qw_batch* b, const qb_cmd* c) {
 
   // the shared state after the step
   if (b->ctrl_due) {
+    b->cmd_kind = c->v ? 2 : 1;
+    for (int i = 0; i < 3; i++) {
+      b->cmd_ref_pos[i] = b->ref_pos[i];
+      b->cmd_ref_vel[i] = b->ref_vel[i];
+    }
     qw_cmd_level level = c->v                              ? c->level
                          : s->kind == QW_SCN_OPEN_LOOP         ? QW_CMD_ROTOR
                          : m->controller.type == QW_CTRL_SE3   ? QW_CMD_WRENCH

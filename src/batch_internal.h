@@ -123,6 +123,9 @@ struct qw_batch {
   int alive;              // vehicles still flying
   double ref_pos[3], ref_vel[3];  // the reference at the step's start, earth NED
   double ref_acc[3];      // and its acceleration as the SE(3) controller forms it, m/s^2
+  double cmd_ref_pos[3], cmd_ref_vel[3];  // the reference at the last controller instant
+  int cmd_kind;           // the last instant's command: 0 none yet, 1 the model's own
+                          // controller's, 2 given (qw_batch_step_cmd)
   double gst[3][3][QW_GUST_MAX];  // time-domain gust values at each rk4 call's t, t+h/2, t+h
   double gust_end[3];     // the time-domain gusts at the step's end, earth NED, m/s
   // statistics: the window's samples so far (the same for every vehicle flying)

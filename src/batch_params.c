@@ -61,6 +61,9 @@ static void normalise(qw_model* m) {
   d->turb_axes_identity = 0;
   d->ln_h_ref_z0 = d->ln_z0 = d->d_alpha = d->thrust_max = d->inv_mass = 0.0;
   d->motor_a = d->motor_mean = d->cos_max_tilt = d->ln_h_ref = d->turb_p_scale = 0.0;
+  // packed gusts past the counts (a recompiled model may keep earlier ones there)
+  for (int g = d->n_gust_time; g < QW_GUST_MAX; g++) memset(&d->gust_time[g], 0, sizeof d->gust_time[g]);
+  for (int g = d->n_gust_dist; g < QW_GUST_MAX; g++) memset(&d->gust_dist[g], 0, sizeof d->gust_dist[g]);
 }
 
 int qw_batch_compatible(const qw_model* a, const qw_model* b) {

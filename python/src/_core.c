@@ -1366,6 +1366,9 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
   }
   for (int k = 0; k < n_model; k++) {
     PyObject* o = list ? PySequence_Fast_GET_ITEM(list, k) : mo;
+    // the same Model object as the vehicle before (qw.sweep's seeds of a point): one model
+    self->model_of[k] = k > 0 && list && o == PySequence_Fast_GET_ITEM(list, k - 1) ? self->model_of[k - 1] : k;
+    if (self->model_of[k] != k) continue;
     if (model_arg(o, &self->models[k])) {
       if (list) {
         PyObject *t, *v, *tb;
@@ -1382,13 +1385,13 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
   Py_XDECREF(list);
   self->n_rotor = self->models[0].derived.n_rotor;
   for (int i = 0; i < n; i++) {
-    self->model_of[i] = n_model == 1 ? 0 : i;
+    if (n_model == 1) self->model_of[i] = 0;
     self->end[i] = run_steps(&self->models[self->model_of[i]]);
     if (self->models[self->model_of[i]].derived.n_rotor != self->n_rotor) self->n_rotor = 0;
   }
   self->share = 1;
   for (int k = 1; k < n_model && self->share; k++)
-    self->share = qw_batch_compatible(&self->models[0], &self->models[k]);
+    if (self->model_of[k] == k) self->share = qw_batch_compatible(&self->models[0], &self->models[k]);
   npy_intp d2[2] = {n, QWPY_STATE}, d1 = n;
   self->state = owned(2, d2, NPY_DOUBLE);
   d2[1] = 3;

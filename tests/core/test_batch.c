@@ -294,12 +294,13 @@ static void test_command_levels(void** state) {
 // cascade's PIDs, SE(3), INDI's filters; and the sensors' state)
 static void test_get_flies_on(void** state) {
   (void)state;
-  static const char* const cases[][4] = {
+  static const char* const cases[][6] = {
       {"controller.frequency=250", NULL},
       {"controller.type=se3", NULL},
       {"controller.type=indi", NULL},
       {"controller.type=indi", "controller.frequency=250", "controller.delay=2", NULL},
       {"sensors.enabled=1", "sensors.pos_rate=50", "controller.type=indi", NULL},
+      {"controller.type=se3", "scenario.kind=track", "scenario.ref_amp=1,1,-1", "controller.frequency=250", NULL},
   };
   enum { N = 3, HALF = 11000 };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
@@ -314,6 +315,11 @@ static void test_get_flies_on(void** state) {
       qw_reset(&m, &a, seeds[j]);
       assert_int_equal(qw_batch_get(bt, j, &b), QW_OK);
       for (int i = 0; i < 2 * HALF; i++) {
+        if (i == HALF) {  // the last command, as qw_step keeps it
+          assert_int_equal(a.cmd.level, b.cmd.level);
+          if (memcmp(a.cmd.v, b.cmd.v, sizeof a.cmd.v) != 0)
+            fail_msg("%s: vehicle %d's last command differs from qw_step's", cases[k][0], j);
+        }
         assert_int_equal(qw_step(&m, &a), QW_OK);
         if (i >= HALF) assert_int_equal(qw_step(&m, &b), QW_OK);
       }

@@ -69,6 +69,10 @@ static void perturb(qw_model* m, int j) {
   scale(tb->length, 3, j, &k);
   scale(&tb->v_floor, 1, j, &k);
   scale(&tb->v_fixed, 1, j, &k);
+  scale(&tb->w20, 1, j, &k);
+  scale(&tb->h_min, 1, j, &k);
+  scale(&tb->span, 1, j, &k);
+  scale(&tb->v_tol, 1, j, &k);
   qw_controller* c = &m->controller;
   scale(c->pos_kp, 3, j, &k);
   scale(c->att_kp, 3, j, &k);
@@ -87,15 +91,23 @@ static void perturb(qw_model* m, int j) {
   scale(c->se3.kw, 3, j, &k);
   scale(c->indi.k_rate, 3, j, &k);
   scale(&c->indi.f_cut, 1, j, &k);
+  scale(&c->indi.zeta, 1, j, &k);
   qw_sensors* se = &m->sensors;
   scale(&se->gyro_noise, 1, j, &k);
+  scale(&se->gyro_bias_walk, 1, j, &k);
   scale(&se->accel_noise, 1, j, &k);
+  scale(&se->accel_bias_walk, 1, j, &k);
+  scale(&se->att_noise, 1, j, &k);
   scale(&se->pos_noise, 1, j, &k);
+  scale(&se->vel_noise, 1, j, &k);
   qw_scenario* s = &m->scenario;
   s->yaw_cmd += 0.01 * j;
   s->init_pos[0] += 0.05 * j;
   s->init_pos[2] -= 0.03 * j;
   s->init_euler[0] += 0.002 * j;
+  s->init_vel[1] += 0.01 * j;
+  s->init_rates[2] += 0.001 * j;
+  scale(s->open_loop_omega, QW_ROTOR_MAX, j, &k);
   scale(&s->max_tilt, 1, j, &k);
   scale(&s->max_pos_error, 1, j, &k);
   scale(&s->max_rate, 1, j, &k);
@@ -211,6 +223,11 @@ static void test_points_paths(void** state) {
       {"controller.type=se3", "scenario.kind=track", "scenario.ref_amp=1,1,-1", "controller.on_limit=stop", NULL},
       {"controller.type=se3", "sensors.enabled=1", NULL},
       {"controller.type=indi", NULL},
+      {"wind.turbulence.params=mil", "wind.turbulence.severity=custom", "wind.turbulence.w20=8",
+       "wind.turbulence.model=dryden-mil-f-8785c", "wind.turbulence.rates=1", NULL},
+      {"wind.gust2.enabled=1", "wind.gust2.t_start=3", "wind.gust2.form=distance", "wind.gust2.d_m=20",
+       "wind.gust2.v_peak=4", "wind.gust2.decay=30", "wind.gust3.enabled=1", NULL},
+      {"scenario.kind=open-loop", "scenario.max_pos_error=1e9", "scenario.open_loop_omega=800,800,800,800", NULL},
       // strong turbulence, tight bounds: vehicles diverge, each at its own step
       {"wind.turbulence.sigma=6,6,6", "scenario.max_pos_error=0.4", NULL},
   };
@@ -250,6 +267,16 @@ static void test_points_refused(void** state) {
   perturb(&c, 3);
   compile(&c);
   assert_true(qw_batch_compatible(&a, &c));
+  // a model compiled with a gust that is then switched off and compiled again is a model
+  // without it (what compiling leaves past the gusts in use does not count)
+  qw_model g = base_with(NULL);
+  char e2[256];
+  assert_int_equal(qw_param_apply(&g, "wind.gust2.enabled=1", e2, sizeof e2), 0);
+  compile(&g);
+  assert_int_equal(qw_param_apply(&g, "wind.gust2.enabled=0", e2, sizeof e2), 0);
+  compile(&g);
+  assert_true(qw_batch_compatible(&a, &g));
+  assert_true(qw_batch_key(&a) == qw_batch_key(&g));
   qw_model raw = qw_model_default();
   assert_false(qw_batch_compatible(&a, &raw));
   const qw_model* ms[2] = {&a, &raw};
