@@ -111,7 +111,7 @@ int qw_bench_batch(int n, double seconds, int reps, const char* const* kv, int n
   // and the best width on one core with each vehicle its own point: its mass and velocity
   // gains moved apart (qw_batch_new_each)
   qw_model* pts = malloc((size_t)n * sizeof *pts);
-  const qw_model** ms = malloc((size_t)n * sizeof *ms);
+  const qw_model** ms = malloc((size_t)n * sizeof(qw_model*));  // NOLINT(bugprone-sizeof-expression)
   if (!pts || !ms) {
     fprintf(stderr, "quadwind-bench: out of memory\n");
     free(pts);

@@ -258,11 +258,11 @@ static void stats_of(const qw_batch* b, int j, qw_stats* s) {
 
 // the benign state of vehicle j's model (j < n), or of the first
 static const qw_data* init_of(const qw_batch* b, int j) {
-  return &b->inits[j < b->n ? b->lm[j] - b->models : 0];
+  return &b->inits[j < b->n ? b->mi[j] : 0];
 }
 
 void qb_lane_turb(qw_batch* b, int j) {
-  const qw_model* m = b->lm[j];
+  const qw_model* m = qb_model_of(b, j);
   qw_data* d = &b->lane[j];
   qw_turb_state* ts = &d->wind_state.turb;
   qb_rng_get(b, j, &d->rng);
@@ -285,14 +285,14 @@ void qb_lane_mixer(const qw_batch* b, int j, const double u[4], double* omega) {
 int qb_lane_check(qw_batch* b, int j, qw_command* c) {
   qw_data* d = &b->lane[j];
   d->step = b->step;
-  return qw_control_check(b->lm[j], d, c);
+  return qw_control_check(qb_model_of(b, j), d, c);
 }
 
 // the sensors at the step's start (src/sim.c, qw_step1, and qw_step2's vel_prev)
 static void lane_sense(qw_batch* b, int j) {
   qw_data* d = &b->lane[j];
   gather_body(b, j, d);
-  qw_sensors_update(b->lm[j], d);
+  qw_sensors_update(qb_model_of(b, j), d);
   for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
   // the rows the kernel's controller reads (batch_kernel.h, ldy)
   const double* y = (const double*)&d->sensed.body;
@@ -373,9 +373,9 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
   b->soa = aligned_alloc(64, (bytes + 63) / 64 * 64);
   b->lane = calloc((size_t)n, sizeof *b->lane);
   b->res = calloc((size_t)n, sizeof *b->res);
-  b->lm = calloc((size_t)n, sizeof *b->lm);
+  b->mi = calloc((size_t)n, sizeof *b->mi);
   order = calloc((size_t)n, sizeof *order);
-  if (!b->soa || !b->lane || !b->res || !b->lm || !order) FAIL("out of memory (%d vehicles)", n);
+  if (!b->soa || !b->lane || !b->res || !b->mi || !order) FAIL("out of memory (%d vehicles)", n);
   memset(b->soa, 0, bytes);
   // the distinct models (by address), vehicle 0's first
   for (int j = 0; j < n; j++) order[j] = (vp){model_arg(one, ms, j), j};
@@ -390,12 +390,12 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
   for (int a = 0; a < n;) {
     int e = a + 1;
     while (e < n && order[e].m == order[a].m) e++;
-    qw_model* mine = &b->models[0];
+    int mine = 0;
     if (order[a].m != m) {
-      mine = &b->models[b->nmodels++];
-      *mine = *order[a].m;
+      mine = b->nmodels++;
+      b->models[mine] = *order[a].m;
     }
-    for (int i = a; i < e; i++) b->lm[order[i].j] = mine;
+    for (int i = a; i < e; i++) b->mi[order[i].j] = mine;
     a = e;
   }
   free(order);
@@ -449,7 +449,7 @@ void qw_batch_free(qw_batch* b) {
   free(b->soa);
   free(b->lane);
   free(b->res);
-  free(b->lm);
+  free(b->mi);
   free(b->models);
   free(b->inits);
   free(b->par);
@@ -460,11 +460,11 @@ int qw_batch_size(const qw_batch* b) { return b->n; }
 int qw_batch_width(const qw_batch* b) { return b->width; }
 const qw_model* qw_batch_model(const qw_batch* b) { return &b->m; }
 const qw_model* qw_batch_model_of(const qw_batch* b, int i) {
-  return i >= 0 && i < b->n ? b->lm[i] : NULL;
+  return i >= 0 && i < b->n ? qb_model_of(b, i) : NULL;
 }
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b) {
   return (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result) +
-         sizeof(*b->lm) + (b->par_each ? QP_COUNT * sizeof(double) : 0);
+         sizeof(*b->mi) + (b->par_each ? QP_COUNT * sizeof(double) : 0);
 }
 double qw_batch_time(const qw_batch* b) { return b->time; }
 uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }
@@ -473,7 +473,7 @@ int qw_batch_ctrl_due(const qw_batch* b) { return b->ctrl_count == 0; }
 int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   for (int j = 0; j < b->np; j++) {
     if (j < b->n) {
-      qw_reset(b->lm[j], &b->lane[j], seeds[j]);
+      qw_reset(qb_model_of(b, j), &b->lane[j], seeds[j]);
       scatter(b, j, &b->lane[j]);
       memset(&b->res[j], 0, sizeof b->res[j]);
       qw_stats_init(&b->res[j].stats);

@@ -94,7 +94,7 @@ struct qw_batch {
   qw_data* inits;         // each one's start from seed 0: a benign state for a lane that
                           // does not fly (diverged, or padding)
   int nmodels;
-  const qw_model** lm;    // per vehicle: its model, in models (the scalar code reads it)
+  int* mi;                // per vehicle: its model, models[mi[j]] (the scalar code reads it)
   double* par;            // the parameters: one block of QP_COUNT x width (every vehicle
                           // of one model), or one per chunk (par_each)
   int par_each;
@@ -137,7 +137,7 @@ struct qw_batch {
 
 // vehicle j's model (j < n), or the first (padding)
 static inline const qw_model* qb_model_of(const qw_batch* b, int j) {
-  return j < b->n ? b->lm[j] : &b->m;
+  return j < b->n ? &b->models[b->mi[j]] : &b->m;
 }
 
 static inline double* qb_row(const qw_batch* b, int f) { return b->soa + (size_t)f * (size_t)b->np; }

@@ -577,7 +577,7 @@ static inline void control(const chunk* c, const qb_cmd* cmd) {
           size_t nv = cmd->stride < QW_CMD_MAX ? cmd->stride : QW_CMD_MAX;
           for (size_t i = 0; i < nv; i++) q.v[i] = row[i];
         } else {
-          for (int i = 0; i < n; i++) q.v[i] = b->lm[j]->scenario.open_loop_omega[i];
+          for (int i = 0; i < n; i++) q.v[i] = qb_model_of(b, j)->scenario.open_loop_omega[i];
         }
         int r = qb_lane_check(b, j, &q);
         if (r) {

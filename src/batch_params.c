@@ -2,7 +2,7 @@
 // batch"): which of a model's values may differ between the vehicles of one batch, and those
 // values as the kernel reads them, one row per parameter. Both lists are here, side by side:
 // a value may be cleared by `normalise` only if the kernel reads it from the rows (qb_params)
-// or only the scalar code reads it, through the vehicle's own model (qw_batch.lm).
+// or only the scalar code reads it, through the vehicle's own model (qb_model_of).
 #include <string.h>
 
 #include "batch_internal.h"
@@ -74,7 +74,11 @@ int qw_batch_compatible(const qw_model* a, const qw_model* b) {
   memcpy(&nb, b, sizeof nb);
   normalise(&na);
   normalise(&nb);
-  return memcmp(&na, &nb, sizeof na) == 0;
+  // byte by byte (padding included: bytes that differ there only keep two models apart)
+  const unsigned char *x = (const unsigned char*)&na, *y = (const unsigned char*)&nb;
+  for (size_t i = 0; i < sizeof na; i++)
+    if (x[i] != y[i]) return 0;
+  return 1;
 }
 
 uint64_t qw_batch_key(const qw_model* m) {
