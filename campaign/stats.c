@@ -17,18 +17,13 @@ static const char* const stat_columns[QWC_NSTAT] = {
 
 const char* qwc_stat_column(int i) { return i >= 0 && i < QWC_NSTAT ? stat_columns[i] : "?"; }
 
-static const char* const div_codes[] = {"", "nonfinite", "tilt", "position", "rate", "ground"};
-
+// the divergence codes' names: the core's one list (QW_DIVERGENCE_LIST)
 const char* qwc_div_code(int code) {
-  if (code >= 0 && code < (int)(sizeof div_codes / sizeof div_codes[0])) return div_codes[code];
-  return "unknown";
+  const char* s = qw_divergence_code_name(code);
+  return s ? s : "unknown";
 }
 
-int qwc_div_parse(const char* s) {
-  for (int i = 0; i < (int)(sizeof div_codes / sizeof div_codes[0]); i++)
-    if (strcmp(s, div_codes[i]) == 0) return i;
-  return -1;
-}
+int qwc_div_parse(const char* s) { return qw_divergence_parse(s); }
 
 uint64_t qwc_derive_seed(uint64_t s, uint64_t i) {
   // output i (0-based) of a splitmix64 generator whose state starts at s

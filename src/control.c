@@ -6,21 +6,28 @@
 
 #include "internal.h"
 
-static const char* const level_names[QW_CMD_LEVELS] = {"rotor", "wrench", "rates",
-                                                       "attitude", "velocity", "position"};
+#define QW_LEVEL_NAME_(e, v, name, n) [v] = name,
+#define QW_LEVEL_COUNT_(e, v, name, n) [v] = n,
+static const char* const level_names[QW_CMD_LEVELS] = {QW_CMD_LEVEL_LIST(QW_LEVEL_NAME_)};
+static const int level_counts[QW_CMD_LEVELS] = {QW_CMD_LEVEL_LIST(QW_LEVEL_COUNT_)};
 
 const char* qw_cmd_level_name(qw_cmd_level level) {
   return level >= 0 && level < QW_CMD_LEVELS ? level_names[level] : "unknown";
 }
 
-// values a command of each level carries (rotor: derived.n_rotor)
-static int level_count(const qw_model* m, qw_cmd_level level) {
-  switch (level) {
-    case QW_CMD_ROTOR: return m->derived.n_rotor;
-    case QW_CMD_POSITION: return 7;
-    default: return 4;
-  }
+int qw_cmd_level_parse(const char* name) {
+  for (int i = 0; name && i < QW_CMD_LEVELS; i++)
+    if (strcmp(name, level_names[i]) == 0) return i;
+  return -1;
 }
+
+int qw_cmd_level_values(const qw_model* m, qw_cmd_level level) {
+  if (level < 0 || level >= QW_CMD_LEVELS) return 0;
+  return level_counts[level] ? level_counts[level] : m->derived.n_rotor;
+}
+
+// values a command of each level carries (rotor: derived.n_rotor)
+static int level_count(const qw_model* m, qw_cmd_level level) { return qw_cmd_level_values(m, level); }
 
 int qw_control_builtin(const qw_model* m, qw_data* d, qw_command* cmd) {
   const qw_scenario* s = &m->scenario;

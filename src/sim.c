@@ -153,16 +153,22 @@ int qw_step_with(const qw_model* m, qw_data* d, qw_control_fn fn, void* user) {
   return qw_step2(m, d, cmd);
 }
 
+#define QW_DIV_TEXT_(e, v, name, text) [v] = text,
+#define QW_DIV_NAME_(e, v, name, text) [v] = name,
+static const char* const div_text[QW_DIV_COUNT] = {QW_DIVERGENCE_LIST(QW_DIV_TEXT_)};
+static const char* const div_names[QW_DIV_COUNT] = {QW_DIVERGENCE_LIST(QW_DIV_NAME_)};
+
 const char* qw_divergence_name(int code) {
-  switch (code) {
-    case QW_ERR_NOT_COMPILED: return "model not compiled (qw_model_compile did not succeed)";
-    case QW_OK: return "none";
-    case QW_DIV_NONFINITE: return "state not finite (NaN or Inf)";
-    case QW_DIV_TILT: return "tilt past scenario.max_tilt";
-    case QW_DIV_POSITION: return "position error past scenario.max_pos_error";
-    case QW_DIV_RATE: return "body rate past scenario.max_rate";
-    case QW_DIV_GROUND: return "reached the ground (scenario.ground_h)";
-    case QW_DIV_COMMAND: return "command not finite, past a limit (controller.on_limit stop) or refused";
-    default: return "unknown";
-  }
+  if (code == QW_ERR_NOT_COMPILED) return "model not compiled (qw_model_compile did not succeed)";
+  return code >= 0 && code < QW_DIV_COUNT ? div_text[code] : "unknown";
+}
+
+const char* qw_divergence_code_name(int code) {
+  return code >= 0 && code < QW_DIV_COUNT ? div_names[code] : NULL;
+}
+
+int qw_divergence_parse(const char* name) {
+  for (int i = 0; name && i < QW_DIV_COUNT; i++)
+    if (strcmp(name, div_names[i]) == 0) return i;
+  return -1;
 }

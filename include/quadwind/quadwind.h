@@ -121,11 +121,20 @@ int qw_control_builtin(const qw_model* m, qw_data* d, qw_command* cmd);
 int qw_control_lower(const qw_model* m, qw_data* d, const qw_command* cmd, qw_cmd_level to,
                      qw_command* out);
 
-// name of a command level ("rotor", "wrench", "rates", "attitude", "velocity", "position")
+// name of a command level ("rotor", "wrench", "rates", "attitude", "velocity", "position";
+// "unknown" out of range), and the level of a name (-1 if none): QW_CMD_LEVEL_LIST
 const char* qw_cmd_level_name(qw_cmd_level level);
+int qw_cmd_level_parse(const char* name);
+// the count of values a command of `level` carries for the compiled model m (rotor: its
+// rotor count; position: 7; the others: 4); 0 for a level out of range
+int qw_cmd_level_values(const qw_model* m, qw_cmd_level level);
 
-// describe a divergence code
+// describe a divergence code (QW_DIVERGENCE_LIST; "unknown" for a code not in it)
 const char* qw_divergence_name(int code);
+// a divergence code's name in the files ("" for QW_OK, "tilt", ...; NULL for a code not in
+// the list), and the code of such a name (-1 if none)
+const char* qw_divergence_code_name(int code);
+int qw_divergence_parse(const char* name);
 
 // ---------------------------------------------------------------- statistics
 

@@ -124,22 +124,31 @@ typedef enum qw_on_limit {
   QW_LIMIT_STOP = 1     // the run ends with QW_DIV_COMMAND
 } qw_on_limit;
 
-// the level a command is given at (qw_command; docs/controllers.md, "Command levels").
-// Each level is closed by the built-in loops below it.
-typedef enum qw_cmd_level {
-  QW_CMD_ROTOR = 0,     // v[0..n_rotor-1]: rotor speeds, rad/s
-  QW_CMD_WRENCH = 1,    // v[0]: collective thrust, N (along body -z); v[1..3]: moments about
-                        // body FRD x, y, z, N m; the mixer allocates them
-  QW_CMD_RATES = 2,     // v[0]: thrust, N; v[1..3]: body rates p, q, r (FRD), rad/s;
-                        // the rate loop closes (PID, or INDI with controller.type indi)
-  QW_CMD_ATTITUDE = 3,  // v[0]: thrust, N; v[1..3]: roll, pitch, yaw (Z-Y-X Euler angles of
-                        // body FRD to earth NED), rad; attitude P and rate loop close
-  QW_CMD_VELOCITY = 4,  // v[0..2]: velocity, earth NED, m/s; v[3]: yaw, rad;
-                        // velocity PID, attitude P and rate loop close
-  QW_CMD_POSITION = 5,  // v[0..2]: position, earth NED, m; v[3]: yaw, rad; v[4..6]: velocity
-                        // feed-forward, earth NED, m/s; the whole cascade closes
-  QW_CMD_LEVELS = 6
-} qw_cmd_level;
+// the levels a command is given at: the one list of them (docs/controllers.md, "Command
+// levels"), as X(enum, value, name, values: the count a command of the level carries, 0 for
+// the model's rotor count). Each level is closed by the built-in loops below it.
+//   rotor:    v[0..n_rotor-1]: rotor speeds, rad/s
+//   wrench:   v[0]: collective thrust, N (along body -z); v[1..3]: moments about body FRD
+//             x, y, z, N m; the mixer allocates them
+//   rates:    v[0]: thrust, N; v[1..3]: body rates p, q, r (FRD), rad/s; the rate loop
+//             closes (PID, or INDI with controller.type indi)
+//   attitude: v[0]: thrust, N; v[1..3]: roll, pitch, yaw (Z-Y-X Euler angles of body FRD to
+//             earth NED), rad; attitude P and rate loop close
+//   velocity: v[0..2]: velocity, earth NED, m/s; v[3]: yaw, rad; velocity PID, attitude P
+//             and rate loop close
+//   position: v[0..2]: position, earth NED, m; v[3]: yaw, rad; v[4..6]: velocity
+//             feed-forward, earth NED, m/s; the whole cascade closes
+#define QW_CMD_LEVEL_LIST(X)            \
+  X(QW_CMD_ROTOR, 0, "rotor", 0)        \
+  X(QW_CMD_WRENCH, 1, "wrench", 4)      \
+  X(QW_CMD_RATES, 2, "rates", 4)        \
+  X(QW_CMD_ATTITUDE, 3, "attitude", 4)  \
+  X(QW_CMD_VELOCITY, 4, "velocity", 4)  \
+  X(QW_CMD_POSITION, 5, "position", 7)
+
+#define QW_CMD_LEVEL_ENUM_(e, v, name, n) e = v,
+typedef enum qw_cmd_level { QW_CMD_LEVEL_LIST(QW_CMD_LEVEL_ENUM_) QW_CMD_LEVELS } qw_cmd_level;
+#undef QW_CMD_LEVEL_ENUM_
 
 // values of one command
 #define QW_CMD_MAX 8
@@ -576,17 +585,27 @@ typedef struct qw_data {
 // qw_derived.compiled of a compiled model (a zeroed or default model has 0)
 #define QW_COMPILED 0x51C0DE
 
-// divergence codes (and QW_ERR_NOT_COMPILED: a usage error, not a flight's)
+// how a run ends: the one list of the divergence codes, as X(enum, value, name, description);
+// the name is what the files write (runs.csv, runs.h5, summary.json: "" for none) and
+// qw_divergence_parse reads; the description is qw_divergence_name's
+#define QW_DIVERGENCE_LIST(X)                                                                  \
+  X(QW_OK, 0, "", "none")                                                                      \
+  X(QW_DIV_NONFINITE, 1, "nonfinite", "state not finite (NaN or Inf)")                         \
+  X(QW_DIV_TILT, 2, "tilt", "tilt past scenario.max_tilt")                                     \
+  X(QW_DIV_POSITION, 3, "position", "position error past scenario.max_pos_error")              \
+  X(QW_DIV_RATE, 4, "rate", "body rate past scenario.max_rate")                                \
+  X(QW_DIV_GROUND, 5, "ground", "reached the ground (scenario.ground_h)")                      \
+  X(QW_DIV_COMMAND, 6, "command",                                                              \
+    "command not finite, past a limit (controller.on_limit stop) or refused")
+
+// the codes (and QW_ERR_NOT_COMPILED: a usage error, not a flight's)
+#define QW_DIVERGENCE_ENUM_(e, v, name, text) e = v,
 enum {
   QW_ERR_NOT_COMPILED = -1,  // qw_reset or qw_step on a model qw_model_compile did not accept
-  QW_OK = 0,
-  QW_DIV_NONFINITE = 1,
-  QW_DIV_TILT = 2,
-  QW_DIV_POSITION = 3,
-  QW_DIV_RATE = 4,
-  QW_DIV_GROUND = 5,
-  QW_DIV_COMMAND = 6  // a command not finite (or past a limit, controller.on_limit stop)
+  QW_DIVERGENCE_LIST(QW_DIVERGENCE_ENUM_)
+  QW_DIV_COUNT               // codes 0 .. QW_DIV_COUNT - 1
 };
+#undef QW_DIVERGENCE_ENUM_
 
 // running statistics over the window (Welford)
 typedef struct qw_stat {
