@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   }
   long n = (long)(m.scenario.duration / m.scenario.dt + 0.5);
   if (nb > 0) {
-    qw_batch* b = qw_batch_new(&m, nb, 0, err, sizeof err);
+    const char* cap = getenv("QUADWIND_LANES");
+    qw_batch* b = qw_batch_new(&m, nb, qw_batch_width_for(nb, cap && *cap ? atoi(cap) : 0), err, sizeof err);
     if (!b) {
       fprintf(stderr, "instr_step: %s\n", err);
       return 2;

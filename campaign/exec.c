@@ -137,13 +137,14 @@ typedef struct wmodels {
 static void* worker(void* arg) {
   qwc_pool* sh = arg;
   const qwc_campaign* cg = sh->c;
-  const char* lanes_env = getenv("QUADWIND_LANES");
-  int lanes_off = lanes_env && *lanes_env && atoi(lanes_env) <= 0;
+  const char* lanes_env = getenv("QUADWIND_LANES");  // a cap on the lane width; 0: none
+  const int lanes_cap = lanes_env && *lanes_env ? atoi(lanes_env) : 0;
+  int lanes_off = lanes_env && *lanes_env && lanes_cap <= 0;
   // one by one where no vector width runs (width 1 is qw_step's bits, and slower), or where
   // every batch would be of one run (one seed a point, and no two points fly together):
   // decided for the whole campaign, never by block or thread, so that no run's arithmetic
   // depends on them
-  if (qw_batch_width_for(2) == 1 || (cg->seeds < 2 && !points_share(cg))) lanes_off = 1;
+  if (qw_batch_width_for(2, lanes_cap) == 1 || (cg->seeds < 2 && !points_share(cg))) lanes_off = 1;
   wmodels* wm = malloc(sizeof *wm);
   if (!wm) {
     fail(sh, "out of memory (a worker's models)");
@@ -203,7 +204,9 @@ static void* worker(void* arg) {
           }
         if (!(single && bt && bt_point == wm->point[c] && qw_batch_size(bt) == n)) {
           qw_batch_free(bt);
-          bt = single ? qw_batch_new(&wm->pm[c], n, 0, NULL, 0) : qw_batch_new_each(wm->ms, n, 0, NULL, 0);
+          const int width = qw_batch_width_for(n, lanes_cap);
+          bt = single ? qw_batch_new(&wm->pm[c], n, width, NULL, 0)
+                      : qw_batch_new_each(wm->ms, n, width, NULL, 0);
           bt_point = single ? wm->point[c] : -1;
         }
         uint64_t cs[QWC_BLOCK];

@@ -44,11 +44,6 @@ static const char* const header_tail =
 // columns of a row besides the rotor speeds
 #define QWIO_SERIES_COLS 48
 
-// the core's aerodynamic forces (src/internal.h, not installed; the library
-// io links, libquadwind_static, holds it): force earth NED, N; moment body FRD, N m
-void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
-                    double force_e[3], double moment_b[3]);
-
 static void write_header(FILE* f, const qw_model* m) {
   fputs(header_head, f);
   for (int i = 0; i < m->derived.n_rotor; i++) fprintf(f, "omega%d_radps,", i + 1);
@@ -68,24 +63,6 @@ size_t qwio_fmt_float(char* buf, size_t sz, double v) {
     buf[w] = '\0';
   }
   return (size_t)w;
-}
-
-// the flapping (fl) and drag (dr) parts of the aerodynamic force and moment at
-// the state of d: the core's qw_aero_forces on copies of m with one effect on
-static void aero_split(const qw_model* m, const qw_data* d, double fl[6], double dr[6]) {
-  double R[3][3];
-  qw_quat_to_dcm(d->body.quat, R);
-  qw_model one = *m;
-  for (int i = 0; i < 6; i++) fl[i] = dr[i] = 0.0;
-  if (m->aero.flapping) {
-    one.aero.drag = 0;
-    qw_aero_forces(&one, (const double(*)[3])R, d->airspeed, fl, fl + 3);
-    one.aero.drag = m->aero.drag;
-  }
-  if (m->aero.drag) {
-    one.aero.flapping = 0;
-    qw_aero_forces(&one, (const double(*)[3])R, d->airspeed, dr, dr + 3);
-  }
 }
 
 int qwio_series_cols(const qw_model* m) { return QWIO_SERIES_COLS + m->derived.n_rotor; }
@@ -121,7 +98,7 @@ void qwio_series_row(const qw_model* m, const qw_data* d, double* v) {
   for (int i = 0; i < 3; i++) v[k++] = d->wind.turb[i];
   for (int i = 0; i < 3; i++) v[k++] = d->wind.total[i];
   for (int i = 0; i < 3; i++) v[k++] = d->airspeed[i];
-  aero_split(m, d, v + k, v + k + 6);
+  qw_aero_parts(m, d, v + k, v + k + 6);
 }
 
 static void write_row(FILE* f, const qw_model* m, const qw_data* d) {

@@ -54,6 +54,22 @@ void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double vk[
   aero(m, k, R_be, vk, force_e, moment_b);
 }
 
+void qw_aero_parts(const qw_model* m, const qw_data* d, double flap[6], double drag[6]) {
+  double R[3][3];
+  qw_dcm_of_quat(d->body.quat, R);
+  for (int i = 0; i < 6; i++) flap[i] = drag[i] = 0.0;
+  qw_model one = *m;
+  if (m->aero.flapping) {
+    one.aero.drag = 0;
+    qw_aero_forces(&one, (const double(*)[3])R, d->airspeed, flap, flap + 3);
+    one.aero.drag = m->aero.drag;
+  }
+  if (m->aero.drag) {
+    one.aero.flapping = 0;
+    qw_aero_forces(&one, (const double(*)[3])R, d->airspeed, drag, drag + 3);
+  }
+}
+
 QW_HOT_EXTERN void qw_aero_stage(const qw_model* m, const double R_be[3][3], const double vk[3],
                    double force_e[3], double moment_b[3]) {
   aero(m, m->derived.drag_k, R_be, vk, force_e, moment_b);

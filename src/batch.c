@@ -22,13 +22,6 @@ int qw_batch_widths(void) {
   if (__builtin_cpu_supports("avx2")) w |= 1 << 4;
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) w |= 1 << 8;
 #endif
-  // QUADWIND_LANES caps the width (tests force each path; users can pin one)
-  const char* cap = getenv("QUADWIND_LANES");
-  if (cap && *cap) {
-    int c = atoi(cap);
-    for (int k = 2; k <= 8; k++)
-      if (k > c) w &= ~(1 << k);
-  }
   return w;
 }
 
@@ -46,13 +39,13 @@ static double qb_cost(int n, int w) {
   return (double)lanes / qb_speed[w];
 }
 
-int qw_batch_width_for(int n) {
+int qw_batch_width_for(int n, int max_width) {
   int have = qw_batch_widths(), best = 1;
-  for (int w = 2; w <= 8; w *= 2)  // the vector widths: the least cost, the narrower on a tie
+  for (int w = 2; w <= 8 && (max_width <= 0 || w <= max_width); w *= 2)
+    // the vector widths: the least cost, the narrower on a tie
     if ((have & (1 << w)) && (best == 1 || qb_cost(n, w) < qb_cost(n, best))) best = w;
   return best;
 }
-
 
 // the vehicles' chunks: n rounded up to the width (the rows' padding to 8 is not flown)
 static void kernel(qw_batch* b, const qb_cmd* c) {
@@ -359,7 +352,7 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
   }
   const qw_model* m = model_arg(one, ms, 0);
   int widths = qw_batch_widths();
-  if (width == 0) width = qw_batch_width_for(n);
+  if (width == 0) width = qw_batch_width_for(n, 0);
   if (width != 1 && width != 2 && width != 4 && width != 8) FAIL("lane width %d: 1, 2, 4 or 8", width);
   if (!(widths & (1 << width))) FAIL("lane width %d: this processor or build does not run it", width);
   b = calloc(1, sizeof *b);

@@ -18,7 +18,10 @@ static void stat_add(qw_stat* s, double x) {
   if (x > s->max) s->max = x;
 }
 
-double qw_stat_std(const qw_stat* s) { return s->n > 1.0 ? sqrt(s->m2 / (s->n - 1.0)) : 0.0; }
+// one sample: 0; none: NaN (a run that ended before its window is not a perfect hold)
+double qw_stat_std(const qw_stat* s) {
+  return s->n > 1.0 ? sqrt(s->m2 / (s->n - 1.0)) : s->n > 0.0 ? 0.0 : NAN;
+}
 
 void qw_stats_init(qw_stats* s) {
   for (int i = 0; i < 3; i++) {

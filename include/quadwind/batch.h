@@ -20,16 +20,19 @@ extern "C" {
 
 typedef struct qw_batch qw_batch;
 
-// lane widths this build and this processor can run, as a bit set (bit w: width w)
+// lane widths this build and this processor can run, as a bit set (bit w: width w); the
+// environment is not read (a program may cap the width it asks for, as quadwind does with
+// QUADWIND_LANES)
 int qw_batch_widths(void);
 // the widest of them
 int qw_batch_best_width(void);
 // the width that flies n vehicles soonest (a chunk of lanes costs the same however few of
-// its lanes fly), from the widths' measured speeds; only among the vector widths where the
-// processor has one, so that the choice never changes a result (widths 4 and 8 give the same
-// bits; width 1 gives qw_step's). qw_batch_new's width 0 is this. 1 only where no vector
-// width runs (QUADWIND_LANES=1): flying one by one with qw_step is then the same and sooner.
-int qw_batch_width_for(int n);
+// its lanes fly), from the widths' measured speeds; only among the vector widths the
+// processor has, up to max_width (0: no cap), so that the choice never changes a result
+// (widths 2, 4 and 8 give the same bits; width 1 gives qw_step's). qw_batch_new's width 0 is
+// qw_batch_width_for(n, 0). 1 only where no vector width runs within the cap (max_width 1):
+// flying one by one with qw_step is then the same and sooner.
+int qw_batch_width_for(int n, int max_width);
 
 // n vehicles of the compiled model m (copied: the caller's model may change or go) at lane
 // width `width` (0: qw_batch_width_for(n); else 1, 2, 4 or 8, which the processor must

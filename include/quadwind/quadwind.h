@@ -136,6 +136,11 @@ const char* qw_divergence_name(int code);
 const char* qw_divergence_code_name(int code);
 int qw_divergence_parse(const char* name);
 
+// the blade-flapping (flap) and drag parts of the aerodynamic force (0..2: earth NED, N) and
+// moment (3..5: body FRD, N m) at d's state and airspeed (what timeseries.csv logs); zero for
+// an effect that is off
+void qw_aero_parts(const qw_model* m, const qw_data* d, double flap[6], double drag[6]);
+
 // ---------------------------------------------------------------- statistics
 
 void qw_stats_init(qw_stats* s);
@@ -143,7 +148,7 @@ void qw_stats_init(qw_stats* s);
 // add the current sample of d if it lies in the model's window
 void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s);
 
-double qw_stat_std(const qw_stat* s);  // sample standard deviation
+double qw_stat_std(const qw_stat* s);  // sample standard deviation (one sample: 0; none: NaN)
 
 // ---------------------------------------------------------------- more headers
 // quadwind/wind.h   the wind field on its own (shear, gusts, turbulence, spectra)

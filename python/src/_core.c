@@ -1092,6 +1092,7 @@ typedef struct {
   // vehicles, used while every vehicle is at the same step and the models share (one model, or
 // models that differ only in what each vehicle may have of its own: qw_batch_compatible)
   int lanes;           // lane width asked (-1: the best; 0: never batched)
+  int lanes_cap;       // QUADWIND_LANES: a cap on the best width (0: none)
   int neng;            // engines (0: none)
   qw_batch* eng[QWPY_MAX_THREADS];
   int eng_lo[QWPY_MAX_THREADS + 1];  // engine w flies vehicles [eng_lo[w], eng_lo[w + 1])
@@ -1218,14 +1219,15 @@ static int eng_start(BatchObject* b, const uint64_t* seeds) {
   b->sync = 0;
   if (b->lanes == 0 || !b->share) return 0;
   // the best (lanes None) where no vector width runs: one by one, width 1's bits and sooner
-  if (b->lanes < 0 && qw_batch_width_for(b->n) == 1) return 0;
+  if (b->lanes < 0 && qw_batch_width_for(b->n, b->lanes_cap) == 1) return 0;
   int t = b->threads < b->n ? b->threads : b->n;
   if (b->neng != t) {
     eng_free(b);
     for (int w = 0; w < t; w++) {
       b->eng_lo[w] = (int)((long long)b->n * w / t);
       b->eng_lo[w + 1] = (int)((long long)b->n * (w + 1) / t);
-      const int lo = b->eng_lo[w], nw = b->eng_lo[w + 1] - lo, lanes = b->lanes < 0 ? 0 : b->lanes;
+      const int lo = b->eng_lo[w], nw = b->eng_lo[w + 1] - lo;
+      const int lanes = b->lanes < 0 ? qw_batch_width_for(nw, b->lanes_cap) : b->lanes;
       if (b->n_model == 1) {
         b->eng[w] = qw_batch_new(&b->models[0], nw, lanes, NULL, 0);
       } else {  // each vehicle its own model
@@ -1319,8 +1321,9 @@ static int Batch_init(BatchObject* self, PyObject* args, PyObject* kw) {
     }
     lanes = (int)l;
   } else {
-    const char* env = getenv("QUADWIND_LANES");
+    const char* env = getenv("QUADWIND_LANES");  // a cap on the lane width; 0: none
     if (env && *env && atoi(env) <= 0) lanes = 0;
+    self->lanes_cap = env && *env ? atoi(env) : 0;
   }
   if (self->data) {
     PyErr_SetString(PyExc_RuntimeError, "Batch is already initialised");

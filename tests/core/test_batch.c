@@ -337,12 +337,12 @@ static void test_reset_and_refusals(void** state) {
   uint64_t seeds[3] = {1, 2, 3};
   qw_batch* bt = qw_batch_new(&m, 3, 0, NULL, 0);
   assert_non_null(bt);
-  assert_int_equal(qw_batch_width(bt), qw_batch_width_for(3));
+  assert_int_equal(qw_batch_width(bt), qw_batch_width_for(3, 0));
   // the width chosen for a batch's size is never one that changes the arithmetic: a vector
   // width wherever the processor has one (4 and 8 give the same bits)
   int have = qw_batch_widths();
   for (int n = 1; n <= 70; n++) {
-    int w = qw_batch_width_for(n);
+    int w = qw_batch_width_for(n, 0);
     assert_true(have & (1 << w));
     if (have & (1 << 4 | 1 << 8)) assert_int_not_equal(w, 1);
   }

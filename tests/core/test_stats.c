@@ -33,9 +33,10 @@ static void test_stats_known_sequence(void** state) {
   assert_near(st.err_norm.max, 4.0 * sqrt(5.0), 1e-14);
   assert_near(st.t0, 1.0, 0.0);
   assert_near(st.t1, 3.0, 0.0);
-  // one sample: std 0 (not NaN)
+  // one sample: std 0 (not NaN); none: NaN (not a perfect hold)
   qw_stats one;
   qw_stats_init(&one);
+  assert_true(isnan(qw_stat_std(&one.pos_err[0])));
   d.time = 2.0;
   qw_stats_add(&m, &d, &one);
   assert_true(qw_stat_std(&one.pos_err[0]) == 0.0);
