@@ -353,24 +353,11 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
   m->derived.compiled = 0;  // until every check below has passed
   int n;
   const qw_param* tab = qw_params(&n);
-  for (int i = 0; i < n; i++) {
-    const qw_param* p = &tab[i];
-    for (int j = 0; j < p->count; j++) {
-      double v = qw_param_get_number(m, p, j);
-      if (!isfinite(v)) QW_FAIL(p->key, "%s must be a finite number", p->key);
-      if (p->type == QW_P_ENUM || p->type == QW_P_BOOL || p->type == QW_P_FLAGS) {
-        int k = 0;
-        while (p->names[k]) k++;
-        if (v < 0 || v >= k) QW_FAIL(p->key, "%s: invalid choice %g", p->key, v);
-        continue;
-      }
-      if (p->lo_open ? !(v > p->lo) : !(v >= p->lo))
-        QW_FAIL(p->key, "%s = %g must be %s %g%s%s", p->key, v, p->lo_open ? ">" : ">=", p->lo,
-             p->unit[0] ? " " : "", p->unit);
-      if (!(v <= p->hi))
-        QW_FAIL(p->key, "%s = %g must be <= %g%s%s", p->key, v, p->hi, p->unit[0] ? " " : "", p->unit);
+  for (int i = 0; i < n; i++)
+    if (qw_param_check(m, &tab[i], err, err_sz)) {
+      if (key) snprintf(key, key_sz, "%s", tab[i].key);
+      return -1;
     }
-  }
   qw_vehicle* v = &m->vehicle;
   qw_scenario* s = &m->scenario;
   qw_derived* der = &m->derived;

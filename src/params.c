@@ -361,6 +361,26 @@ int qw_param_set_text(qw_model* m, const qw_param* p, int idx, const char* text,
   return qw_param_set_number(m, p, idx, v, err, err_sz);
 }
 
+int qw_param_check(const qw_model* m, const qw_param* p, char* err, size_t err_sz) {
+  char none[1];
+  if (!err) err = none, err_sz = sizeof none;
+  for (int j = 0; j < p->count; j++) {
+    double v = qw_param_get_number(m, p, j);
+    if (!isfinite(v)) return snprintf(err, err_sz, "%s must be a finite number", p->key), -1;
+    if (p->type == QW_P_ENUM || p->type == QW_P_BOOL || p->type == QW_P_FLAGS) {
+      if (v < 0 || v >= n_names(p)) return snprintf(err, err_sz, "%s: invalid choice %g", p->key, v), -1;
+      continue;
+    }
+    if (p->lo_open ? !(v > p->lo) : !(v >= p->lo))
+      return snprintf(err, err_sz, "%s = %g must be %s %g%s%s", p->key, v, p->lo_open ? ">" : ">=",
+                      p->lo, p->unit[0] ? " " : "", p->unit), -1;
+    if (!(v <= p->hi))
+      return snprintf(err, err_sz, "%s = %g must be <= %g%s%s", p->key, v, p->hi,
+                      p->unit[0] ? " " : "", p->unit), -1;
+  }
+  return 0;
+}
+
 int qw_param_apply(qw_model* m, const char* assignment, char* err, size_t err_sz) {
   const char* eq = strchr(assignment, '=');
   if (!eq) {

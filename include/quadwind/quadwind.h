@@ -69,6 +69,10 @@ int qw_param_set_number(qw_model* m, const qw_param* p, int idx, double value,
 // read element idx of p as a number in p->unit (enums: their index)
 double qw_param_get_number(const qw_model* m, const qw_param* p, int idx);
 
+// p's values in m against the table's range of p (finite; a choice among its names; within
+// lo and hi): the check qw_model_compile makes first, with its message; 0 or -1
+int qw_param_check(const qw_model* m, const qw_param* p, char* err, size_t err_sz);
+
 // apply "key=value" (value may be "a,b,c" or "[a,b,c]" for arrays); 0 on success
 int qw_param_apply(qw_model* m, const char* assignment, char* err, size_t err_sz);
 
