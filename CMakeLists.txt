@@ -44,7 +44,7 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 set(QW_CORE_SOURCES
   src/rng.c src/rotation.c src/shear.c src/gust.c src/dryden_paper.c src/wind.c src/wind_compile.c
   src/turbulence.c src/turb_noise.c src/dryden_mil.c src/von_karman.c src/turb_params.c
-  src/aero.c src/mixer.c src/rigid_body.c src/integrator.c src/controller.c src/reference.c
+  src/aero.c src/mixer.c src/rigid_body.c src/reference.c
   src/linalg.c src/model.c src/params.c src/sim.c src/stats.c
   src/control.c src/control_se3.c src/control_indi.c src/sensors.c
   src/batch.c src/batch_params.c src/batch_w1.c src/batch_w2.c src/batch_w4.c src/batch_w8.c)

@@ -29,7 +29,7 @@ int main(void) {
     return 1;
   }
   printf("%d rotors, hover %.1f rad/s each, largest thrust %.1f N (weight %.1f N)\n",
-         m.derived.n_rotor, m.derived.omega_hover[0], m.derived.thrust_max, m.vehicle.mass * m.env.gravity);
+         m.derived.n_rotor, m.derived.omega_hover[0], m.derived.par.thrust_max, m.vehicle.mass * m.env.gravity);
 
   qw_data d;
   qw_stats st;

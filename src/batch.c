@@ -1,6 +1,7 @@
 // The batched step (include/quadwind/batch.h): the structure of arrays, the choice of lane
 // width, what every vehicle shares (computed here once per step), and the per-vehicle work
 // the kernels hand back to the scalar code. docs/performance.md, "Batched step".
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -62,110 +63,67 @@ static void kernel(qw_batch* b, const qb_cmd* c) {
 
 // ---------------------------------------------------------------- lanes and qw_data
 
-static void sensed_truth(qw_data* d);
-static void builtin_cmd(const qw_batch* b, int j, qw_data* d);
+// the rows a vehicle's qw_data fills: `count` rows from `row`, its doubles at `offset`
+typedef struct qb_map {
+  int row, count;
+  size_t offset;
+} qb_map;
 
-// vehicle j's controller rows from d: its output, the wrench, the loops' commands, the PIDs
-static void scatter_control(qw_batch* b, int j, const qw_data* d) {
-  for (int i = 0; i < QW_ROTOR_MAX; i++) qb_row(b, QB_OMEGA_CTRL + i)[j] = d->omega_ctrl[i];
-  for (int i = 0; i < 4; i++) qb_row(b, QB_U + i)[j] = d->u[i];
-  for (int i = 0; i < 3; i++) {
-    qb_row(b, QB_VEL_CMD + i)[j] = d->vel_cmd[i];
-    qb_row(b, QB_ATT_CMD + i)[j] = d->att_cmd[i];
-    qb_row(b, QB_RATE_CMD + i)[j] = d->rate_cmd[i];
-    const qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
-    for (int k = 0; k < 2; k++) {
-      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
-      qb_row(b, f)[j] = p[k]->integ;
-      qb_row(b, f + 1)[j] = p[k]->d_filt;
-      qb_row(b, f + 2)[j] = p[k]->prev;
-    }
-  }
-}
+#define QB_D(f) offsetof(qw_data, f)
+static const qb_map qb_maps[] = {
+    {QB_BODY, 13, QB_D(body)},
+    {QB_OMEGA, QW_ROTOR_MAX, QB_D(omega)},
+    {QB_OMEGA_CMD, QW_ROTOR_MAX, QB_D(omega_cmd)},
+    {QB_OMEGA_CTRL, QW_ROTOR_MAX, QB_D(omega_ctrl)},
+    {QB_EULER, 3, QB_D(euler)},
+    {QB_VPID, 3, QB_D(vel_pid[0])}, {QB_VPID + 3, 3, QB_D(vel_pid[1])}, {QB_VPID + 6, 3, QB_D(vel_pid[2])},
+    {QB_RPID, 3, QB_D(rate_pid[0])}, {QB_RPID + 3, 3, QB_D(rate_pid[1])}, {QB_RPID + 6, 3, QB_D(rate_pid[2])},
+    {QB_TRACE, 13, QB_D(trace)},
+    {QB_INDI, 6, QB_D(indi.rate_f)}, {QB_INDI + 6, 6, QB_D(indi.moment_f)},
+    {QB_SHEAR, 3, QB_D(wind.shear)},
+    {QB_GUST, 3, QB_D(wind.gust)},
+    {QB_HELD, 3, QB_D(wind_state.held)},
+    {QB_SPEED, 1, QB_D(wind_state.speed)},
+    {QB_H, 1, QB_D(wind_state.h)},
+    {QB_LOGH, 3, QB_D(wind_state.log_h)},
+    {QB_GDIST, QW_GUST_MAX, QB_D(wind_state.gust_dist)},
+    {QB_TURB, 3, QB_D(wind_state.turb.uvw)},
+    {QB_TEARTH, 3, QB_D(wind_state.turb.earth)},
+};
+_Static_assert(offsetof(qw_pid_state, integ) == 0 && offsetof(qw_pid_state, d_filt) == 8 &&
+                   offsetof(qw_pid_state, prev) == 16,
+               "qw_pid_state's doubles are qs_pid's");
 
-// vehicle j's rows from d
+// vehicle j's rows from d, and d from them (d holds the rest: its cold state)
 static void scatter(qw_batch* b, int j, const qw_data* d) {
-  const qw_model* m = &b->m;
-  const double* x = (const double*)&d->body;
-  for (int i = 0; i < 13; i++) qb_row(b, QB_POS + i)[j] = x[i];
-  for (int i = 0; i < QW_ROTOR_MAX; i++) {
-    qb_row(b, QB_OMEGA + i)[j] = d->omega[i];
-    qb_row(b, QB_OMEGA_CMD + i)[j] = d->omega_cmd[i];
+  for (size_t e = 0; e < sizeof qb_maps / sizeof qb_maps[0]; e++) {
+    const double* x = (const double*)((const char*)d + qb_maps[e].offset);
+    for (int k = 0; k < qb_maps[e].count; k++) qb_row(b, qb_maps[e].row + k)[j] = x[k];
   }
-  scatter_control(b, j, d);
-  for (int i = 0; i < 3; i++) {
-    qb_row(b, QB_EULER + i)[j] = d->euler[i];
-    qb_row(b, QB_SHEAR + i)[j] = d->wind.shear[i];
-    qb_row(b, QB_GUST + i)[j] = d->wind.gust[i];
-    qb_row(b, QB_HELD + i)[j] = d->wind_state.held[i];
-    qb_row(b, QB_LOGH + i)[j] = d->wind_state.log_h[i];
-    qb_row(b, QB_TURB + i)[j] = d->wind_state.turb.uvw[i];
-    qb_row(b, QB_TEARTH + i)[j] = d->wind_state.turb.earth[i];
-  }
-  qb_row(b, QB_SPEED)[j] = d->wind_state.speed;
-  qb_row(b, QB_H)[j] = d->wind_state.h;
-  for (int k = 0; k < QW_GUST_MAX; k++) qb_row(b, QB_GDIST + k)[j] = d->wind_state.gust_dist[k];
-  for (int k = 0; k < m->controller.delay; k++)
+  for (int k = 0; k < b->m.controller.delay; k++)
     for (int i = 0; i < QW_ROTOR_MAX; i++) qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j] = d->delay_line[k][i];
-  for (int k = 0; k < 3; k++)
-    for (int i = 0; i < 2; i++) {
-      qb_row(b, QB_INDI + 2 * k + i)[j] = d->indi.rate_f[k][i];
-      qb_row(b, QB_INDI + 6 + 2 * k + i)[j] = d->indi.moment_f[k][i];
-    }
   qb_rng_put(b, j, &d->rng);
 }
 
-// d from vehicle j's rows and what the batch shares (d holds the vehicle's cold state)
+static void sensed_truth(qw_data* d);
+static void builtin_cmd(const qw_batch* b, int j, qw_data* d);
+
 static void gather(const qw_batch* b, int j, qw_data* d) {
-  const qw_model* m = &b->m;
-  double* x = (double*)&d->body;
-  for (int i = 0; i < 13; i++) x[i] = qb_row(b, QB_POS + i)[j];
-  for (int i = 0; i < QW_ROTOR_MAX; i++) {
-    d->omega[i] = qb_row(b, QB_OMEGA + i)[j];
-    d->omega_cmd[i] = qb_row(b, QB_OMEGA_CMD + i)[j];
-    d->omega_ctrl[i] = qb_row(b, QB_OMEGA_CTRL + i)[j];
+  for (size_t e = 0; e < sizeof qb_maps / sizeof qb_maps[0]; e++) {
+    double* x = (double*)((char*)d + qb_maps[e].offset);
+    for (int k = 0; k < qb_maps[e].count; k++) x[k] = qb_row(b, qb_maps[e].row + k)[j];
   }
+  for (int k = 0; k < b->m.controller.delay; k++)
+    for (int i = 0; i < QW_ROTOR_MAX; i++) d->delay_line[k][i] = qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j];
+  qb_rng_get(b, j, &d->rng);
+  // what the batch shares
   for (int i = 0; i < 3; i++) {
-    d->euler[i] = qb_row(b, QB_EULER + i)[j];
-    qw_pid_state* p[2] = {&d->vel_pid[i], &d->rate_pid[i]};
-    for (int k = 0; k < 2; k++) {
-      int f = (k ? QB_RPID : QB_VPID) + 3 * i;
-      p[k]->integ = qb_row(b, f)[j];
-      p[k]->d_filt = qb_row(b, f + 1)[j];
-      p[k]->prev = qb_row(b, f + 2)[j];
-      p[k]->primed = k ? b->rpid_primed : b->vpid_primed;
-    }
-    d->vel_cmd[i] = qb_row(b, QB_VEL_CMD + i)[j];
-    d->att_cmd[i] = qb_row(b, QB_ATT_CMD + i)[j];
-    d->rate_cmd[i] = qb_row(b, QB_RATE_CMD + i)[j];
-    d->wind.shear[i] = qb_row(b, QB_SHEAR + i)[j];
-    d->wind.gust[i] = qb_row(b, QB_GUST + i)[j];
-    d->wind_state.held[i] = qb_row(b, QB_HELD + i)[j];
-    d->wind_state.log_h[i] = qb_row(b, QB_LOGH + i)[j];
-    d->wind_state.turb.uvw[i] = qb_row(b, QB_TURB + i)[j];
-    d->wind_state.turb.earth[i] = qb_row(b, QB_TEARTH + i)[j];
+    d->vel_pid[i].primed = b->vpid_primed;
+    d->rate_pid[i].primed = b->rpid_primed;
     d->ref_pos[i] = b->ref_pos[i];
     d->ref_vel[i] = b->ref_vel[i];
   }
-  for (int i = 0; i < 4; i++) d->u[i] = qb_row(b, QB_U + i)[j];
-  d->wind_state.speed = qb_row(b, QB_SPEED)[j];
-  d->wind_state.h = qb_row(b, QB_H)[j];
-  for (int k = 0; k < QW_GUST_MAX; k++) d->wind_state.gust_dist[k] = qb_row(b, QB_GDIST + k)[j];
-  for (int k = 0; k < m->controller.delay; k++)
-    for (int i = 0; i < QW_ROTOR_MAX; i++) d->delay_line[k][i] = qb_row(b, QB_DELAY + k * QW_ROTOR_MAX + i)[j];
-  if (b->indi_vec) {  // the filters from the rows; phi as qw_indi_rates computed it
-    for (int k = 0; k < 3; k++)
-      for (int i = 0; i < 2; i++) {
-        d->indi.rate_f[k][i] = qb_row(b, QB_INDI + 2 * k + i)[j];
-        d->indi.moment_f[k][i] = qb_row(b, QB_INDI + 6 + 2 * k + i)[j];
-      }
-    d->indi.primed = b->indi_primed;
-    if (b->indi_primed) {
-      const qw_indi_gains* g = &qb_model_of(b, j)->controller.indi;
-      qw_indi_filter_phi(g->f_cut, g->zeta, m->derived.ctrl_dt, d->indi.phi);
-    }
-  }
-  qb_rng_get(b, j, &d->rng);
+  d->indi.primed = b->indi_primed;
   d->delay_head = b->delay_head;
   d->wind_state.held_live = b->held_live;
   d->wind_state.turb.started = b->turb_started;
@@ -174,19 +132,19 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
   d->ctrl_count = b->ctrl_count;
   d->ctrl_due = b->ctrl_due;
   // the outputs the batch does not keep, as update_outputs forms them
-  int tu = d->wind_state.turb.started;
+  const int tu = d->wind_state.turb.started;
   for (int i = 0; i < 3; i++) {
     d->wind.turb[i] = tu ? d->wind_state.turb.earth[i] : 0.0;
     d->wind.turb_uvw[i] = tu ? d->wind_state.turb.uvw[i] : 0.0;
     d->wind.total[i] = d->wind.shear[i] + d->wind.gust[i] + d->wind.turb[i];
     d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
   }
-  if (!b->lane_sense) sensed_truth(d);  // with sensors, d's own (qb_lane_sense)
+  if (!b->lane_sense) sensed_truth(d);  // with sensors, d's own (lane_sense)
   if (b->cmd_kind == 1) builtin_cmd(b, j, d);
 }
 
 // the model's own controller's command at the last instant, as qw_step keeps it in d->cmd
-// (src/control.c, qw_control_builtin; checked and clamped, for SE(3)'s wrench)
+// (src/control.c, qw_control_run; checked and clamped, for SE(3)'s wrench)
 static void builtin_cmd(const qw_batch* b, int j, qw_data* d) {
   const qw_model* m = qb_model_of(b, j);
   qw_command* c = &d->cmd;
@@ -196,7 +154,7 @@ static void builtin_cmd(const qw_batch* b, int j, qw_data* d) {
     for (int i = 0; i < m->derived.n_rotor; i++) c->v[i] = qb_row(b, QB_OMEGA_CTRL + i)[j];
   } else if (m->controller.type == QW_CTRL_SE3) {
     c->level = QW_CMD_WRENCH;
-    for (int i = 0; i < 4; i++) c->v[i] = qb_row(b, QB_U + i)[j];
+    for (int i = 0; i < 4; i++) c->v[i] = qb_row(b, QB_TRACE + 9 + i)[j];
   } else {
     c->level = QW_CMD_POSITION;
     for (int i = 0; i < 3; i++) {
@@ -213,14 +171,6 @@ static void sensed_truth(qw_data* d) {
   d->sensed.body = d->body;
   for (int i = 0; i < 3; i++) d->sensed.euler[i] = d->euler[i];
   for (int i = 0; i < QW_ROTOR_MAX; i++) d->sensed.omega[i] = d->omega[i];
-}
-
-// vehicle j's body, Euler angles and rotor speeds into d
-static void gather_body(const qw_batch* b, int j, qw_data* d) {
-  double* x = (double*)&d->body;
-  for (int i = 0; i < 13; i++) x[i] = qb_row(b, QB_POS + i)[j];
-  for (int i = 0; i < 3; i++) d->euler[i] = qb_row(b, QB_EULER + i)[j];
-  for (int i = 0; i < b->m.derived.n_rotor; i++) d->omega[i] = qb_row(b, QB_OMEGA + i)[j];
 }
 
 static void stats_rows_init(qw_batch* b, int j) {
@@ -254,25 +204,24 @@ static const qw_data* init_of(const qw_batch* b, int j) {
   return &b->inits[j < b->n ? b->mi[j] : 0];
 }
 
+void qb_lane_pars(const qw_batch* b, int j, int width, const qw_step_par** lp) {
+  for (int l = 0; l < width; l++) lp[l] = &qb_model_of(b, j + l)->derived.par;
+}
+
 void qb_lane_turb(qw_batch* b, int j) {
   const qw_model* m = qb_model_of(b, j);
   qw_data* d = &b->lane[j];
   qw_turb_state* ts = &d->wind_state.turb;
   qb_rng_get(b, j, &d->rng);
-  if (ts->started) {
+  if (ts->started)
     qw_turb_step(m, ts, qb_row(b, QB_H)[j], qb_row(b, QB_SPEED)[j], m->scenario.dt, &d->rng);
-  } else {
-    qw_turb_start(m, ts, -qb_row(b, QB_POS + 2)[j], &d->rng);
-  }
+  else
+    qw_turb_start(m, ts, -qb_row(b, QB_BODY + 2)[j], &d->rng);
   qb_rng_put(b, j, &d->rng);
   for (int i = 0; i < 3; i++) {
     qb_row(b, QB_TURB + i)[j] = ts->uvw[i];
     qb_row(b, QB_TEARTH + i)[j] = ts->earth[i];
   }
-}
-
-void qb_lane_mixer(const qw_batch* b, int j, const double u[4], double* omega) {
-  qw_mixer_solve(qb_model_of(b, j), u, omega);
 }
 
 int qb_lane_check(qw_batch* b, int j, qw_command* c) {
@@ -281,15 +230,39 @@ int qb_lane_check(qw_batch* b, int j, qw_command* c) {
   return qw_control_check(qb_model_of(b, j), d, c);
 }
 
-// the sensors at the step's start (src/sim.c, qw_step1, and qw_step2's vel_prev)
+void qb_lane_benign(const qw_batch* b, int j, qw_cmd_level level, qw_command* q) {
+  const qw_model* m = qb_model_of(b, j);
+  memset(q, 0, sizeof *q);
+  q->level = level;
+  switch (level) {
+    case QW_CMD_ROTOR:
+      for (int i = 0; i < m->derived.n_rotor; i++) q->v[i] = m->derived.omega_hover[i];
+      break;
+    case QW_CMD_POSITION:
+      for (int i = 0; i < 3; i++) q->v[i] = b->ref_pos[i];
+      break;
+    case QW_CMD_VELOCITY:
+      break;
+    case QW_CMD_WRENCH:
+    case QW_CMD_RATES:
+    case QW_CMD_ATTITUDE:
+    case QW_CMD_LEVELS:
+      q->v[0] = m->vehicle.mass * m->env.gravity;
+      break;
+  }
+}
+
+// the sensors at the step's start (src/sim.c, qw_step1, and qw_step2's vel_prev), into the
+// rows the kernel's controller reads (batch_kernel.h, sensed)
 static void lane_sense(qw_batch* b, int j) {
   qw_data* d = &b->lane[j];
-  gather_body(b, j, d);
+  double* x = d->body.x;
+  for (int i = 0; i < 13; i++) x[i] = qb_row(b, QB_BODY + i)[j];
+  for (int i = 0; i < 3; i++) d->euler[i] = qb_row(b, QB_EULER + i)[j];
+  for (int i = 0; i < b->m.derived.n_rotor; i++) d->omega[i] = qb_row(b, QB_OMEGA + i)[j];
   qw_sensors_update(qb_model_of(b, j), d);
   for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
-  // the rows the kernel's controller reads (batch_kernel.h, ldy)
-  const double* y = (const double*)&d->sensed.body;
-  for (int i = 0; i < 13; i++) qb_row(b, QB_SENSE + i)[j] = y[i];
+  for (int i = 0; i < 13; i++) qb_row(b, QB_SENSE + i)[j] = d->sensed.body.x[i];
   for (int i = 0; i < 3; i++) qb_row(b, QB_SENSE + 13 + i)[j] = d->sensed.euler[i];
 }
 
@@ -329,62 +302,41 @@ static int vp_cmp(const void* a, const void* b) {
   return x->j < y->j ? -1 : x->j > y->j;
 }
 
-// the batch of n vehicles: of model `one`, or each of its own, ms[j]
-static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n, int width,
-                           char* err, size_t err_sz) {
-#define FAIL(...)                                 \
-  do {                                            \
-    if (err) snprintf(err, err_sz, __VA_ARGS__);  \
-    free(order);                                  \
-    qw_batch_free(b);                             \
-    return NULL;                                  \
-  } while (0)
-  qw_batch* b = NULL;
-  vp* order = NULL;
-  if (n < 1) FAIL("a batch needs at least one vehicle (got %d)", n);
+// the models of the batch: compiled, and every one compatible with vehicle 0's; a message
+// naming the first that is not
+static int check_models(const qw_model* one, const qw_model* const* ms, int n, char* err,
+                        size_t err_sz) {
+  if (n < 1) return snprintf(err, err_sz, "a batch needs at least one vehicle (got %d)", n), -1;
   for (int j = 0; j < n; j++) {
     const qw_model* mj = model_arg(one, ms, j);
     if (!mj || mj->derived.compiled != QW_COMPILED)
-      FAIL("vehicle %d: the model is not compiled (qw_model_compile)", j);
+      return snprintf(err, err_sz, "vehicle %d: the model is not compiled (qw_model_compile)", j), -1;
     if (j > 0 && mj != model_arg(one, ms, j - 1) && !qw_batch_compatible(model_arg(one, ms, 0), mj))
-      FAIL("vehicle %d: its model differs from vehicle 0's in more than the values a batch lets "
-           "each vehicle have (qw_batch_compatible)", j);
+      return snprintf(err, err_sz,
+                      "vehicle %d: its model differs from vehicle 0's in more than the values a batch "
+                      "lets each vehicle have (qw_batch_compatible)", j), -1;
   }
-  const qw_model* m = model_arg(one, ms, 0);
-  int widths = qw_batch_widths();
-  if (width == 0) width = qw_batch_width_for(n, 0);
-  if (width != 1 && width != 2 && width != 4 && width != 8) FAIL("lane width %d: 1, 2, 4 or 8", width);
-  if (!(widths & (1 << width))) FAIL("lane width %d: this processor or build does not run it", width);
-  b = calloc(1, sizeof *b);
-  if (!b) FAIL("out of memory");
-  b->m = *m;
-  b->n = n;
-  b->width = width;
-  b->np = (n + 7) / 8 * 8;  // every width's chunks end at np
-  b->nrows = QB_FIELDS + m->controller.delay * QW_ROTOR_MAX;
-  size_t bytes = (size_t)b->nrows * (size_t)b->np * sizeof(double);
-  b->soa = aligned_alloc(64, (bytes + 63) / 64 * 64);
-  b->lane = calloc((size_t)n, sizeof *b->lane);
-  b->res = calloc((size_t)n, sizeof *b->res);
-  b->mi = calloc((size_t)n, sizeof *b->mi);
-  order = calloc((size_t)n, sizeof *order);
-  if (!b->soa || !b->lane || !b->res || !b->mi || !order) FAIL("out of memory (%d vehicles)", n);
-  memset(b->soa, 0, bytes);
-  // the distinct models (by address), vehicle 0's first
+  return 0;
+}
+
+// the distinct models (by address), vehicle 0's first, into b->models and b->mi
+static int distinct_models(qw_batch* b, const qw_model* one, const qw_model* const* ms) {
+  const int n = b->n;
+  vp* order = calloc((size_t)n, sizeof *order);
+  if (!order) return -1;
   for (int j = 0; j < n; j++) order[j] = (vp){model_arg(one, ms, j), j};
   qsort(order, (size_t)n, sizeof *order, vp_cmp);
   int nm = 1;
   for (int j = 1; j < n; j++) nm += order[j].m != order[j - 1].m;
   b->models = calloc((size_t)nm, sizeof *b->models);
   b->inits = calloc((size_t)nm, sizeof *b->inits);
-  if (!b->models || !b->inits) FAIL("out of memory (%d models)", nm);
-  b->models[0] = *m;
+  if (!b->models || !b->inits) return free(order), -1;
+  b->models[0] = b->m;
   b->nmodels = 1;
   for (int a = 0; a < n;) {
-    int e = a + 1;
+    int e = a + 1, mine = 0;
     while (e < n && order[e].m == order[a].m) e++;
-    int mine = 0;
-    if (order[a].m != m) {
+    if (order[a].m != model_arg(one, ms, 0)) {
       mine = b->nmodels++;
       b->models[mine] = *order[a].m;
     }
@@ -392,33 +344,66 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
     a = e;
   }
   free(order);
-  order = NULL;
-  b->all_axes_identity = 1;
-  for (int k = 0; k < b->nmodels; k++) {
-    qw_reset(&b->models[k], &b->inits[k], 0);
-    if (!b->models[k].derived.turb_axes_identity) b->all_axes_identity = 0;
-    if (b->models[k].wind.shear.v_vertical != 0.0) b->any_v_vertical = 1;
-  }
+  for (int k = 0; k < b->nmodels; k++) qw_reset(&b->models[k], &b->inits[k], 0);
+  return 0;
+}
+
+// the lanes' values: one block for every chunk (one model), or one block a chunk
+static int fill_params(qw_batch* b) {
+  const size_t block = (size_t)b->width * sizeof(qw_step_par);
   b->par_each = b->nmodels > 1;
-  // the parameters: one block a chunk, each lane's own, or the one model's values
-  size_t blocks = b->par_each ? (size_t)(b->np / width) : 1, lanes = b->par_each ? (size_t)width : 1;
-  size_t pbytes = blocks * QP_COUNT * lanes * sizeof(double);
-  b->par = aligned_alloc(64, (pbytes + 63) / 64 * 64);
-  if (!b->par) FAIL("out of memory (%d vehicles)", n);
+  const size_t blocks = b->par_each ? (size_t)(b->np / b->width) : 1;
+  b->par = aligned_alloc(64, (blocks * block + 63) / 64 * 64);
+  if (!b->par) return -1;
   for (size_t c = 0; c < blocks; c++)
-    for (size_t l = 0; l < lanes; l++)
-      qb_params_fill(qb_model_of(b, (int)(c * lanes + l)), b->par + c * QP_COUNT * lanes + l, (int)lanes);
+    for (int l = 0; l < b->width; l++) {
+      const qw_step_par* p = &qb_model_of(b, b->par_each ? (int)c * b->width + l : 0)->derived.par;
+      qb_params_fill(p, b->par + c * block / sizeof(double), l, b->width);
+    }
+  return 0;
+}
+
+// the batch of n vehicles: of model `one`, or each of its own, ms[j]
+static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n, int width,
+                           char* err, size_t err_sz) {
+  char none[1];
+  if (!err) err = none, err_sz = sizeof none;
+  if (check_models(one, ms, n, err, err_sz)) return NULL;
+  const qw_model* m = model_arg(one, ms, 0);
+  if (width == 0) width = qw_batch_width_for(n, 0);
+  if (width != 1 && width != 2 && width != 4 && width != 8)
+    return snprintf(err, err_sz, "lane width %d: 1, 2, 4 or 8", width), NULL;
+  if (!(qw_batch_widths() & (1 << width)))
+    return snprintf(err, err_sz, "lane width %d: this processor or build does not run it", width), NULL;
+  qw_batch* b = calloc(1, sizeof *b);
+  if (!b) return snprintf(err, err_sz, "out of memory"), NULL;
+  b->m = *m;
+  b->n = n;
+  b->width = width;
+  b->np = (n + 7) / 8 * 8;  // every width's chunks end at np
+  b->nrows = QB_FIELDS + m->controller.delay * QW_ROTOR_MAX;
+  const size_t bytes = (size_t)b->nrows * (size_t)b->np * sizeof(double);
+  b->soa = aligned_alloc(64, (bytes + 63) / 64 * 64);
+  b->lane = calloc((size_t)n, sizeof *b->lane);
+  b->res = calloc((size_t)n, sizeof *b->res);
+  b->mi = calloc((size_t)n, sizeof *b->mi);
+  if (!b->soa || !b->lane || !b->res || !b->mi || distinct_models(b, one, ms) || fill_params(b)) {
+    qw_batch_free(b);
+    return snprintf(err, err_sz, "out of memory (%d vehicles)", n), NULL;
+  }
+  memset(b->soa, 0, bytes);
   const qw_turbulence* tb = &m->wind.turb;
   b->lane_sense = m->sensors.enabled;
-  b->indi_vec = m->controller.type == QW_CTRL_INDI;
   b->vector_turb = tb->enabled && tb->model == QW_TURB_DRYDEN_PAPER && tb->params == QW_TURB_PARAMS_EXPLICIT;
   uint64_t* seeds = calloc((size_t)n, sizeof *seeds);
-  if (!seeds) FAIL("out of memory");
+  if (!seeds) {
+    qw_batch_free(b);
+    return snprintf(err, err_sz, "out of memory"), NULL;
+  }
   for (int j = 0; j < n; j++) seeds[j] = (uint64_t)j;
   qw_batch_reset(b, seeds);
   free(seeds);
   return b;
-#undef FAIL
 }
 
 qw_batch* qw_batch_new(const qw_model* m, int n, int width, char* err, size_t err_sz) {
@@ -457,7 +442,7 @@ const qw_model* qw_batch_model_of(const qw_batch* b, int i) {
 }
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b) {
   return (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result) +
-         sizeof(*b->mi) + (b->par_each ? QP_COUNT * sizeof(double) : 0);
+         sizeof(*b->mi) + (b->par_each ? sizeof(qw_step_par) : 0);
 }
 double qw_batch_time(const qw_batch* b) { return b->time; }
 uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }
@@ -495,91 +480,53 @@ int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   return QW_OK;
 }
 
-// the time-domain gusts' values at t (0 before a gust's start)
-static void gusts_at(const qw_derived* der, double t, double* v) {
-  for (int k = 0; k < der->n_gust_time; k++) {
-    const qw_gust_packed* g = &der->gust_time[k];
-    v[k] = t >= g->t_start ? qw_gust_packed_at(g, t - g->t_start) : 0.0;
-  }
-}
-
-// each rk4 call's stage times t, t + h/2, t + h (src/integrator.c)
-static void stage_gusts(qw_batch* b, int call, double t, double h) {
-  const qw_derived* der = &b->m.derived;
-  gusts_at(der, t, b->gst[call][0]);
-  gusts_at(der, t + 0.5 * h, b->gst[call][1]);
-  gusts_at(der, t + h, b->gst[call][2]);
-}
-
-static int step(qw_batch* b, const qb_cmd* c) {
-  if (b->alive == 0) return 0;
+// what every vehicle shares this step, before the kernel (src/sim.c, qw_step1; src/wind.c)
+static void step_shared(qw_batch* b) {
   const qw_model* m = &b->m;
   const qw_scenario* s = &m->scenario;
-  const qw_derived* der = &m->derived;
-  // what every vehicle shares this step (src/sim.c, qw_step1; src/wind.c)
   b->ctrl_due = b->ctrl_count == 0;
   qw_reference(s, b->time, b->ref_pos, b->ref_vel);
-  if (m->controller.type == QW_CTRL_SE3 && b->ctrl_due)  // src/control_se3.c
-    for (int i = 0; i < 3; i++)
-      b->ref_acc[i] = s->ref_amp[i] != 0.0
-                          ? -s->ref_amp[i] * qw_sq(s->ref_omega[i]) * sin(s->ref_omega[i] * b->time + s->ref_phase[i])
-                          : 0.0;
-  double h = s->dt, t = b->time;
-  if (der->n_gust_time > 0) {
-    stage_gusts(b, 0, t, h);
-    if (s->integrator == QW_INT_RK4_RICH) {
-      stage_gusts(b, 1, t, 0.5 * h);
-      stage_gusts(b, 2, t + 0.5 * h, 0.5 * h);
-    }
-  }
+  if (m->controller.type == QW_CTRL_SE3 && b->ctrl_due) qw_reference_acc(s, b->time, b->ref_acc);
+  qs_wind_plan(m, b->time, s->dt, &b->plan);
   const double t1 = (double)(b->step + 1) * s->dt;
-  {
-    double gv[QW_GUST_MAX];
-    gusts_at(der, t1, gv);
-    for (int i = 0; i < 3; i++) b->gust_end[i] = 0.0;
-    for (int k = 0; k < der->n_gust_time; k++)
-      if (t1 >= der->gust_time[k].t_start)
-        for (int i = 0; i < 3; i++) b->gust_end[i] += gv[k] * der->gust_time[k].dir[i];
-  }
+  for (int i = 0; i < 3; i++) b->gust_end[i] = 0.0;
+  qw_time_gusts(m, t1, b->gust_end);
   const qw_turbulence* tb = &m->wind.turb;
   b->turb_live_end = tb->enabled && (b->turb_started || t1 >= tb->t_start - 1e-12);
-  double w0 = s->stats_t0, w1 = s->stats_t1;
+  const double w0 = s->stats_t0, w1 = s->stats_t1;
   b->stats_due = !(t1 < w0 - 1e-9 || (w1 > 0.0 && t1 > w1 + 1e-9));
   if (b->stats_due) {
     qw_reference(s, t1, b->stats_ref, NULL);
     b->stats_n_next = b->stats_n + 1.0;
   }
+}
 
-  if (b->lane_sense) {
-    const double* a = qb_row(b, QB_ALIVE);
-    for (int j = 0; j < b->n; j++)
-      if (a[j] != 0.0) lane_sense(b, j);
-  }
-  kernel(b, c);
-
-  // the shared state after the step
+// the shared state after the kernel
+static void step_after(qw_batch* b, const qb_cmd* c) {
+  const qw_model* m = &b->m;
+  const qw_derived* der = &m->derived;
   if (b->ctrl_due) {
     b->cmd_kind = c->v ? 2 : 1;
     for (int i = 0; i < 3; i++) {
       b->cmd_ref_pos[i] = b->ref_pos[i];
       b->cmd_ref_vel[i] = b->ref_vel[i];
     }
-    qw_cmd_level level = c->v                              ? c->level
-                         : s->kind == QW_SCN_OPEN_LOOP         ? QW_CMD_ROTOR
-                         : m->controller.type == QW_CTRL_SE3   ? QW_CMD_WRENCH
-                                                               : QW_CMD_POSITION;
+    const qw_cmd_level level = c->v                                   ? c->level
+                               : m->scenario.kind == QW_SCN_OPEN_LOOP ? QW_CMD_ROTOR
+                               : m->controller.type == QW_CTRL_SE3    ? QW_CMD_WRENCH
+                                                                      : QW_CMD_POSITION;
     if (level >= QW_CMD_VELOCITY) b->vpid_primed = 1;
     if (level >= QW_CMD_RATES) {
-      if (b->indi_vec) b->indi_primed = 1;
+      if (m->controller.type == QW_CTRL_INDI) b->indi_primed = 1;
       else b->rpid_primed = 1;
     }
     b->ctrl_count = der->ctrl_every;
   }
   b->ctrl_count--;
-  int k = m->controller.delay;
+  const int k = m->controller.delay;
   if (k > 0) b->delay_head = b->delay_head + 1 == k ? 0 : b->delay_head + 1;
   b->step++;
-  b->time = (double)b->step * s->dt;
+  b->time = (double)b->step * m->scenario.dt;
   b->turb_started = b->turb_live_end;
   if (b->turb_started || der->n_gust_dist > 0) {
     int live = b->turb_started;
@@ -592,6 +539,18 @@ static int step(qw_batch* b, const qb_cmd* c) {
     b->stats_t1 = b->time;
     b->stats_n = b->stats_n_next;
   }
+}
+
+static int step(qw_batch* b, const qb_cmd* c) {
+  if (b->alive == 0) return 0;
+  step_shared(b);
+  if (b->lane_sense) {
+    const double* a = qb_row(b, QB_ALIVE);
+    for (int j = 0; j < b->n; j++)
+      if (a[j] != 0.0) lane_sense(b, j);
+  }
+  kernel(b, c);
+  step_after(b, c);
   return b->alive;  // counted down by qb_lane_diverged
 }
 
@@ -602,8 +561,7 @@ int qw_batch_step(qw_batch* b) {
 
 int qw_batch_step_cmd(qw_batch* b, qw_cmd_level level, const double* cmd, size_t stride) {
   if (level < 0 || level >= QW_CMD_LEVELS || !cmd) return -1;
-  size_t need = level == QW_CMD_ROTOR ? (size_t)b->m.derived.n_rotor : level == QW_CMD_POSITION ? 7 : 4;
-  if (stride < need) return -1;
+  if (stride < (size_t)qw_cmd_level_values(&b->m, level)) return -1;
   qb_cmd c = {cmd, stride, level};
   return step(b, &c);
 }
@@ -631,17 +589,15 @@ int qw_batch_result_of(const qw_batch* b, int i, qw_batch_result* r) {
 }
 
 const double* qw_batch_row(const qw_batch* b, qw_batch_field f, int k) {
-  switch (f) {
-    case QW_BF_POS: return k >= 0 && k < 3 ? qb_row(b, QB_POS + k) : NULL;
-    case QW_BF_VEL: return k >= 0 && k < 3 ? qb_row(b, QB_VEL + k) : NULL;
-    case QW_BF_QUAT: return k >= 0 && k < 4 ? qb_row(b, QB_QUAT + k) : NULL;
-    case QW_BF_RATE: return k >= 0 && k < 3 ? qb_row(b, QB_RATE + k) : NULL;
-    case QW_BF_OMEGA: return k >= 0 && k < b->m.derived.n_rotor ? qb_row(b, QB_OMEGA + k) : NULL;
-    case QW_BF_EULER: return k >= 0 && k < 3 ? qb_row(b, QB_EULER + k) : NULL;
-    case QW_BF_ALIVE: return k == 0 ? qb_row(b, QB_ALIVE) : NULL;
-    case QW_BF_SHEAR: return k >= 0 && k < 3 ? qb_row(b, QB_SHEAR + k) : NULL;
-    case QW_BF_GUST: return k >= 0 && k < 3 ? qb_row(b, QB_GUST + k) : NULL;
-    case QW_BF_TURB: return k >= 0 && k < 3 ? qb_row(b, QB_TEARTH + k) : NULL;
-    default: return NULL;
-  }
+  static const struct {
+    int row, count;
+  } rows[QW_BF_COUNT] = {
+      [QW_BF_POS] = {QB_BODY, 3},   [QW_BF_VEL] = {QB_BODY + 3, 3},  [QW_BF_QUAT] = {QB_BODY + 6, 4},
+      [QW_BF_RATE] = {QB_BODY + 10, 3}, [QW_BF_OMEGA] = {QB_OMEGA, 0}, [QW_BF_EULER] = {QB_EULER, 3},
+      [QW_BF_ALIVE] = {QB_ALIVE, 1}, [QW_BF_SHEAR] = {QB_SHEAR, 3},  [QW_BF_GUST] = {QB_GUST, 3},
+      [QW_BF_TURB] = {QB_TEARTH, 3},
+  };
+  if (f < 0 || f >= QW_BF_COUNT) return NULL;
+  const int n = f == QW_BF_OMEGA ? b->m.derived.n_rotor : rows[f].count;
+  return k >= 0 && k < n ? qb_row(b, rows[f].row + k) : NULL;
 }

@@ -1,8 +1,9 @@
 // Incremental nonlinear dynamic inversion of the angular acceleration (Smeur, Chu and
-// de Croon 2016; docs/controllers.md, "INDI").
+// de Croon 2016; docs/controllers.md, "INDI"): the filter's transition, and the scalar entry
+// point of the stage qs_indi_rates (src/control_indi.h).
 #include <math.h>
 
-#include "internal.h"
+#include "control_indi.h"
 
 // transition phi = exp(A h) of the filter x' = A x + B u, A = [0 1; -wn^2 -2 zeta wn]
 // (closed form for every zeta; series near zeta = 1)
@@ -29,44 +30,9 @@ void qw_indi_filter_phi(double f_cut, double zeta, double h, double phi[2][2]) {
   phi[1][1] = e * (c - sg * s);
 }
 
-// one period of the filter on x = (value, derivative), input u held over the period
-static inline void filter_step(double phi[2][2], double x[2], double u) {
-  const double dx = x[0] - u, v = x[1];
-  x[0] = u + phi[0][0] * dx + phi[0][1] * v;
-  x[1] = phi[1][0] * dx + phi[1][1] * v;
-}
-
-// moments U2..U4 of the sensed rotor speeds: rows 1..3 of B times omega^2
-static void rotor_moments(const qw_model* m, const double* omega, double mo[3]) {
-  const qw_derived* der = &m->derived;
-  mo[0] = mo[1] = mo[2] = 0.0;
-  for (int i = 0; i < der->n_rotor; i++) {
-    const double w2 = omega[i] * omega[i];
-    for (int k = 0; k < 3; k++) mo[k] += der->mix[k + 1][i] * w2;
-  }
-}
-
 void qw_indi_rates(const qw_model* m, qw_data* d, const double* in, double* out) {
-  const qw_indi_gains* g = &m->controller.indi;
-  qw_indi_state* s = &d->indi;
-  const double* rate = d->sensed.rate;
-  double mo[3];
-  rotor_moments(m, d->sensed.omega, mo);
-  if (!s->primed) {  // start the filters at rest at the current sample
-    qw_indi_filter_phi(g->f_cut, g->zeta, m->derived.ctrl_dt, s->phi);
-    for (int k = 0; k < 3; k++) {
-      s->rate_f[k][0] = rate[k];
-      s->moment_f[k][0] = mo[k];
-      s->rate_f[k][1] = s->moment_f[k][1] = 0.0;
-    }
-    s->primed = 1;
-  }
-  out[0] = in[0];
-  for (int k = 0; k < 3; k++) {
-    filter_step(s->phi, s->rate_f[k], rate[k]);
-    filter_step(s->phi, s->moment_f[k], mo[k]);
-    d->rate_cmd[k] = in[k + 1];
-    const double alpha_cmd = g->k_rate[k] * (in[k + 1] - s->rate_f[k][0]);
-    out[k + 1] = s->moment_f[k][0] + m->vehicle.inertia[k] * (alpha_cmd - s->rate_f[k][1]);
-  }
+  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  const qs_loops L = {&d->sensed, d->vel_pid, d->rate_pid, &d->indi, &d->trace, 1, 1, d->indi.primed};
+  qs_indi_rates(&c, &L, in, out);
+  d->indi.primed = 1;
 }

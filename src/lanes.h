@@ -1,21 +1,52 @@
-// Lanes: QW_W doubles processed together by the batched step (src/batch_kernel.h) and the
-// vector maths (src/vmath.h). The includer defines QW_W (1, 4 or 8) and compiles with the
-// instruction set the width needs (batch_w4.c: AVX2, batch_w8.c: AVX-512F); the types are
-// GCC/Clang generic vectors, so the same source serves every width and every operation
-// but the few below is plain C arithmetic, rounded as the scalar code rounds it.
+// Lanes: the values the step's stages work on (docs/architecture.md, "One physics"). A
+// translation unit defines QW_W (1, 2, 4 or 8) before including this header; the stages
+// (aero.h, rigid_body.h, ...) are then compiled for that many vehicles at once:
+//   QW_W 1: vd is a plain double, vi an int mask (0 or 1), libm: the single-vehicle step
+//           (qw_step) and the batch's width 1, the same arithmetic and the same bits;
+//   QW_W 2, 4, 8: GCC/Clang generic vectors (masks -1 or 0), the batch's wider kernels
+//           (src/batch_w2.c, _w4.c with AVX2, _w8.c with AVX-512F), whose includer sets the
+//           instruction set.
+// Everything but the few operations below is plain C arithmetic, rounded lane by lane as the
+// scalar code rounds it. Masks are combined with & and |, negated with vnot (not ~).
 #ifndef QUADWIND_LANES_H
 #define QUADWIND_LANES_H
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
 
 #ifndef QW_W
-#error "define QW_W (1, 4 or 8) before including lanes.h"
+#define QW_W 1
 #endif
 #if QW_W != 1 && QW_W != 2 && QW_W != 4 && QW_W != 8
 #error "QW_W must be 1, 2, 4 or 8"
 #endif
+
+#if QW_W == 1
+
+typedef double vd;
+typedef int64_t vi;  // a mask: 0 or 1
+typedef uint64_t vu;
+
+#define QW_LANE(x, l) (*((void)(l), &(x)))  // lane l of x (an lvalue)
+
+static inline vd v1(double x) { return x; }
+static inline vi vi1(int64_t x) { return x; }
+static inline vd vload(const double* p) { return *p; }
+static inline void vstore(double* p, vd v) { *p = v; }
+static inline vd vsel(vi m, vd a, vd b) { return m ? a : b; }
+static inline vi visel(vi m, vi a, vi b) { return m ? a : b; }
+static inline int vany(vi m) { return m != 0; }
+static inline int vall(vi m) { return m != 0; }
+static inline vi vnot(vi m) { return !m; }
+static inline vd vabs(vd x) { return fabs(x); }
+static inline vd vcopysign(vd a, vd b) { return copysign(a, b); }
+static inline vd vsqrt(vd x) { return sqrt(x); }
+static inline vd vrint(vd x) { return rint(x); }
+static inline vi visfinite(vd x) { return fabs(x) <= DBL_MAX; }
+
+#else
 
 // the instruction set: the compiler's (-m flags, #pragma GCC target) or the includer's
 // QW_ISA_AVX512 / QW_ISA_AVX (src/batch_w8.c, batch_w4.c: clang's target attribute sets no macro)
@@ -32,6 +63,8 @@
 typedef double vd __attribute__((vector_size(8 * QW_W)));   // QW_W doubles
 typedef int64_t vi __attribute__((vector_size(8 * QW_W)));  // QW_W integers; masks: -1 or 0
 typedef uint64_t vu __attribute__((vector_size(8 * QW_W)));
+
+#define QW_LANE(x, l) ((x)[l])
 
 // every lane x (a broadcast: `(vd){0} + x` would add, and -0 + 0 is +0)
 static inline vd v1(double x) {
@@ -62,12 +95,6 @@ static inline vi vi1(int64_t x) {
 typedef double vd_u8 __attribute__((vector_size(8 * QW_W), aligned(8)));
 static inline vd vload(const double* p) { return *(const vd_u8*)p; }
 static inline void vstore(double* p, vd v) { *(vd_u8*)p = v; }
-static inline vi viload(const int64_t* p) {
-  vi v;
-  memcpy(&v, p, sizeof v);
-  return v;
-}
-static inline void vistore(int64_t* p, vi v) { memcpy(p, &v, sizeof v); }
 
 // m ? a : b, lane by lane (m from a comparison: -1 or 0)
 static inline vd vsel(vi m, vd a, vd b) {
@@ -103,19 +130,15 @@ static inline int vall(vi m) {
   return r != 0;
 #endif
 }
+static inline vi vnot(vi m) { return ~m; }
 
 static inline vd vabs(vd x) { return (vd)((vi)x & vi1(INT64_MAX)); }
 // |a| with the sign of b, as copysign
 static inline vd vcopysign(vd a, vd b) {
   return (vd)(((vi)a & vi1(INT64_MAX)) | ((vi)b & vi1(INT64_MIN)));
 }
-// as the scalar code's ternaries: a < b ? a : b, a > b ? a : b
-static inline vd vmin(vd a, vd b) { return vsel(a < b, a, b); }
-static inline vd vmax(vd a, vd b) { return vsel(a > b, a, b); }
-// qw_clamp(x, lo, hi): x < lo ? lo : (x > hi ? hi : x)
-static inline vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
 // finite: not NaN, not +-Inf
-static inline vi visfinite(vd x) { return vabs(x) <= v1(1.79769313486231570815e308); }
+static inline vi visfinite(vd x) { return vabs(x) <= v1(DBL_MAX); }
 
 // correctly rounded square root (IEEE), as sqrt()
 static inline vd vsqrt(vd x) {
@@ -136,6 +159,23 @@ static inline vd vrint(vd x) {
   const vd big = v1(4503599627370496.0);
   vd a = vabs(x), r = (a + big) - big;
   return vsel(a < big, vcopysign(r, x), x);
+}
+
+#endif
+
+// as the scalar code's ternaries: a < b ? a : b, a > b ? a : b
+static inline vd vmin(vd a, vd b) { return vsel(a < b, a, b); }
+static inline vd vmax(vd a, vd b) { return vsel(a > b, a, b); }
+// qw_clamp(x, lo, hi): x < lo ? lo : (x > hi ? hi : x)
+static inline vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
+
+// W consecutive rows' lanes: n rows of the batch's structure of arrays (stride doubles
+// apart, from p) into n lane values, and back (the stages' state structs are made of vd only)
+static inline void vload_rows(vd* x, const double* p, size_t stride, int n) {
+  for (int k = 0; k < n; k++) x[k] = vload(p + (size_t)k * stride);
+}
+static inline void vstore_rows(double* p, size_t stride, const vd* x, int n) {
+  for (int k = 0; k < n; k++) vstore(p + (size_t)k * stride, x[k]);
 }
 
 #endif

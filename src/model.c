@@ -193,8 +193,8 @@ static void place_preset(const qw_vehicle* v, qw_derived* der) {
     der->rotor_pos[i][2] = 0.0;
     der->rotor_c_thrust[i] = v->c_thrust;
     der->rotor_c_torque[i] = v->c_torque;
-    der->rotor_w2_lo[i] = v->omega_min * v->omega_min;
-    der->rotor_w2_hi[i] = v->omega_max * v->omega_max;
+    der->par.w2_lo[i] = v->omega_min * v->omega_min;
+    der->par.w2_hi[i] = v->omega_max * v->omega_max;
   }
 }
 
@@ -222,8 +222,8 @@ static int place_custom(const qw_vehicle* v, qw_derived* der, char* key, size_t 
       QW_FAIL(k, "%s: rotor %d's omega_min (%g rad/s) must be below its omega_max (%g rad/s)", k,
            i + 1, lo, hi);
     }
-    der->rotor_w2_lo[i] = lo * lo;
-    der->rotor_w2_hi[i] = hi * hi;
+    der->par.w2_lo[i] = lo * lo;
+    der->par.w2_hi[i] = hi * hi;
   }
   return 0;
 }
@@ -271,26 +271,26 @@ static int allocate(int n, double B[4][QW_ROTOR_MAX], double A[QW_ROTOR_MAX][4])
 // the largest moments (rate loop scaling), the largest thrust and the hover speeds
 static void limits(const qw_vehicle* v, double gravity, qw_derived* der) {
   const int n = der->n_rotor;
-  der->torque_max[0] = der->torque_max[1] = der->torque_max[2] = 0.0;
+  der->par.torque_max[0] = der->par.torque_max[1] = der->par.torque_max[2] = 0.0;
   double tmax = 0.0;
   for (int i = 0; i < n; i++) {
-    double dw2 = der->rotor_w2_hi[i] - der->rotor_w2_lo[i], ct = der->rotor_c_thrust[i];
-    der->torque_max[0] += 0.5 * fabs(der->rotor_pos[i][1]) * ct * dw2;
-    der->torque_max[1] += 0.5 * fabs(der->rotor_pos[i][0]) * ct * dw2;
-    der->torque_max[2] += 0.5 * der->rotor_c_torque[i] * dw2;
-    tmax += ct * der->rotor_w2_hi[i];
+    double dw2 = der->par.w2_hi[i] - der->par.w2_lo[i], ct = der->rotor_c_thrust[i];
+    der->par.torque_max[0] += 0.5 * fabs(der->rotor_pos[i][1]) * ct * dw2;
+    der->par.torque_max[1] += 0.5 * fabs(der->rotor_pos[i][0]) * ct * dw2;
+    der->par.torque_max[2] += 0.5 * der->rotor_c_torque[i] * dw2;
+    tmax += ct * der->par.w2_hi[i];
   }
   // a preset's identical rotors: n c_T omega_max^2 as one product (the sum may round
   // differently)
-  der->thrust_max = v->layout != QW_LAYOUT_CUSTOM ? n * v->c_thrust * v->omega_max * v->omega_max
+  der->par.thrust_max = v->layout != QW_LAYOUT_CUSTOM ? n * v->c_thrust * v->omega_max * v->omega_max
                                                  : tmax;
   // level hover: the allocation of (m g, 0, 0, 0); identical rotors of a symmetric layout
   // share it, sqrt(m g / (n c_T))
   double weight = v->mass * gravity;
   for (int i = 0; i < QW_ROTOR_MAX; i++) der->omega_hover[i] = 0.0;
   for (int i = 0; i < n; i++) {
-    double w2 = der->unmix[i][0] * weight;
-    der->omega_hover[i] = sqrt(qw_clamp(w2, der->rotor_w2_lo[i], der->rotor_w2_hi[i]));
+    double w2 = der->par.unmix[i][0] * weight;
+    der->omega_hover[i] = sqrt(qw_clamp(w2, der->par.w2_lo[i], der->par.w2_hi[i]));
   }
 }
 
@@ -299,8 +299,8 @@ static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, 
   for (int i = 0; i < QW_ROTOR_MAX; i++) {
     der->rotor_pos[i][0] = der->rotor_pos[i][1] = der->rotor_pos[i][2] = 0.0;
     der->rotor_spin[i] = der->rotor_c_thrust[i] = der->rotor_c_torque[i] = 0.0;
-    der->rotor_w2_lo[i] = der->rotor_w2_hi[i] = 0.0;
-    for (int k = 0; k < 4; k++) der->mix[k][i] = der->unmix[i][k] = 0.0;
+    der->par.w2_lo[i] = der->par.w2_hi[i] = 0.0;
+    for (int k = 0; k < 4; k++) der->par.mix[k][i] = der->par.unmix[i][k] = 0.0;
   }
   if (v->layout == QW_LAYOUT_CUSTOM) {
     if (place_custom(v, der, key, key_sz, err, err_sz)) return -1;
@@ -311,17 +311,17 @@ static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, 
   int spin_sum = 0;
   for (int i = 0; i < n; i++) {
     double ct = der->rotor_c_thrust[i];
-    der->mix[0][i] = ct;
-    der->mix[1][i] = -der->rotor_pos[i][1] * ct;  // roll: -y T
-    der->mix[2][i] = der->rotor_pos[i][0] * ct;   // pitch: x T
-    der->mix[3][i] = der->rotor_spin[i] * der->rotor_c_torque[i];  // yaw: reaction torque
+    der->par.mix[0][i] = ct;
+    der->par.mix[1][i] = -der->rotor_pos[i][1] * ct;  // roll: -y T
+    der->par.mix[2][i] = der->rotor_pos[i][0] * ct;   // pitch: x T
+    der->par.mix[3][i] = der->rotor_spin[i] * der->rotor_c_torque[i];  // yaw: reaction torque
     spin_sum += der->rotor_spin[i] > 0.0 ? 1 : -1;
   }
   // all one way: yaw only from unequal c_Q/c_T ratios, ill-conditioned however B's rank falls
   if (spin_sum == n || spin_sum == -n)
     QW_FAIL("vehicle.rotor1.spin", "vehicle.rotor1.spin .. vehicle.rotor%d.spin: every rotor turns "
          "the same way, so there is no yaw control", n);
-  if (allocate(n, der->mix, der->unmix)) {
+  if (allocate(n, der->par.mix, der->par.unmix)) {
     if (v->layout != QW_LAYOUT_CUSTOM)
       QW_FAIL("vehicle.layout", "vehicle.layout: the rotors cannot give independent thrust, roll, "
            "pitch and yaw");
@@ -329,10 +329,6 @@ static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, 
          "give independent thrust, roll, pitch and yaw (the effectiveness matrix has rank < 4)", n);
   }
   limits(v, gravity, der);
-  der->mixer_quad = n == 4;
-  for (int i = 1; i < n; i++)
-    der->mixer_quad &= der->rotor_w2_lo[i] == der->rotor_w2_lo[0] &&
-                       der->rotor_w2_hi[i] == der->rotor_w2_hi[0];
   return 0;
 }
 
@@ -347,6 +343,55 @@ static int steps_of(double hz, double dt, int* every) {
   if (r < 1.0 || r > 1e9 || fabs(k - r) > 1e-6 * r) return -1;
   *every = (int)r;
   return 0;
+}
+
+// the rest of what the step reads per vehicle (derived.par; QW_STEP_PAR_LIST): the
+// vehicle's, the controller's and the bounds' (the rotors' and the wind's are formed above)
+static void step_par(qw_model* m) {
+  const qw_vehicle* v = &m->vehicle;
+  const qw_controller* k = &m->controller;
+  const qw_scenario* s = &m->scenario;
+  qw_step_par* p = &m->derived.par;
+  p->mass = v->mass;
+  p->gravity = m->env.gravity;
+  for (int i = 0; i < 3; i++) p->inertia[i] = v->inertia[i];
+  p->neg_k_flap = -v->k_flap;
+  p->l_flap = v->l_flap;
+  p->neg_l_flap = -v->l_flap;
+  p->arm = v->arm;
+  for (int i = 0; i < QW_ROTOR_MAX; i++) {
+    p->omega_lo[i] = sqrt(p->w2_lo[i]);
+    p->omega_hi[i] = sqrt(p->w2_hi[i]);
+    p->open_loop_omega[i] = s->open_loop_omega[i];
+  }
+  for (int l = 0; l < 6; l++) {
+    const qw_pid* g = l < 3 ? &k->vel[l] : &k->rate[l - 3];
+    p->pid_kp[l] = g->kp;
+    p->pid_neg_kd[l] = -g->kd;
+    p->pid_ki[l] = g->ki;
+    p->pid_i_limit[l] = g->i_limit;
+    p->pid_out_limit[l] = g->out_limit;
+  }
+  for (int i = 0; i < 3; i++) {
+    p->pos_kp[i] = k->pos_kp[i];
+    p->vel_max[i] = k->vel_max[i];
+    p->att_kp[i] = k->att_kp[i];
+    p->rate_max[i] = k->rate_max[i];
+    p->se3_kx[i] = k->se3.kx[i];
+    p->se3_kv[i] = k->se3.kv[i];
+    p->se3_kr[i] = k->se3.kr[i];
+    p->se3_kw[i] = k->se3.kw[i];
+    p->indi_k[i] = k->indi.k_rate[i];
+  }
+  p->tilt_max = k->tilt_max;
+  p->ff_velocity = k->ff_velocity;
+  p->yaw_cmd = s->yaw_cmd;
+  p->cos_yaw = cos(s->yaw_cmd);
+  p->sin_yaw = sin(s->yaw_cmd);
+  qw_indi_filter_phi(k->indi.f_cut, k->indi.zeta, m->derived.ctrl_dt, p->indi_phi);
+  p->max_rate = s->max_rate;
+  p->max_pos_err2 = s->max_pos_error * s->max_pos_error;
+  p->ground_h = s->ground_h;
 }
 
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz) {
@@ -387,28 +432,28 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
          "(scenario.ground_h = %g m)", -s->init_pos[2], s->ground_h);
 
   if (rotors_compile(v, m->env.gravity, der, key, key_sz, err, err_sz)) return -1;
-  der->inv_mass = 1.0 / v->mass;
-  for (int i = 0; i < 3; i++) der->inv_inertia[i] = 1.0 / v->inertia[i];
+  der->par.inv_mass = 1.0 / v->mass;
+  for (int i = 0; i < 3; i++) der->par.inv_inertia[i] = 1.0 / v->inertia[i];
   for (int i = 0; i < der->n_rotor && s->kind == QW_SCN_OPEN_LOOP; i++)
-    if (s->open_loop_omega[i] > sqrt(der->rotor_w2_hi[i]))
+    if (s->open_loop_omega[i] > sqrt(der->par.w2_hi[i]))
       QW_FAIL("scenario.open_loop_omega", "scenario.open_loop_omega[%d] = %g is above rotor %d's "
-           "omega_max (%g)", i, s->open_loop_omega[i], i + 1, sqrt(der->rotor_w2_hi[i]));
+           "omega_max (%g)", i, s->open_loop_omega[i], i + 1, sqrt(der->par.w2_hi[i]));
   der->inv_dt = 1.0 / s->dt;
-  for (int i = 0; i < 3; i++) der->drag_k[i] = 0.5 * m->env.rho * v->c_drag[i] * v->area[i];
-  der->inertia_diff[0] = v->inertia[2] - v->inertia[1];
-  der->inertia_diff[1] = v->inertia[0] - v->inertia[2];
-  der->inertia_diff[2] = v->inertia[1] - v->inertia[0];
+  for (int i = 0; i < 3; i++) der->par.drag_k[i] = 0.5 * m->env.rho * v->c_drag[i] * v->area[i];
+  der->par.inertia_diff[0] = v->inertia[2] - v->inertia[1];
+  der->par.inertia_diff[1] = v->inertia[0] - v->inertia[2];
+  der->par.inertia_diff[2] = v->inertia[1] - v->inertia[0];
   der->ref_still = s->ref_amp[0] == 0.0 && s->ref_amp[1] == 0.0 && s->ref_amp[2] == 0.0;
-  der->motor_a = der->motor_mean = 0.0;
+  der->par.motor_a = der->par.motor_mean = 0.0;
   if (v->motor_tau > 0.0) {
     double r = s->dt / v->motor_tau;
-    der->motor_a = exp(-r);
-    der->motor_mean = (1.0 - der->motor_a) / r;
+    der->par.motor_a = exp(-r);
+    der->par.motor_mean = (1.0 - der->par.motor_a) / r;
   }
-  der->cos_max_tilt = cos(s->max_tilt);
-  if (s->kind != QW_SCN_OPEN_LOOP && der->thrust_max <= v->mass * m->env.gravity)
+  der->par.cos_max_tilt = cos(s->max_tilt);
+  if (s->kind != QW_SCN_OPEN_LOOP && der->par.thrust_max <= v->mass * m->env.gravity)
     QW_FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (the rotors "
-         "give at most %g N, the weight is %g N)", v->omega_max, der->thrust_max,
+         "give at most %g N, the weight is %g N)", v->omega_max, der->par.thrust_max,
          v->mass * m->env.gravity);
   // the wind's checks and derived fields (src/wind.c)
   if (qw_wind_compile(m, key, key_sz, err, err_sz)) return -1;
@@ -421,7 +466,8 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
          "whole number of steps", m->sensors.pos_rate, 1.0 / s->dt);
   der->ctrl_dt = der->ctrl_every * s->dt;
   der->ctrl_inv_dt = 1.0 / der->ctrl_dt;
-  der->d_alpha = m->controller.d_tau > 0.0 ? 1.0 - exp(-der->ctrl_dt / m->controller.d_tau) : 1.0;
+  der->par.d_alpha = m->controller.d_tau > 0.0 ? 1.0 - exp(-der->ctrl_dt / m->controller.d_tau) : 1.0;
+  step_par(m);
   der->compiled = QW_COMPILED;
   return 0;
 }

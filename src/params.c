@@ -39,12 +39,18 @@ static const char* const on_limit_names[] = {"clamp", "stop", NULL};
 #define UNPACK3(a, b, c) a, b, c
 #define EXPAND(r) UNPACK3 r
 
-#define D(k, f, n, unit, range, help) {k, QW_P_DOUBLE, OFF(f), n, NULL, unit, EXPAND(range), help}
-#define A(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help}
-#define B(k, f, help) {k, QW_P_BOOL, OFF(f), 1, bool_names, "", 0, 1, 0, help}
-#define E(k, f, names, help) {k, QW_P_ENUM, OFF(f), 1, names, "", EXPAND(ANY), help}
-#define F(k, f, names, help) {k, QW_P_FLAGS, OFF(f), 1, names, "", EXPAND(ANY), help}
-#define I(k, f, lo, hi, help) {k, QW_P_INT, OFF(f), 1, NULL, "", lo, hi, 0, help}
+// a parameter every vehicle of a batch shares; with V: one each may have of its own
+// (qw_batch_compatible, src/batch_params.c)
+#define D(k, f, n, unit, range, help) {k, QW_P_DOUBLE, OFF(f), n, NULL, unit, EXPAND(range), help, 0}
+#define A(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help, 0}
+#define B(k, f, help) {k, QW_P_BOOL, OFF(f), 1, bool_names, "", 0, 1, 0, help, 0}
+#define E(k, f, names, help) {k, QW_P_ENUM, OFF(f), 1, names, "", EXPAND(ANY), help, 0}
+#define F(k, f, names, help) {k, QW_P_FLAGS, OFF(f), 1, names, "", EXPAND(ANY), help, 0}
+#define I(k, f, lo, hi, help) {k, QW_P_INT, OFF(f), 1, NULL, "", lo, hi, 0, help, 0}
+#define VD(k, f, n, unit, range, help) {k, QW_P_DOUBLE, OFF(f), n, NULL, unit, EXPAND(range), help, 1}
+#define VA(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help, 1}
+#define VE(k, f, names, help) {k, QW_P_ENUM, OFF(f), 1, names, "", EXPAND(ANY), help, 1}
+#define VI(k, f, lo, hi, help) {k, QW_P_INT, OFF(f), 1, NULL, "", lo, hi, 0, help, 1}
 // one gust of the schedule: "wind.gust" (the first) or "wind.gust2" .. "wind.gust8"
 #define GUST(k, g)                                                                        \
   B(k ".enabled", g.enabled, "1-cosine gust on"),                                        \
@@ -58,11 +64,11 @@ static const char* const on_limit_names[] = {"clamp", "stop", NULL};
   D(k ".hold", g.hold, 1, "s or m", NNEG, "at the peak before the fall (with decay > 0)"), \
   D(k ".decay", g.decay, 1, "s or m", NNEG, "1-cosine fall length (0: stays at the peak)")
 #define PID(k, f)                                                                     \
-  D(k ".kp", f.kp, 1, "", NNEG, "proportional gain"),                                 \
-  D(k ".ki", f.ki, 1, "", NNEG, "integral gain"),                                     \
-  D(k ".kd", f.kd, 1, "", NNEG, "derivative gain"),                                   \
-  D(k ".i_limit", f.i_limit, 1, "", NNEG, "largest integral term, output units"),     \
-  D(k ".out_limit", f.out_limit, 1, "", POS, "largest output, output units")
+  VD(k ".kp", f.kp, 1, "", NNEG, "proportional gain"),                                \
+  VD(k ".ki", f.ki, 1, "", NNEG, "integral gain"),                                    \
+  VD(k ".kd", f.kd, 1, "", NNEG, "derivative gain"),                                  \
+  VD(k ".i_limit", f.i_limit, 1, "", NNEG, "largest integral term, output units"),    \
+  VD(k ".out_limit", f.out_limit, 1, "", POS, "largest output, output units")
 
 // one rotor of the custom layout: "vehicle.rotor1" .. "vehicle.rotor8"
 #define ROTOR(k, r)                                                                               \
@@ -74,18 +80,18 @@ static const char* const on_limit_names[] = {"clamp", "stop", NULL};
   D(k ".omega_max", r.omega_max, 1, "rad/s", RANGE(0.0, 1e5, 0), "custom layout: highest speed (0: vehicle.omega_max)")
 
 static const qw_param table[] = {
-    D("vehicle.mass", vehicle.mass, 1, "kg", RANGE(1e-3, 1e4, 0), "m"),
-    D("vehicle.arm", vehicle.arm, 1, "m", RANGE(1e-3, 100.0, 0), "d, arm length, centre to rotor: places the preset layouts; the drag moment's lever"),
-    D("vehicle.inertia", vehicle.inertia, 3, "kg m^2", RANGE(1e-7, 1e4, 0), "J_x, J_y, J_z"),
-    D("vehicle.k_flap", vehicle.k_flap, 1, "N/(m/s)", RANGE(0.0, 1e3, 0), "k, blade-flapping coefficient"),
-    D("vehicle.l_flap", vehicle.l_flap, 1, "m", RANGE(-100.0, 100.0, 0), "l, rotor plane to centre of mass along Z_b"),
-    D("vehicle.c_thrust", vehicle.c_thrust, 1, "N/(rad/s)^2", RANGE(1e-12, 1.0, 0), "c_T"),
-    D("vehicle.c_torque", vehicle.c_torque, 1, "N m/(rad/s)^2", RANGE(1e-14, 1.0, 0), "c_Q"),
-    D("vehicle.c_drag", vehicle.c_drag, 3, "", RANGE(0.0, 100.0, 0), "c_x, c_y, c_z"),
-    D("vehicle.area", vehicle.area, 3, "m^2", RANGE(0.0, 1e4, 0), "S_x, S_y, S_z"),
-    D("vehicle.omega_min", vehicle.omega_min, 1, "rad/s", RANGE(0.0, 1e5, 0), "lowest rotor speed"),
-    D("vehicle.omega_max", vehicle.omega_max, 1, "rad/s", RANGE(0.0, 1e5, 1), "highest rotor speed"),
-    D("vehicle.motor_tau", vehicle.motor_tau, 1, "s", RANGE(0.0, 10.0, 0), "rotor speed lag (0: none)"),
+    VD("vehicle.mass", vehicle.mass, 1, "kg", RANGE(1e-3, 1e4, 0), "m"),
+    VD("vehicle.arm", vehicle.arm, 1, "m", RANGE(1e-3, 100.0, 0), "d, arm length, centre to rotor: places the preset layouts; the drag moment's lever"),
+    VD("vehicle.inertia", vehicle.inertia, 3, "kg m^2", RANGE(1e-7, 1e4, 0), "J_x, J_y, J_z"),
+    VD("vehicle.k_flap", vehicle.k_flap, 1, "N/(m/s)", RANGE(0.0, 1e3, 0), "k, blade-flapping coefficient"),
+    VD("vehicle.l_flap", vehicle.l_flap, 1, "m", RANGE(-100.0, 100.0, 0), "l, rotor plane to centre of mass along Z_b"),
+    VD("vehicle.c_thrust", vehicle.c_thrust, 1, "N/(rad/s)^2", RANGE(1e-12, 1.0, 0), "c_T"),
+    VD("vehicle.c_torque", vehicle.c_torque, 1, "N m/(rad/s)^2", RANGE(1e-14, 1.0, 0), "c_Q"),
+    VD("vehicle.c_drag", vehicle.c_drag, 3, "", RANGE(0.0, 100.0, 0), "c_x, c_y, c_z"),
+    VD("vehicle.area", vehicle.area, 3, "m^2", RANGE(0.0, 1e4, 0), "S_x, S_y, S_z"),
+    VD("vehicle.omega_min", vehicle.omega_min, 1, "rad/s", RANGE(0.0, 1e5, 0), "lowest rotor speed"),
+    VD("vehicle.omega_max", vehicle.omega_max, 1, "rad/s", RANGE(0.0, 1e5, 1), "highest rotor speed"),
+    VD("vehicle.motor_tau", vehicle.motor_tau, 1, "s", RANGE(0.0, 10.0, 0), "rotor speed lag (0: none)"),
     E("vehicle.layout", vehicle.layout, layout_names, "rotor layout: plus, x (quads), hex, octo, x8 (coaxial) from arm; custom: vehicle.rotors and rotor1..8"),
     I("vehicle.rotors", vehicle.rotors, 1.0, 8.0, "custom layout: rotor count (at least 4 to fly)"),
     ROTOR("vehicle.rotor1", vehicle.rotor[0]),
@@ -97,18 +103,18 @@ static const qw_param table[] = {
     ROTOR("vehicle.rotor7", vehicle.rotor[6]),
     ROTOR("vehicle.rotor8", vehicle.rotor[7]),
 
-    D("env.rho", env.rho, 1, "kg/m^3", RANGE(0.0, 100.0, 1), "air density"),
-    D("env.gravity", env.gravity, 1, "m/s^2", RANGE(0.0, 1000.0, 1), "g"),
+    VD("env.rho", env.rho, 1, "kg/m^3", RANGE(0.0, 100.0, 1), "air density"),
+    VD("env.gravity", env.gravity, 1, "m/s^2", RANGE(0.0, 1000.0, 1), "g"),
 
     B("wind.shear.enabled", wind.shear.enabled, "mean wind (shear) on"),
     D("wind.shear.t_start", wind.shear.t_start, 1, "s", NNEG, "shear onset"),
-    D("wind.shear.v_ref", wind.shear.v_ref, 1, "m/s", RANGE(-200.0, 200.0, 0), "V'_wq, speed at h_ref"),
-    D("wind.shear.h_ref", wind.shear.h_ref, 1, "m", POS, "h', reference height"),
-    D("wind.shear.z0", wind.shear.z0, 1, "m", POS, "Z_0 (log law): 0.046 take-off/landing, 0.61 other"),
-    A("wind.shear.azimuth", wind.shear.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
+    VD("wind.shear.v_ref", wind.shear.v_ref, 1, "m/s", RANGE(-200.0, 200.0, 0), "V'_wq, speed at h_ref"),
+    VD("wind.shear.h_ref", wind.shear.h_ref, 1, "m", POS, "h', reference height"),
+    VD("wind.shear.z0", wind.shear.z0, 1, "m", POS, "Z_0 (log law): 0.046 take-off/landing, 0.61 other"),
+    VA("wind.shear.azimuth", wind.shear.azimuth, 1, "deg", ANY, "direction the air moves toward, from north"),
     E("wind.shear.profile", wind.shear.profile, shear_profile_names, "log law (z0) or power law (alpha)"),
-    D("wind.shear.alpha", wind.shear.alpha, 1, "", NNEG, "power-law exponent"),
-    D("wind.shear.v_vertical", wind.shear.v_vertical, 1, "m/s", ANY, "vertical mean wind (positive: air moving up)"),
+    VD("wind.shear.alpha", wind.shear.alpha, 1, "", NNEG, "power-law exponent"),
+    VD("wind.shear.v_vertical", wind.shear.v_vertical, 1, "m/s", ANY, "vertical mean wind (positive: air moving up)"),
 
     GUST("wind.gust", wind.gusts[0]),
     GUST("wind.gust2", wind.gusts[1]),
@@ -122,63 +128,63 @@ static const qw_param table[] = {
     B("wind.turbulence.enabled", wind.turb.enabled, "turbulence on"),
     E("wind.turbulence.model", wind.turb.model, qw_turb_model_names, "turbulence model"),
     D("wind.turbulence.t_start", wind.turb.t_start, 1, "s", NNEG, "turbulence onset"),
-    D("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", RANGE(0.0, 100.0, 0), "sigma_u, sigma_v, sigma_w (params explicit)"),
-    D("wind.turbulence.length", wind.turb.length, 3, "m", RANGE(0.0, 1e5, 1), "L_u, L_v, L_w, the model's convention (params explicit)"),
+    VD("wind.turbulence.sigma", wind.turb.sigma, 3, "m/s", RANGE(0.0, 100.0, 0), "sigma_u, sigma_v, sigma_w (params explicit)"),
+    VD("wind.turbulence.length", wind.turb.length, 3, "m", RANGE(0.0, 1e5, 1), "L_u, L_v, L_w, the model's convention (params explicit)"),
     E("wind.turbulence.speed", wind.turb.speed, turb_speed_names, "V: relative (to the mean wind) or fixed"),
-    D("wind.turbulence.v_floor", wind.turb.v_floor, 1, "m/s", POS, "lower bound on V"),
-    D("wind.turbulence.v_fixed", wind.turb.v_fixed, 1, "m/s", POS, "V when speed = fixed"),
+    VD("wind.turbulence.v_floor", wind.turb.v_floor, 1, "m/s", POS, "lower bound on V"),
+    VD("wind.turbulence.v_fixed", wind.turb.v_fixed, 1, "m/s", POS, "V when speed = fixed"),
     E("wind.turbulence.axes", wind.turb.axes, turb_axes_names, "u along the mean wind (mean-wind) or north (earth)"),
     E("wind.turbulence.params", wind.turb.params, turb_params_names, "sigma/length as given (explicit) or from the height (mil)"),
-    E("wind.turbulence.severity", wind.turb.severity, turb_severity_names, "mil: light, moderate, severe, custom (w20, poe_level), shear (W20 from the shear)"),
-    D("wind.turbulence.w20", wind.turb.w20, 1, "m/s", NNEG, "mil, custom: wind speed at 20 ft"),
-    I("wind.turbulence.poe_level", wind.turb.poe_level, 1.0, 7.0, "mil: probability-of-exceedance row, 1 (2e-1) .. 7 (1e-6)"),
-    D("wind.turbulence.h_min", wind.turb.h_min, 1, "m", POS, "mil: height floor of the formulas"),
+    VE("wind.turbulence.severity", wind.turb.severity, turb_severity_names, "mil: light, moderate, severe, custom (w20, poe_level), shear (W20 from the shear)"),
+    VD("wind.turbulence.w20", wind.turb.w20, 1, "m/s", NNEG, "mil, custom: wind speed at 20 ft"),
+    VI("wind.turbulence.poe_level", wind.turb.poe_level, 1.0, 7.0, "mil: probability-of-exceedance row, 1 (2e-1) .. 7 (1e-6)"),
+    VD("wind.turbulence.h_min", wind.turb.h_min, 1, "m", POS, "mil: height floor of the formulas"),
     B("wind.turbulence.rates", wind.turb.rates, "angular-rate turbulence p, q, r (generated, not applied)"),
-    D("wind.turbulence.span", wind.turb.span, 1, "m", POS, "b, span for p, q, r"),
-    D("wind.turbulence.v_tol", wind.turb.v_tol, 1, "", RANGE(0.0, 0.1, 0), "relative change of V dt that recomputes the discrete filters"),
+    VD("wind.turbulence.span", wind.turb.span, 1, "m", POS, "b, span for p, q, r"),
+    VD("wind.turbulence.v_tol", wind.turb.v_tol, 1, "", RANGE(0.0, 0.1, 0), "relative change of V dt that recomputes the discrete filters"),
 
     F("aero.case", aero.flapping, aero_case_names, "the paper's aero cases: sets aero.flapping and aero.drag"),
     B("aero.flapping", aero.flapping, "blade flapping on"),
     B("aero.drag", aero.drag, "aerodynamic drag on"),
     E("aero.drag_moment", aero.drag_moment, drag_moment_names, "drag moment: paper, signed or none"),
 
-    D("controller.pos_kp", controller.pos_kp, 3, "1/s", NNEG, "X, Y, Z position P gains"),
+    VD("controller.pos_kp", controller.pos_kp, 3, "1/s", NNEG, "X, Y, Z position P gains"),
     PID("controller.vel_x", controller.vel[0]),
     PID("controller.vel_y", controller.vel[1]),
     PID("controller.vel_z", controller.vel[2]),
-    D("controller.att_kp", controller.att_kp, 3, "1/s", NNEG, "roll, pitch, yaw angle P gains"),
+    VD("controller.att_kp", controller.att_kp, 3, "1/s", NNEG, "roll, pitch, yaw angle P gains"),
     PID("controller.rate_roll", controller.rate[0]),
     PID("controller.rate_pitch", controller.rate[1]),
     PID("controller.rate_yaw", controller.rate[2]),
     E("controller.tilt_unit", controller.tilt_unit, tilt_unit_names, "unit of the X/Y velocity PID output"),
-    D("controller.d_tau", controller.d_tau, 1, "s", NNEG, "derivative low-pass time constant"),
-    A("controller.tilt_max", controller.tilt_max, 1, "deg", RANGE(0.0, 89.0, 1), "tilt command limit"),
-    D("controller.vel_max", controller.vel_max, 3, "m/s", POS, "velocity command limits"),
-    A("controller.rate_max", controller.rate_max, 3, "deg/s", POS, "rate command limits"),
-    D("controller.ff_velocity", controller.ff_velocity, 1, "", RANGE(0.0, 1.0, 0), "reference velocity feed-forward (0: paper)"),
+    VD("controller.d_tau", controller.d_tau, 1, "s", NNEG, "derivative low-pass time constant"),
+    VA("controller.tilt_max", controller.tilt_max, 1, "deg", RANGE(0.0, 89.0, 1), "tilt command limit"),
+    VD("controller.vel_max", controller.vel_max, 3, "m/s", POS, "velocity command limits"),
+    VA("controller.rate_max", controller.rate_max, 3, "deg/s", POS, "rate command limits"),
+    VD("controller.ff_velocity", controller.ff_velocity, 1, "", RANGE(0.0, 1.0, 0), "reference velocity feed-forward (0: paper)"),
     E("controller.type", controller.type, ctrl_type_names, "what qw_step flies: cascade (the paper's), se3 (geometric) or indi"),
     D("controller.frequency", controller.frequency, 1, "Hz", RANGE(0.0, 1e6, 0), "controller instants per second (0: every step); must divide the step rate"),
     I("controller.delay", controller.delay, 0.0, 32.0, "steps from a command's computation to the rotors"),
     E("controller.on_limit", controller.on_limit, on_limit_names, "a command past the vehicle's limits: clamp (and count) or stop the run"),
     // geometric SE(3) tracking (src/control_se3.c)
-    D("controller.se3.kx", controller.se3.kx, 3, "1/s^2", NNEG, "se3: position gain per earth axis, per unit mass"),
-    D("controller.se3.kv", controller.se3.kv, 3, "1/s", NNEG, "se3: velocity gain per earth axis, per unit mass"),
-    D("controller.se3.kr", controller.se3.kr, 3, "1/s^2", NNEG, "se3: attitude gain per body axis, per unit inertia"),
-    D("controller.se3.kw", controller.se3.kw, 3, "1/s", NNEG, "se3: angular-rate gain per body axis, per unit inertia"),
+    VD("controller.se3.kx", controller.se3.kx, 3, "1/s^2", NNEG, "se3: position gain per earth axis, per unit mass"),
+    VD("controller.se3.kv", controller.se3.kv, 3, "1/s", NNEG, "se3: velocity gain per earth axis, per unit mass"),
+    VD("controller.se3.kr", controller.se3.kr, 3, "1/s^2", NNEG, "se3: attitude gain per body axis, per unit inertia"),
+    VD("controller.se3.kw", controller.se3.kw, 3, "1/s", NNEG, "se3: angular-rate gain per body axis, per unit inertia"),
     // INDI rate loop (src/control_indi.c)
-    D("controller.indi.k_rate", controller.indi.k_rate, 3, "1/s", NNEG, "indi: angular acceleration per rate error"),
-    D("controller.indi.f_cut", controller.indi.f_cut, 1, "Hz", POS, "indi: cut-off of the gyro and rotor-speed filter"),
-    D("controller.indi.zeta", controller.indi.zeta, 1, "", RANGE(0.1, 10.0, 0), "indi: damping ratio of that filter"),
+    VD("controller.indi.k_rate", controller.indi.k_rate, 3, "1/s", NNEG, "indi: angular acceleration per rate error"),
+    VD("controller.indi.f_cut", controller.indi.f_cut, 1, "Hz", POS, "indi: cut-off of the gyro and rotor-speed filter"),
+    VD("controller.indi.zeta", controller.indi.zeta, 1, "", RANGE(0.1, 10.0, 0), "indi: damping ratio of that filter"),
 
     // sensors (src/sensors.c)
     B("sensors.enabled", sensors.enabled, "the controller sees measurements (false: the true state)"),
-    D("sensors.gyro_noise", sensors.gyro_noise, 1, "rad/s/sqrt(Hz)", RANGE(0.0, 1.0, 0), "gyro white noise density"),
-    D("sensors.gyro_bias_walk", sensors.gyro_bias_walk, 1, "rad/s^2/sqrt(Hz)", RANGE(0.0, 1.0, 0), "gyro bias random walk"),
-    D("sensors.accel_noise", sensors.accel_noise, 1, "m/s^2/sqrt(Hz)", RANGE(0.0, 10.0, 0), "accelerometer white noise density"),
-    D("sensors.accel_bias_walk", sensors.accel_bias_walk, 1, "m/s^3/sqrt(Hz)", RANGE(0.0, 10.0, 0), "accelerometer bias random walk"),
-    A("sensors.att_noise", sensors.att_noise, 1, "deg", RANGE(0.0, 10.0, 0), "attitude estimate white noise per axis (standard deviation)"),
-    D("sensors.pos_noise", sensors.pos_noise, 1, "m", RANGE(0.0, 100.0, 0), "position fix noise per axis (standard deviation)"),
-    D("sensors.vel_noise", sensors.vel_noise, 1, "m/s", RANGE(0.0, 100.0, 0), "velocity fix noise per axis (standard deviation)"),
+    VD("sensors.gyro_noise", sensors.gyro_noise, 1, "rad/s/sqrt(Hz)", RANGE(0.0, 1.0, 0), "gyro white noise density"),
+    VD("sensors.gyro_bias_walk", sensors.gyro_bias_walk, 1, "rad/s^2/sqrt(Hz)", RANGE(0.0, 1.0, 0), "gyro bias random walk"),
+    VD("sensors.accel_noise", sensors.accel_noise, 1, "m/s^2/sqrt(Hz)", RANGE(0.0, 10.0, 0), "accelerometer white noise density"),
+    VD("sensors.accel_bias_walk", sensors.accel_bias_walk, 1, "m/s^3/sqrt(Hz)", RANGE(0.0, 10.0, 0), "accelerometer bias random walk"),
+    VA("sensors.att_noise", sensors.att_noise, 1, "deg", RANGE(0.0, 10.0, 0), "attitude estimate white noise per axis (standard deviation)"),
+    VD("sensors.pos_noise", sensors.pos_noise, 1, "m", RANGE(0.0, 100.0, 0), "position fix noise per axis (standard deviation)"),
+    VD("sensors.vel_noise", sensors.vel_noise, 1, "m/s", RANGE(0.0, 100.0, 0), "velocity fix noise per axis (standard deviation)"),
     D("sensors.pos_rate", sensors.pos_rate, 1, "Hz", RANGE(0.0, 1e6, 0), "position and velocity fixes per second (0: every step); must divide the step rate"),
 
     E("scenario.kind", scenario.kind, kind_names, "hover, track or open-loop"),
@@ -189,19 +195,19 @@ static const qw_param table[] = {
     D("scenario.ref_amp", scenario.ref_amp, 3, "m", RANGE(-1e6, 1e6, 0), "reference sine amplitude, earth NED"),
     D("scenario.ref_omega", scenario.ref_omega, 3, "rad/s", RANGE(-1e3, 1e3, 0), "reference sine frequency"),
     A("scenario.ref_phase", scenario.ref_phase, 3, "deg", RANGE(-1e4, 1e4, 0), "reference sine phase"),
-    A("scenario.yaw_cmd", scenario.yaw_cmd, 1, "deg", RANGE(-720.0, 720.0, 0), "yaw command"),
-    D("scenario.init_pos", scenario.init_pos, 3, "m", RANGE(-1e6, 1e6, 0), "initial position, earth NED"),
-    D("scenario.init_vel", scenario.init_vel, 3, "m/s", RANGE(-1e3, 1e3, 0), "initial velocity, earth NED"),
-    A("scenario.init_euler", scenario.init_euler, 3, "deg", RANGE(-180.0, 180.0, 0), "initial roll, pitch, yaw"),
-    A("scenario.init_rates", scenario.init_rates, 3, "deg/s", RANGE(-1e5, 1e5, 0), "initial p, q, r"),
-    D("scenario.open_loop_omega", scenario.open_loop_omega, QW_ROTOR_MAX, "rad/s", RANGE(0.0, 1e5, 0), "rotor speeds in open-loop mode (a shorter list: rotors 1..len)"),
+    VA("scenario.yaw_cmd", scenario.yaw_cmd, 1, "deg", RANGE(-720.0, 720.0, 0), "yaw command"),
+    VD("scenario.init_pos", scenario.init_pos, 3, "m", RANGE(-1e6, 1e6, 0), "initial position, earth NED"),
+    VD("scenario.init_vel", scenario.init_vel, 3, "m/s", RANGE(-1e3, 1e3, 0), "initial velocity, earth NED"),
+    VA("scenario.init_euler", scenario.init_euler, 3, "deg", RANGE(-180.0, 180.0, 0), "initial roll, pitch, yaw"),
+    VA("scenario.init_rates", scenario.init_rates, 3, "deg/s", RANGE(-1e5, 1e5, 0), "initial p, q, r"),
+    VD("scenario.open_loop_omega", scenario.open_loop_omega, QW_ROTOR_MAX, "rad/s", RANGE(0.0, 1e5, 0), "rotor speeds in open-loop mode (a shorter list: rotors 1..len)"),
     D("scenario.stats_t0", scenario.stats_t0, 1, "s", NNEG, "statistics window start"),
     D("scenario.stats_t1", scenario.stats_t1, 1, "s", NNEG, "statistics window end (0: end of run)"),
     D("scenario.log_rate", scenario.log_rate, 1, "Hz", NNEG, "time series rate (0: none)"),
-    A("scenario.max_tilt", scenario.max_tilt, 1, "deg", RANGE(0.0, 180.0, 1), "divergence: tilt bound"),
-    D("scenario.max_pos_error", scenario.max_pos_error, 1, "m", POS, "divergence: position error bound"),
-    A("scenario.max_rate", scenario.max_rate, 1, "deg/s", POS, "divergence: body rate bound"),
-    D("scenario.ground_h", scenario.ground_h, 1, "m", ANY, "divergence: the ground, height"),
+    VA("scenario.max_tilt", scenario.max_tilt, 1, "deg", RANGE(0.0, 180.0, 1), "divergence: tilt bound"),
+    VD("scenario.max_pos_error", scenario.max_pos_error, 1, "m", POS, "divergence: position error bound"),
+    VA("scenario.max_rate", scenario.max_rate, 1, "deg/s", POS, "divergence: body rate bound"),
+    VD("scenario.ground_h", scenario.ground_h, 1, "m", ANY, "divergence: the ground, height"),
 };
 
 int qw_aero_set_case(qw_aero* a, const char* name) {

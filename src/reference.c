@@ -16,3 +16,10 @@ void qw_reference(const qw_scenario* s, double t, double pos[3], double vel[3]) 
     }
   }
 }
+
+void qw_reference_acc(const qw_scenario* s, double t, double acc[3]) {
+  for (int i = 0; i < 3; i++)
+    acc[i] = s->ref_amp[i] != 0.0
+                 ? -s->ref_amp[i] * qw_sq(s->ref_omega[i]) * sin(s->ref_omega[i] * t + s->ref_phase[i])
+                 : 0.0;
+}

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "internal.h"
+#include "rotation.h"
 
 void qw_dcm_earth_to_body(double roll, double pitch, double yaw, double R[3][3]) {
   double cg = cos(roll), sg = sin(roll);
@@ -29,6 +30,6 @@ void qw_quat_from_euler(double roll, double pitch, double yaw, double q[4]) {
   q[3] = cr * cp * sy - sr * sp * cy;
 }
 
-void qw_quat_to_euler(const double q[4], double e[3]) { qw_euler_of_quat(q, e); }
+void qw_quat_to_euler(const double q[4], double e[3]) { qs_euler(q, e); }
 
-void qw_quat_to_dcm(const double q[4], double R[3][3]) { qw_dcm_of_quat(q, R); }
+void qw_quat_to_dcm(const double q[4], double R[3][3]) { qs_dcm(q, R); }

@@ -1,14 +1,20 @@
-// One step: sensors and reference (qw_step1); controller, rotors, integration,
-// turbulence, outputs, divergence checks (qw_step2) (docs/model.md, "Time step").
+// One step of one vehicle: sensors and reference (qw_step1); controller, rotors, integration,
+// turbulence, outputs, divergence checks (qw_step2) (docs/model.md, "Time step"). The
+// single-vehicle driver of the step's stages (src/stage.h): its state is qw_data itself;
+// the batch's kernel (src/batch_kernel.h) drives the same stages over its rows.
 #include <math.h>
 #include <string.h>
 
-#include "internal.h"
+#include "control.h"
+#include "integrator.h"
+#include "sim_stage.h"
+#include "wind_stage.h"
 
 _Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
+_Static_assert(sizeof(qw_ctl_trace) == 13 * sizeof(double), "qw_ctl_trace: 13 doubles");
 
 static void update_outputs(const qw_model* m, qw_data* d) {
-  qw_euler_of_quat(d->body.quat, d->euler);
+  qs_euler(d->body.quat, d->euler);
   qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
 }
@@ -47,26 +53,6 @@ int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   return QW_OK;
 }
 
-static int check(const qw_model* m, const qw_data* d) {
-  const qw_scenario* s = &m->scenario;
-  // x 0.0 is NaN exactly when x is not finite: one test for the state
-  const double* x = (const double*)&d->body;
-  double z = x[0] * 0.0;
-  for (int i = 1; i < 13; i++) z += x[i] * 0.0;
-  if (z != z) return QW_DIV_NONFINITE;
-  // tilt of the body z axis from the vertical: cos = R[2][2] = 1 - 2(x^2 + y^2)
-  const double* q = d->body.quat;
-  double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
-  if (c < m->derived.cos_max_tilt) return QW_DIV_TILT;
-  double e2 = 0.0;
-  for (int i = 0; i < 3; i++) e2 += qw_sq(d->body.pos[i] - d->ref_pos[i]);
-  if (s->kind != QW_SCN_OPEN_LOOP && e2 > s->max_pos_error * s->max_pos_error) return QW_DIV_POSITION;
-  for (int i = 0; i < 3; i++)
-    if (fabs(d->body.rate[i]) > s->max_rate) return QW_DIV_RATE;
-  if (-d->body.pos[2] <= s->ground_h) return QW_DIV_GROUND;
-  return QW_OK;
-}
-
 int qw_step1(const qw_model* m, qw_data* d) {
   if (d->diverged) return d->diverged;
   d->ctrl_due = d->ctrl_count == 0;
@@ -82,55 +68,47 @@ int qw_step1(const qw_model* m, qw_data* d) {
   return QW_OK;
 }
 
-int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
-  const qw_scenario* s = &m->scenario;
-  if (d->diverged) return d->diverged;
-  const int n = m->derived.n_rotor;
-  if (d->ctrl_due) {
-    if (!cmd) {
-      qw_control_builtin(m, d, &d->cmd);
-      cmd = &d->cmd;
-    }
-    int r = qw_control_apply(m, d, cmd);
-    if (r) return d->diverged = r;
-    d->ctrl_count = m->derived.ctrl_every;
-  }
-  d->ctrl_count--;
-  // rotors: with a lag, the step is flown on the mean of the exact first-order
-  // response over the step, and omega ends the step at the response's end value
-  double w_step[QW_ROTOR_MAX];
-  const double* w_fly = d->omega;  // the speeds the step is flown on
-  if (n == 4 && m->controller.delay == 0 && !(m->vehicle.motor_tau > 0.0)) {
+// the rotors, the wind's V and the integration of one step, then the step's end
+static void fly(const qw_model* m, qw_data* d) {
+  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  double w_buf[QW_ROTOR_MAX];
+  const double* w_fly = d->omega;
+  if (m->derived.n_rotor == 4 && m->controller.delay == 0 && !(m->vehicle.motor_tau > 0.0)) {
     // the quad without delay or lag (the paper's): the controller's speeds commanded and
     // applied in one copy
     for (int i = 0; i < 4; i++) d->omega[i] = d->omega_cmd[i] = d->omega_ctrl[i];
   } else {
     qw_control_delay(m, d);
-    if (m->vehicle.motor_tau > 0.0) {
-      const double a = m->derived.motor_a, mean = m->derived.motor_mean;
-      for (int i = 0; i < n; i++) {
-        double e = d->omega[i] - d->omega_cmd[i];
-        w_step[i] = d->omega_cmd[i] + e * mean;
-        d->omega[i] = d->omega_cmd[i] + e * a;
-      }
-      w_fly = w_step;
-    } else {
-      for (int i = 0; i < n; i++) d->omega[i] = d->omega_cmd[i];
-    }
+    w_fly = qs_rotor_lag(&c, d->omega_cmd, d->omega, w_buf);
   }
-
-  // the wind's V (speed relative to the mean wind) at the start of the step (src/wind.c)
+  // the wind's V (speed relative to the mean wind) and the log cache at the step's start
   qw_wind_prepare(m, d);
-
   for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
-  qw_integrate(m, d, w_fly, &d->body);
+  qs_wplan plan;
+  qs_wind_plan(m, d->time, m->scenario.dt, &plan);
+  const qw_wind_state* ws = &d->wind_state;
+  qs_step_in in = {.lc = ws->log_h, .held = ws->held, .held_live = ws->held_live, .plan = &plan};
+  qs_rotor_wrench(&c, w_fly, in.U);
+  qs_integrate(&c, &in, d->body.x);
   d->step++;
-  d->time = (double)d->step * s->dt;
-
+  d->time = (double)d->step * m->scenario.dt;
   // distance-domain gusts, turbulence filters or their onset (src/wind.c)
   qw_wind_advance(m, d);
   update_outputs(m, d);
-  d->diverged = check(m, d);
+}
+
+int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
+  if (d->diverged) return d->diverged;
+  if (d->ctrl_due) {
+    int r = qw_control_run(m, d, cmd);
+    if (r) return d->diverged = r;
+    d->ctrl_count = m->derived.ctrl_every;
+  }
+  d->ctrl_count--;
+  fly(m, d);
+  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  vi code = QW_OK;
+  if (qs_diverged(&c, d->body.x, d->ref_pos, &code)) d->diverged = (int)code;
   return d->diverged;
 }
 

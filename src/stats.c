@@ -1,7 +1,7 @@
 // Running statistics over the window (Welford), no per-step storage.
 #include <math.h>
 
-#include "internal.h"
+#include "sim_stage.h"
 
 static void stat_init(qw_stat* s) {
   s->n = s->mean = s->m2 = 0.0;
@@ -11,11 +11,7 @@ static void stat_init(qw_stat* s) {
 
 static void stat_add(qw_stat* s, double x) {
   s->n += 1.0;
-  double dlt = x - s->mean;
-  s->mean += dlt / s->n;
-  s->m2 += dlt * (x - s->mean);
-  if (x < s->min) s->min = x;
-  if (x > s->max) s->max = x;
+  qs_stat_add(&s->mean, &s->m2, &s->min, &s->max, x, s->n, 1);
 }
 
 // one sample: 0; none: NaN (a run that ended before its window is not a perfect hold)
@@ -37,15 +33,13 @@ void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s) {
   if (t < t0 - 1e-9 || (t1 > 0.0 && t > t1 + 1e-9)) return;
   if (s->err_norm.n == 0.0) s->t0 = t;
   s->t1 = t;
-  double e2 = 0.0;
   // the command at time t (the controller's ref_pos is one step old)
-  double ref[3];
+  double ref[3], xs[7];
   qw_reference(&m->scenario, t, ref, NULL);
+  qs_stat_sample(d->body.x, d->euler, ref, xs);
   for (int i = 0; i < 3; i++) {
-    double e = d->body.pos[i] - ref[i];
-    stat_add(&s->pos_err[i], e);
-    stat_add(&s->euler[i], d->euler[i]);
-    e2 += e * e;
+    stat_add(&s->pos_err[i], xs[i]);
+    stat_add(&s->euler[i], xs[3 + i]);
   }
-  stat_add(&s->err_norm, sqrt(e2));
+  stat_add(&s->err_norm, xs[6]);
 }

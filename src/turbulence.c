@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "wind_internal.h"
+#include "wind_stage.h"
 
 #define NX QW_TURB_NX
 
@@ -109,12 +110,16 @@ static void build_filters(qw_turb_model model, const double beta[3], int ch0, in
 void qw_turb_compile(qw_model* m) {
   const qw_turbulence* tb = &m->wind.turb;
   qw_derived* der = &m->derived;
-  qw_turb_variance(tb, der->turb_var);
+  qw_step_par* p = &der->par;
+  qw_turb_variance(tb, p->turb_var);
+  for (int i = 0; i < 3; i++) p->turb_tau_l[i] = (i == 0 ? 1.0 : 2.0 / 3.0) * tb->length[i];
+  p->v_floor = tb->v_floor;
+  p->v_fixed = tb->v_fixed;
   double az = tb->axes == QW_TURB_AXES_EARTH ? 0.0 : m->wind.shear.azimuth;
   double ca = cos(az), sa = sin(az);
   double R[3][3] = {{ca, -sa, 0.0}, {sa, ca, 0.0}, {0.0, 0.0, 1.0}};
-  memcpy(der->turb_axes, R, sizeof R);
-  der->turb_axes_identity = ca == 1.0 && sa == 0.0;
+  memcpy(p->turb_axes, R, sizeof R);
+  p->turb_identity = ca == 1.0 && sa == 0.0 ? 1.0 : 0.0;
   der->turb_p_scale = 4.0 * tb->span / QW_PI;
   memset(der->turb_filter, 0, sizeof der->turb_filter);
   if (tb->model == QW_TURB_DRYDEN_PAPER) return;
@@ -122,7 +127,7 @@ void qw_turb_compile(qw_model* m) {
   qw_turb_filter_lengths(tb->model, tb->length, lf);
   if (tb->rates) qw_turb_rate_betas(tb->span, lf, beta);
   build_filters(tb->model, beta, 0, 3, der->turb_filter);
-  for (int i = 0; i < 3; i++) der->turb_var[i] = der->turb_filter[i].var[0] * tb->sigma[i] * tb->sigma[i];
+  for (int i = 0; i < 3; i++) p->turb_var[i] = der->turb_filter[i].var[0] * tb->sigma[i] * tb->sigma[i];
 }
 
 // ---------------------------------------------------------------- the run's turbulence
@@ -203,13 +208,9 @@ static void discretise(const qw_model* m, qw_turb_state* ts, double ds) {
   ts->n_discretise++;
 }
 
-// the turbulence axes to earth NED
+// the turbulence axes to earth NED (src/wind_stage.h)
 static inline void rotate(const qw_model* m, qw_turb_state* ts) {
-  if (m->derived.turb_axes_identity) {
-    for (int i = 0; i < 3; i++) ts->earth[i] = ts->uvw[i];
-  } else {
-    qw_mat_vec(m->derived.turb_axes, ts->uvw, ts->earth);
-  }
+  qs_turb_earth(&m->derived.par, ts->uvw, ts->earth);
 }
 
 // outputs from the filter states (at the onset; qw_turb_step forms them as it steps)
@@ -296,7 +297,7 @@ void qw_turb_step(const qw_model* m, qw_turb_state* ts, double h, double v, doub
   update_params(m, ts, h);
   if (tb->model == QW_TURB_DRYDEN_PAPER) {
     if (tb->params == QW_TURB_PARAMS_EXPLICIT) {
-      qw_turb_advance(m, v, dt, ts->uvw, r);  // the core's step, bit for bit
+      qw_turb_advance(m, v, dt, ts->uvw, r);  // the step's own (the batch's vector path)
     } else {
       qw_dryden_paper_step(ts, v, dt, r);
     }

@@ -63,15 +63,15 @@
 
 #if QW_W == 1
 
-static inline vd qv_exp(vd x) { return (vd){exp(x[0])}; }
-static inline vd qv_log(vd x) { return (vd){log(x[0])}; }
-static inline vd qv_atan2(vd y, vd x) { return (vd){atan2(y[0], x[0])}; }
-static inline vd qv_asin(vd x) { return (vd){asin(x[0])}; }
-static inline vd qv_sin(vd x) { return (vd){sin(x[0])}; }
-static inline vd qv_cos(vd x) { return (vd){cos(x[0])}; }
+static inline vd qv_exp(vd x) { return exp(x); }
+static inline vd qv_log(vd x) { return log(x); }
+static inline vd qv_atan2(vd y, vd x) { return atan2(y, x); }
+static inline vd qv_asin(vd x) { return asin(x); }
+static inline vd qv_sin(vd x) { return sin(x); }
+static inline vd qv_cos(vd x) { return cos(x); }
 static inline void qv_sincos(vd x, vd* s, vd* c) {
-  *s = (vd){sin(x[0])};
-  *c = (vd){cos(x[0])};
+  *s = sin(x);
+  *c = cos(x);
 }
 
 #else

@@ -12,9 +12,9 @@
 #ifndef QUADWIND_VRNG_H
 #define QUADWIND_VRNG_H
 
-#ifndef QUADWIND_VMATH_H
-#error "include lanes.h and vmath.h before vrng.h"
-#endif
+#include "lanes.h"
+#include "vmath.h"
+#include "quadwind/util.h"
 
 // the generators of QW_W lanes: xoshiro256**'s four words, the spare normal and whether it
 // is held (1.0 or 0.0), as qw_rng's s, spare and has_spare
@@ -22,6 +22,27 @@ typedef struct qv_rng {
   vu s[4];
   vd spare, has;
 } qv_rng;
+
+#if QW_W == 1
+
+// width 1: the scalar generator itself (src/rng.c), three calls
+static inline int qv_rng_normal3(qv_rng* g, vi fly, vd eta[3]) {
+  if (!fly) {
+    eta[0] = eta[1] = eta[2] = 0.0;
+    return 1;
+  }
+  qw_rng r;
+  for (int k = 0; k < 4; k++) r.s[k] = g->s[k];
+  r.spare = g->spare;
+  r.has_spare = g->has != 0.0;
+  for (int k = 0; k < 3; k++) eta[k] = qw_rng_normal(&r);
+  for (int k = 0; k < 4; k++) g->s[k] = r.s[k];
+  g->spare = r.spare;
+  g->has = r.has_spare ? 1.0 : 0.0;
+  return 1;
+}
+
+#else
 
 static inline vu qv_rotl_(vu x, int k) { return (x << k) | (x >> (64 - k)); }
 
@@ -111,5 +132,7 @@ static inline int qv_rng_normal3(qv_rng* g, vi fly, vd eta[3]) {
   }
   return 1;
 }
+
+#endif  // QW_W
 
 #endif

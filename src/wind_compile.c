@@ -97,12 +97,17 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
   }
 
   // shear
-  der->ln_z0 = log(w->shear.z0);
-  der->ln_h_ref_z0 = log(w->shear.h_ref / w->shear.z0);
-  der->ln_h_ref = log(w->shear.h_ref);
-  der->shear_dir[0] = cos(w->shear.azimuth);
-  der->shear_dir[1] = sin(w->shear.azimuth);
-  der->shear_dir[2] = 0.0;
+  qw_step_par* p = &der->par;
+  p->v_ref = w->shear.v_ref;
+  p->alpha = w->shear.alpha;
+  p->z0 = w->shear.z0;
+  p->ln_z0 = log(w->shear.z0);
+  p->ln_h_ref_z0 = log(w->shear.h_ref / w->shear.z0);
+  p->ln_h_ref = log(w->shear.h_ref);
+  p->v_vertical = w->shear.v_vertical != 0.0 ? w->shear.v_vertical : 0.0;  // x - +0 is x
+  p->shear_dir[0] = cos(w->shear.azimuth);
+  p->shear_dir[1] = sin(w->shear.azimuth);
+  p->shear_dir[2] = 0.0;
 
   // gusts: the enabled ones packed by form, as the pipeline reads them
   der->n_gust_time = der->n_gust_dist = 0;

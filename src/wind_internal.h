@@ -10,45 +10,6 @@
 #define QW_FT 0.3048   // m per ft
 #define QW_KT 0.514444 // m/s per knot (1852 m / 3600 s)
 
-// ---------------------------------------------------------------- shear and gusts
-
-// the log a shear profile takes at height h (m): ln(h/Z0) for the log law (power 0),
-// ln(h/h') for the power law (power 1); ctx is the caller's (the logs' source)
-typedef double (*qw_shear_log_fn)(const void* ctx, const qw_shear* s, double h, int power);
-
-// the shear profile's horizontal speed (m/s) at height h (m), docs/wind.md "Wind shear":
-// the one evaluator, for qw_shear_speed (logs taken on the spot) and the pipeline's stages
-// (logs from the compiled model and the step's cache). ln_h_ref_z0 = ln(h'/Z0). The log
-// is taken only above the profile's floor; ln is inlined where the caller passes a constant.
-static inline double qw_shear_eval(const qw_shear* s, double h, double ln_h_ref_z0,
-                                   qw_shear_log_fn ln, const void* ctx) {
-  if (s->profile == QW_SHEAR_POWER) {
-    if (h <= 0.0) return 0.0;
-    return s->v_ref * exp(s->alpha * ln(ctx, s, h, 1));
-  }
-  if (h <= s->z0) return 0.0;
-  return s->v_ref * ln(ctx, s, h, 0) / ln_h_ref_z0;
-}
-
-// the 1-cosine gust profile at x (time or distance since its start): rise over
-// `rise`, hold at v_peak, optional 1-cosine fall over `decay` (0: none); the one
-// evaluator of docs/wind.md "Gusts" (qw_gust_shape and the pipeline's packed gusts)
-static inline double qw_one_cosine(double v_peak, double rise, double hold, double decay,
-                                   double x) {
-  if (x < 0.0) return 0.0;
-  if (x <= rise) return 0.5 * v_peak * (1.0 - cos(QW_PI * x / rise));
-  if (decay <= 0.0) return v_peak;
-  double y = x - rise - hold;
-  if (y <= 0.0) return v_peak;
-  if (y >= decay) return 0.0;
-  return 0.5 * v_peak * (1.0 + cos(QW_PI * y / decay));
-}
-
-// a packed gust at x since its start
-static inline double qw_gust_packed_at(const qw_gust_packed* g, double x) {
-  return qw_one_cosine(g->v_peak, g->rise, g->hold, g->decay, x);
-}
-
 // ---------------------------------------------------------------- turbulence
 
 // normalised transfer function of channel ch of a standard model: H(z) = k N(z) / D(z)

@@ -49,6 +49,8 @@ typedef struct qw_param {
   double lo, hi;           // allowed range, in unit (checked by qw_model_compile)
   int lo_open;             // 1: value must be > lo, 0: >= lo
   const char* help;
+  int own;                 // 1: the vehicles of a batch may each have their own value
+                           // (qw_batch_compatible); 0: they share it
 } qw_param;
 
 // the table of all parameters, and its length

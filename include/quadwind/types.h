@@ -372,48 +372,106 @@ typedef struct qw_gust_packed {
   int index;         // its place in the schedule, qw_wind.gusts
 } qw_gust_packed;
 
+// the values the step reads for one vehicle, formed by qw_model_compile into derived.par:
+// the one list of them, as X(name, dims) (dims empty for one value). The vehicles of a batch
+// may each have their own (include/quadwind/batch.h); what every vehicle shares, the step
+// reads from the model itself. Units SI; frames as named.
+#define QW_STEP_PAR_LIST(X)                                                                  \
+  /* vehicle and body */                                                                    \
+  X(mass, )                          /* m, kg */                                            \
+  X(inv_mass, )                      /* 1/m, 1/kg */                                        \
+  X(gravity, )                       /* g, m/s^2 */                                         \
+  X(inertia, [3])                    /* J_x, J_y, J_z, kg m^2 */                            \
+  X(inv_inertia, [3])                /* 1/J, 1/(kg m^2) */                                  \
+  X(inertia_diff, [3])               /* J_z - J_y, J_x - J_z, J_y - J_x, kg m^2 */          \
+  X(neg_k_flap, )                    /* -k, N/(m/s) */                                      \
+  X(l_flap, )                        /* l, m */                                             \
+  X(neg_l_flap, )                    /* -l, m */                                            \
+  X(drag_k, [3])                     /* 1/2 rho c_drag area per earth axis, kg/m */         \
+  X(arm, )                           /* d, the drag moment's lever, m */                    \
+  /* rotors */                                                                              \
+  X(mix, [4][QW_ROTOR_MAX])          /* effectiveness B: [U1 .. U4] = B [w1^2 .. wn^2] */   \
+  X(unmix, [QW_ROTOR_MAX][4])        /* allocation: B^-1 (n = 4), B^T (B B^T)^-1 */         \
+  X(w2_lo, [QW_ROTOR_MAX])           /* omega_min^2 of each rotor, (rad/s)^2 */             \
+  X(w2_hi, [QW_ROTOR_MAX])           /* omega_max^2 of each rotor, (rad/s)^2 */             \
+  X(omega_lo, [QW_ROTOR_MAX])        /* omega_min of each rotor, rad/s */                   \
+  X(omega_hi, [QW_ROTOR_MAX])        /* omega_max of each rotor, rad/s */                   \
+  X(torque_max, [3])                 /* largest roll, pitch, yaw moment, N m */             \
+  X(thrust_max, )                    /* sum of c_T omega_max^2, N */                        \
+  X(motor_a, )                       /* rotor lag over a step, exp(-dt/tau) */              \
+  X(motor_mean, )                    /* the lag's mean over the step, (1 - a) tau/dt */     \
+  X(open_loop_omega, [QW_ROTOR_MAX]) /* scenario.open_loop_omega, rad/s */                  \
+  /* mean wind */                                                                           \
+  X(v_ref, )                         /* V'_wq, m/s */                                       \
+  X(alpha, )                         /* power-law exponent */                               \
+  X(z0, )                            /* Z_0, m */                                           \
+  X(ln_z0, )                         /* ln(Z0) */                                           \
+  X(ln_h_ref, )                      /* ln(h') */                                           \
+  X(ln_h_ref_z0, )                   /* ln(h'/Z0) */                                        \
+  X(v_vertical, )                    /* vertical mean wind, up, m/s (+0 for none) */        \
+  X(shear_dir, [3])                  /* unit vector, earth NED */                           \
+  /* turbulence (the paper's filters with explicit sigma and length) */                     \
+  X(turb_tau_l, [3])                 /* T_i V: L_u, 2/3 L_v, 2/3 L_w, m */                  \
+  X(turb_var, [3])                   /* stationary variance of each axis, (m/s)^2 */        \
+  X(turb_axes, [3][3])               /* turbulence axes (columns u, v, w) in earth NED */   \
+  X(turb_identity, )                 /* 1: turb_axes is the identity, else 0 */             \
+  X(v_floor, )                       /* lower bound on V, m/s */                            \
+  X(v_fixed, )                       /* V when speed = fixed, m/s */                        \
+  /* controller: PID loops velocity x, y, z, rate p, q, r */                                \
+  X(pid_kp, [6])                     /* proportional gain */                                \
+  X(pid_neg_kd, [6])                 /* -derivative gain */                                 \
+  X(pid_ki, [6])                     /* integral gain */                                    \
+  X(pid_i_limit, [6])                /* largest integral term, output units */              \
+  X(pid_out_limit, [6])              /* largest output, output units */                     \
+  X(d_alpha, )                       /* derivative low-pass gain, 1 - exp(-ctrl_dt/d_tau) */ \
+  X(pos_kp, [3])                     /* position P, 1/s */                                  \
+  X(vel_max, [3])                    /* velocity command limits, m/s */                     \
+  X(att_kp, [3])                     /* attitude P, 1/s */                                  \
+  X(rate_max, [3])                   /* rate command limits, rad/s */                       \
+  X(tilt_max, )                      /* tilt command limit, rad */                          \
+  X(ff_velocity, )                   /* reference velocity feed-forward, 1 or 0 */          \
+  X(yaw_cmd, )                       /* scenario.yaw_cmd, rad */                            \
+  X(cos_yaw, )                       /* its cosine */                                       \
+  X(sin_yaw, )                       /* its sine */                                         \
+  X(se3_kx, [3])                     /* controller.se3, per unit mass or inertia */         \
+  X(se3_kv, [3])                                                                            \
+  X(se3_kr, [3])                                                                            \
+  X(se3_kw, [3])                                                                            \
+  X(indi_phi, [2][2])                /* INDI filter transition over a controller period */  \
+  X(indi_k, [3])                     /* controller.indi.k_rate, 1/s */                      \
+  /* divergence bounds */                                                                   \
+  X(max_rate, )                      /* rad/s */                                            \
+  X(cos_max_tilt, )                  /* cos(scenario.max_tilt) */                           \
+  X(max_pos_err2, )                  /* scenario.max_pos_error^2, m^2 */                    \
+  X(ground_h, )                      /* m */
+
+#define QW_STEP_PAR_FIELD_(name, dims) double name dims;
+typedef struct qw_step_par {
+  QW_STEP_PAR_LIST(QW_STEP_PAR_FIELD_)
+} qw_step_par;
+#undef QW_STEP_PAR_FIELD_
+
 // derived quantities filled by qw_model_compile (do not set by hand)
 typedef struct qw_derived {
+  qw_step_par par;          // what the step reads per vehicle (QW_STEP_PAR_LIST)
   int n_rotor;              // rotors in use, 4..QW_ROTOR_MAX
-  int mixer_quad;           // 4 rotors with the same limits (the mixer's fast path)
   double rotor_pos[QW_ROTOR_MAX][3];  // rotor hub, body FRD, m
   double rotor_spin[QW_ROTOR_MAX];    // +1: turns counter-clockwise seen from above, -1: clockwise
   double rotor_c_thrust[QW_ROTOR_MAX];  // c_T of each rotor, N/(rad/s)^2
   double rotor_c_torque[QW_ROTOR_MAX];  // c_Q of each rotor, N m/(rad/s)^2
-  double rotor_w2_lo[QW_ROTOR_MAX];     // omega_min^2 of each rotor, (rad/s)^2
-  double rotor_w2_hi[QW_ROTOR_MAX];     // omega_max^2 of each rotor, (rad/s)^2
-  double mix[4][QW_ROTOR_MAX];    // effectiveness B: [U1 U2 U3 U4] = B [w1^2 .. wn^2]
-  double unmix[QW_ROTOR_MAX][4];  // allocation: B^-1 (n = 4), B^T (B B^T)^-1 (n > 4)
-  double torque_max[3];     // largest roll, pitch, yaw moment, N m
   double omega_hover[QW_ROTOR_MAX];  // each rotor's speed in a level hover, rad/s
-  double ln_h_ref_z0;       // ln(h'/Z0)
-  double ln_z0;             // ln(Z0)
-  double turb_var[3];       // stationary variance of each turbulence axis (explicit sigma), (m/s)^2
-  double d_alpha;           // derivative low-pass gain per controller instant, 1 - exp(-ctrl_dt/d_tau)
-  double thrust_max;        // sum of c_T omega_max^2 over the rotors, N
-  double inv_mass;          // 1/m, 1/kg
-  double inv_inertia[3];    // 1/J_x, 1/J_y, 1/J_z
   double inv_dt;            // 1/dt, 1/s
-  double drag_k[3];         // 1/2 rho c_drag area per earth axis, kg/m
-  double inertia_diff[3];   // J_z - J_y, J_x - J_z, J_y - J_x, kg m^2
-  double motor_a;           // rotor lag over a step: exp(-dt/tau) (motor_tau > 0)
-  double motor_mean;        // the lag's mean over the step, (1 - motor_a) tau/dt
   int ref_still;            // the reference has no sine (scenario.ref_amp all 0)
   int ctrl_every;           // steps between controller instants (controller.frequency)
   double ctrl_dt;           // controller period, s
   double ctrl_inv_dt;       // 1/ctrl_dt, 1/s
   int pos_every;            // steps between position fixes (sensors.pos_rate)
-  double cos_max_tilt;      // cos(scenario.max_tilt)
-  double shear_dir[3];      // unit vector, earth NED
   // wind (src/wind.c, qw_wind_compile)
-  double ln_h_ref;          // ln(h'), power-law shear
   int n_gust_time;          // enabled time-domain gusts
   qw_gust_packed gust_time[QW_GUST_MAX];  // them, in schedule order
   int n_gust_dist;          // enabled distance-domain gusts
   qw_gust_packed gust_dist[QW_GUST_MAX];  // them, in schedule order
   double gust_dist_t0;      // earliest start of a distance-domain gust, s
-  double turb_axes[3][3];   // turbulence axes (columns u, v, w) in earth NED
-  int turb_axes_identity;   // turb_axes is the identity
   double turb_p_scale;      // 4b/pi, the p channel's scale length, m
   qw_turb_filter turb_filter[4];  // normalised filters at the explicit lengths
   int compiled;             // QW_COMPILED once qw_model_compile has succeeded
@@ -435,10 +493,15 @@ typedef struct qw_model {
 
 // rigid-body state
 typedef struct qw_body {
-  double pos[3];    // earth NED, m
-  double vel[3];    // V_e, earth NED, m/s
-  double quat[4];   // body-to-earth attitude, (w, x, y, z), unit
-  double rate[3];   // p, q, r, body FRD, rad/s
+  union {
+    struct {
+      double pos[3];    // earth NED, m
+      double vel[3];    // V_e, earth NED, m/s
+      double quat[4];   // body-to-earth attitude, (w, x, y, z), unit
+      double rate[3];   // p, q, r, body FRD, rad/s
+    };
+    double x[13];       // the four above as the integrated state
+  };
 } qw_body;
 
 // one PID loop's memory
@@ -532,14 +595,21 @@ typedef struct qw_sensor_state {
   qw_rng rng;            // noise stream, seeded from the run's seed, apart from the wind's
 } qw_sensor_state;
 
+// what the built-in loops commanded at the last controller instant (qw_data.trace)
+typedef struct qw_ctl_trace {
+  double vel_cmd[3];    // velocity command, earth NED, m/s
+  double att_cmd[3];    // roll, pitch, yaw command, rad
+  double rate_cmd[3];   // p, q, r command, rad/s
+  double u[4];          // U1 thrust N, U2..U4 moments N m (as commanded)
+} qw_ctl_trace;
+
 // the INDI rate loop's memory (src/control_indi.c): the second-order low-pass of the gyro
 // and of the rotor moments, each as (value, derivative)
 typedef struct qw_indi_state {
   double rate_f[3][2];    // filtered gyro and its derivative, body FRD, rad/s and rad/s^2
   double moment_f[3][2];  // filtered rotor moments B omega^2 (rows 1..3) and their
                           // derivative, body FRD, N m and N m/s
-  double phi[2][2];       // the filter's transition over one controller period
-  int primed;             // the filters hold a sample (phi computed)
+  int primed;             // the filters hold a sample
 } qw_indi_state;
 
 // per-run state
@@ -554,10 +624,15 @@ typedef struct qw_data {
   qw_pid_state rate_pid[3];
   double ref_pos[3];    // position command, earth NED, m
   double ref_vel[3];    // reference velocity, earth NED, m/s
-  double vel_cmd[3];    // velocity command, earth NED, m/s
-  double att_cmd[3];    // roll, pitch, yaw command, rad
-  double rate_cmd[3];   // p, q, r command, rad/s
-  double u[4];          // U1 thrust N, U2..U4 moments N m (as commanded)
+  union {
+    qw_ctl_trace trace;   // the four below as one struct
+    struct {
+      double vel_cmd[3];    // velocity command, earth NED, m/s
+      double att_cmd[3];    // roll, pitch, yaw command, rad
+      double rate_cmd[3];   // p, q, r command, rad/s
+      double u[4];          // U1 thrust N, U2..U4 moments N m (as commanded)
+    };
+  };
   // control interface (src/control.c)
   qw_command cmd;       // the command of the last controller instant, as given
   int ctrl_due;         // this step is a controller instant (set by qw_step1)

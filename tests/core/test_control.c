@@ -285,11 +285,11 @@ static void test_limits(void** st) {
   assert_true(d.omega_cmd[1] == wmax);
   assert_true(d.cmd.v[1] == wmax);  // the command as flown
   // thrust above what the rotors give, at the wrench level; a negative thrust
-  badcmd t = {5, QW_CMD_WRENCH, 0, 10.0 * m.derived.thrust_max};
+  badcmd t = {5, QW_CMD_WRENCH, 0, 10.0 * m.derived.par.thrust_max};
   qw_reset(&m, &d, 1);
   for (int i = 0; i < 6; i++) assert_int_equal(qw_step_with(&m, &d, own_bad, &t), QW_OK);
   assert_int_equal(d.n_clamped, 1);
-  assert_true(d.u[0] == m.derived.thrust_max);
+  assert_true(d.u[0] == m.derived.par.thrust_max);
   t.value = -1.0;
   qw_reset(&m, &d, 1);
   for (int i = 0; i < 6; i++) assert_int_equal(qw_step_with(&m, &d, own_bad, &t), QW_OK);
@@ -372,7 +372,7 @@ static void test_divergence_checks_stay(void** st) {
   (void)st;
   qw_model m = qwt_model(STILL);
   const double mg = m.vehicle.mass * m.env.gravity;
-  qw_command w = {QW_CMD_WRENCH, {mg, 0.5 * m.derived.torque_max[0], 0, 0}};
+  qw_command w = {QW_CMD_WRENCH, {mg, 0.5 * m.derived.par.torque_max[0], 0, 0}};
   fixed f = {w};
   qw_data d;
   qw_reset(&m, &d, 1);

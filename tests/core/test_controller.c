@@ -257,8 +257,8 @@ static void test_single_update_closed_form(void** state) {
   assert_near(d.rate_cmd[1], 5.0 * -p, 1e-12);
   assert_near(d.rate_cmd[2], 0.0, 1e-12);
   // rate PID at its first step: (kp + ki dt) e, e = rate_cmd - 0, times the largest moment
-  assert_rel(d.u[1], (1.0 + 3.0 * dt) * d.rate_cmd[0] * m.derived.torque_max[0], 1e-12);
-  assert_rel(d.u[2], (1.0 + 3.0 * dt) * d.rate_cmd[1] * m.derived.torque_max[1], 1e-12);
+  assert_rel(d.u[1], (1.0 + 3.0 * dt) * d.rate_cmd[0] * m.derived.par.torque_max[0], 1e-12);
+  assert_rel(d.u[2], (1.0 + 3.0 * dt) * d.rate_cmd[1] * m.derived.par.torque_max[1], 1e-12);
   assert_near(d.u[3], 0.0, 1e-15);
   // and the rotor commands are the mixer's answer to that wrench
   double w[4];

@@ -44,7 +44,7 @@ static qw_pid_state* rate_roll_state(qw_data* d) { return &d->rate_pid[0]; }
 // roll rate: level at the command, the rate command is 0, so the error is -p
 static void rate_roll_error(qw_data* d, double e) { d->body.rate[0] = -e; }
 static double rate_roll_output(const qw_model* m, const qw_data* d) {
-  return d->u[1] / m->derived.torque_max[0];
+  return d->u[1] / m->derived.par.torque_max[0];
 }
 
 // drive the integral to i_limit, hold it there, then reverse the error and count the

@@ -120,7 +120,7 @@ static void test_single_update_closed_form(void** state) {
   plus_moments(w_prev, mf_prev);
   const double mf_d[3] = {0.02, -0.05, 0.004};  // their derivatives, N m/s
   d.indi.primed = 1;
-  qw_indi_filter_phi(25.0, 0.6, m.derived.ctrl_dt, d.indi.phi);
+  // the filter's transition: the compiled model's (derived.par.indi_phi, from f_cut and zeta)
   for (int i = 0; i < 3; i++) {
     d.indi.rate_f[i][0] = rf[i][0];
     d.indi.rate_f[i][1] = rf[i][1];
@@ -341,17 +341,17 @@ static void test_saturation_no_windup(void** state) {
     assert_int_equal(qw_step_with(&m, &d, rates_fn, &r), QW_OK);
     mf_max = fmax(mf_max, fabs(d.indi.moment_f[0][0]));
     u_max = fmax(u_max, fabs(d.u[1]));
-    if (fabs(d.u[1]) > m.derived.torque_max[0]) sat_steps++;
+    if (fabs(d.u[1]) > m.derived.par.torque_max[0]) sat_steps++;
     if (i > 250) under = fmin(under, d.body.rate[0]);
   }
   const double l1 = filter_l1(&m);
   print_message("saturated: %g instants past the largest moment (commanded up to %.3f N m), "
                 "|M_f| <= %.4f N m (largest %.4f, l1 gain %.4f), overshoot %.4f rad/s\n",
-                sat_steps, u_max, mf_max, m.derived.torque_max[0], l1, -under);
+                sat_steps, u_max, mf_max, m.derived.par.torque_max[0], l1, -under);
   assert_true(sat_steps > 20.0);  // the command did saturate
-  assert_true(u_max > 2.0 * m.derived.torque_max[0]);
+  assert_true(u_max > 2.0 * m.derived.par.torque_max[0]);
   assert_true(l1 > 1.0 && l1 < 1.1);
-  assert_true(mf_max <= l1 * m.derived.torque_max[0] * (1.0 + 1e-12));
+  assert_true(mf_max <= l1 * m.derived.par.torque_max[0] * (1.0 + 1e-12));
   assert_true(under > -0.02 * 3.0);
   assert_true(fabs(d.body.rate[0]) < 1e-3);
 }

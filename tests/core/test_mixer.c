@@ -68,7 +68,7 @@ static void test_preset_geometry(void** state) {
     double U[4], Um[4] = {0, 0, 0, 0};
     wrench(&m, w, U);
     for (int k = 0; k < 4; k++)
-      for (int i = 0; i < m.derived.n_rotor; i++) Um[k] += m.derived.mix[k][i] * w[i] * w[i];
+      for (int i = 0; i < m.derived.n_rotor; i++) Um[k] += m.derived.par.mix[k][i] * w[i] * w[i];
     for (int k = 0; k < 4; k++) assert_near(Um[k], U[k], 1e-12 * (1.0 + fabs(U[k])));
   }
 }
@@ -99,13 +99,13 @@ static void test_preset_allocation(void** state) {
       double want[4] = {1.0 / (n * CT), -ARM * hand_xy[L][i][1] / (CT * sy2),
                         ARM * hand_xy[L][i][0] / (CT * sx2), hand_spin[L][i] / (n * CQ)};
       for (int k = 0; k < 4; k++)
-        assert_near(m.derived.unmix[i][k], want[k], 1e-9 * fabs(want[3]));
+        assert_near(m.derived.par.unmix[i][k], want[k], 1e-9 * fabs(want[3]));
     }
     // B A = I on the four controlled axes
     for (int k = 0; k < 4; k++)
       for (int l = 0; l < 4; l++) {
         double s = 0.0;
-        for (int i = 0; i < n; i++) s += m.derived.mix[k][i] * m.derived.unmix[i][l];
+        for (int i = 0; i < n; i++) s += m.derived.par.mix[k][i] * m.derived.par.unmix[i][l];
         assert_near(s, k == l ? 1.0 : 0.0, 1e-12);
       }
   }
@@ -123,14 +123,14 @@ static void test_custom_pivot_swap(void** state) {
                         "vehicle.inertia=0.4,0.4,0.6", NULL};
   qw_model m = qwt_model(sets);
   assert_int_equal(m.derived.n_rotor, 4);
-  assert_gt(fabs(m.derived.mix[2][0]), fabs(m.derived.mix[0][0]));  // the swap is needed
+  assert_gt(fabs(m.derived.par.mix[2][0]), fabs(m.derived.par.mix[0][0]));  // the swap is needed
   const double d = 2.0;
   const double want[4][4] = {{1 / (4 * CT), 0, 1 / (2 * d * CT), 1 / (4 * CQ)},
                              {1 / (4 * CT), -1 / (2 * d * CT), 0, -1 / (4 * CQ)},
                              {1 / (4 * CT), 0, -1 / (2 * d * CT), 1 / (4 * CQ)},
                              {1 / (4 * CT), 1 / (2 * d * CT), 0, -1 / (4 * CQ)}};
   for (int i = 0; i < 4; i++)
-    for (int k = 0; k < 4; k++) assert_near(m.derived.unmix[i][k], want[i][k], 1e-9 * want[0][3]);
+    for (int k = 0; k < 4; k++) assert_near(m.derived.par.unmix[i][k], want[i][k], 1e-9 * want[0][3]);
 }
 
 // custom rotors: per-rotor coefficients (0: the vehicle's), and the compile's key-named errors
@@ -145,8 +145,8 @@ static void test_custom_rotors(void** state) {
   qw_model m = qwt_model(quad);
   assert_near(m.derived.rotor_c_thrust[0], CT, 0.0);
   assert_near(m.derived.rotor_c_thrust[3], 9e-6, 0.0);
-  assert_near(m.derived.rotor_w2_hi[2], 914.0 * 914.0, 0.0);
-  assert_near(m.derived.rotor_w2_hi[3], 800.0 * 800.0, 0.0);
+  assert_near(m.derived.par.w2_hi[2], 914.0 * 914.0, 0.0);
+  assert_near(m.derived.par.w2_hi[3], 800.0 * 800.0, 0.0);
   // unequal rotors: the hover speeds still give (m g, 0, 0, 0)
   double T = 0.0, R = 0.0, P = 0.0, Y = 0.0;
   for (int i = 0; i < 4; i++) {
@@ -199,7 +199,7 @@ static void test_mixer_inverts_mix(void** state) {
       int sat = 0;
       for (int i = 0; i < nr; i++) {
         double q = 0.0;
-        for (int k = 0; k < 4; k++) q += m.derived.unmix[i][k] * U[k];
+        for (int k = 0; k < 4; k++) q += m.derived.par.unmix[i][k] * U[k];
         sat |= q < 0.0 || q > 914.0 * 914.0;
       }
       if (nr > 4 && sat) continue;
@@ -320,13 +320,13 @@ static void test_mixer_yaw_first(void** state) {
   for (int L = 0; L < NPRESET; L++) {
     qw_model m = limited(presets[L]);
     double mg = 1.45 * 9.81, w[8], got[4];
-    double U[4] = {mg, 0.2, -0.15, 0.4 * m.derived.torque_max[2] * 3.0};
+    double U[4] = {mg, 0.2, -0.15, 0.4 * m.derived.par.torque_max[2] * 3.0};
     // unsaturated the yaw would leave the limits, without it the rest fits
     int out = 0, fits = 1;
     for (int i = 0; i < m.derived.n_rotor; i++) {
       double w2 = 0.0, w2ny = 0.0;
-      for (int k = 0; k < 4; k++) w2 += m.derived.unmix[i][k] * U[k];
-      for (int k = 0; k < 3; k++) w2ny += m.derived.unmix[i][k] * U[k];
+      for (int k = 0; k < 4; k++) w2 += m.derived.par.unmix[i][k] * U[k];
+      for (int k = 0; k < 3; k++) w2ny += m.derived.par.unmix[i][k] * U[k];
       out |= w2 > 810000.0 || w2 < 22500.0;
       fits &= w2ny <= 810000.0 && w2ny >= 22500.0;
     }
@@ -367,14 +367,14 @@ static void test_torque_max(void** state) {
   double dw2 = 914.0 * 914.0;  // omega_min 0
   qw_model p = layout("plus"), x = layout("x");
   // plus: one rotor at full speed, its opposite stopped, lever d
-  assert_near(p.derived.torque_max[0], ARM * CT * dw2, 1e-12);
-  assert_near(p.derived.torque_max[1], ARM * CT * dw2, 1e-12);
+  assert_near(p.derived.par.torque_max[0], ARM * CT * dw2, 1e-12);
+  assert_near(p.derived.par.torque_max[1], ARM * CT * dw2, 1e-12);
   // x: two rotors on one side at full speed, lever d / sqrt(2)
-  assert_near(x.derived.torque_max[0], 2.0 * ARM / sqrt(2.0) * CT * dw2, 1e-12);
+  assert_near(x.derived.par.torque_max[0], 2.0 * ARM / sqrt(2.0) * CT * dw2, 1e-12);
   // yaw: two rotors at full speed
-  assert_near(p.derived.torque_max[2], 2.0 * CQ * dw2, 1e-15);
-  assert_near(x.derived.torque_max[2], 2.0 * CQ * dw2, 1e-15);
-  assert_near(p.derived.thrust_max, 4.0 * CT * dw2, 1e-12);
+  assert_near(p.derived.par.torque_max[2], 2.0 * CQ * dw2, 1e-15);
+  assert_near(x.derived.par.torque_max[2], 2.0 * CQ * dw2, 1e-15);
+  assert_near(p.derived.par.thrust_max, 4.0 * CT * dw2, 1e-12);
 }
 
 int main(void) {

@@ -209,7 +209,7 @@ static void test_wrench_clamped(void** state) {
   qw_reset(&m, &d, 1);
   assert_int_equal(qw_step(&m, &d), QW_OK);
   assert_true(d.n_clamped >= 1);
-  assert_near(d.u[0], m.derived.thrust_max, 0.0);
+  assert_near(d.u[0], m.derived.par.thrust_max, 0.0);
 }
 
 // ---------------------------------------------------------------- the paper's wind

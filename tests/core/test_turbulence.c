@@ -63,7 +63,7 @@ static void test_turb_variance_formula(void** state) {
     for (int i = 0; i < 3; i++) assert_rel(var[i], K[i] * K[i] * QWT_PI / (2.0 * T[i]), 1e-13);
   }
   // compile caches the same numbers
-  for (int i = 0; i < 3; i++) assert_rel(m.derived.turb_var[i], var[i], 1e-15);
+  for (int i = 0; i < 3; i++) assert_rel(m.derived.par.turb_var[i], var[i], 1e-15);
 }
 
 // long run: sample variance within 3% of the analytic one, lag-1 autocorrelation
@@ -231,8 +231,8 @@ static void test_turb_onset_stationary(void** state) {
   }
   for (int i = 0; i < 3; i++) {
     double var = s2[i] / n;
-    print_message("onset axis %d: variance %.4f, stationary %.4f\n", i, var, m.derived.turb_var[i]);
-    assert_rel(var, m.derived.turb_var[i], 5.0 * sqrt(2.0 / n));  // 5 sd of a chi^2_n / n
+    print_message("onset axis %d: variance %.4f, stationary %.4f\n", i, var, m.derived.par.turb_var[i]);
+    assert_rel(var, m.derived.par.turb_var[i], 5.0 * sqrt(2.0 / n));  // 5 sd of a chi^2_n / n
   }
 }
 

@@ -94,6 +94,25 @@ static inline int qwt_run(const qw_model* m, uint64_t seed, qw_data* d, qw_stats
 }
 
 // a x b
+// the model's own controller from the true state and the reference at d->time to
+// d->omega_cmd, in one call (the controller without the step around it)
+static inline void qw_controller_update(const qw_model* m, qw_data* d) {
+  qw_sensors_truth(m, d);
+  qw_reference(&m->scenario, d->time, d->ref_pos, d->ref_vel);
+  qw_command c;
+  memset(&c, 0, sizeof c);
+  qw_control_builtin(m, d, &c);
+  qw_control_lower(m, d, &c, QW_CMD_ROTOR, &c);
+  for (int i = 0; i < m->derived.n_rotor; i++) d->omega_cmd[i] = c.v[i];
+}
+
+// y = R^T x
+static inline void qw_mat_tvec(const double R[3][3], const double x[3], double y[3]) {
+  y[0] = R[0][0] * x[0] + R[1][0] * x[1] + R[2][0] * x[2];
+  y[1] = R[0][1] * x[0] + R[1][1] * x[1] + R[2][1] * x[2];
+  y[2] = R[0][2] * x[0] + R[1][2] * x[1] + R[2][2] * x[2];
+}
+
 static inline void qwt_mat_mul(double a[3][3], double b[3][3], double c[3][3]) {
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {

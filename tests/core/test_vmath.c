@@ -24,18 +24,13 @@ void qwt_w1_sincos(double x, double* s, double* c);
 #include "lanes.h"
 #include "vmath.h"
 
-double qwt_w1_exp(double x) { return qv_exp((vd){x})[0]; }
-double qwt_w1_log(double x) { return qv_log((vd){x})[0]; }
-double qwt_w1_atan2(double y, double x) { return qv_atan2((vd){y}, (vd){x})[0]; }
-double qwt_w1_asin(double x) { return qv_asin((vd){x})[0]; }
-double qwt_w1_sin(double x) { return qv_sin((vd){x})[0]; }
-double qwt_w1_cos(double x) { return qv_cos((vd){x})[0]; }
-void qwt_w1_sincos(double x, double* s, double* c) {
-  vd vs, vc;
-  qv_sincos((vd){x}, &vs, &vc);
-  *s = vs[0];
-  *c = vc[0];
-}
+double qwt_w1_exp(double x) { return qv_exp(x); }
+double qwt_w1_log(double x) { return qv_log(x); }
+double qwt_w1_atan2(double y, double x) { return qv_atan2(y, x); }
+double qwt_w1_asin(double x) { return qv_asin(x); }
+double qwt_w1_sin(double x) { return qv_sin(x); }
+double qwt_w1_cos(double x) { return qv_cos(x); }
+void qwt_w1_sincos(double x, double* s, double* c) { qv_sincos(x, s, c); }
 
 #else
 

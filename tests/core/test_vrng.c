@@ -67,19 +67,19 @@ int QWT_CAT(qwt_vrng_w, QWT_VRNG_W)(qw_rng* r, const int* fly, double eta[3][8])
   qv_rng g;
   vi m = vi1(0);
   for (int l = 0; l < QW_W; l++) {
-    for (int k = 0; k < 4; k++) g.s[k][l] = r[l].s[k];
-    g.spare[l] = r[l].spare;
-    g.has[l] = r[l].has_spare ? 1.0 : 0.0;
-    m[l] = fly[l] ? -1 : 0;
+    for (int k = 0; k < 4; k++) QW_LANE(g.s[k], l) = r[l].s[k];
+    QW_LANE(g.spare, l) = r[l].spare;
+    QW_LANE(g.has, l) = r[l].has_spare ? 1.0 : 0.0;
+    QW_LANE(m, l) = fly[l] ? -1 : 0;
   }
   vd e[3];
   int ok = qv_rng_normal3(&g, m, e);
   if (!ok) return 0;
   for (int l = 0; l < QW_W; l++) {
-    for (int k = 0; k < 4; k++) r[l].s[k] = g.s[k][l];
-    r[l].spare = g.spare[l];
-    r[l].has_spare = g.has[l] != 0.0;
-    for (int i = 0; i < 3; i++) eta[i][l] = e[i][l];
+    for (int k = 0; k < 4; k++) r[l].s[k] = QW_LANE(g.s[k], l);
+    r[l].spare = QW_LANE(g.spare, l);
+    r[l].has_spare = QW_LANE(g.has, l) != 0.0;
+    for (int i = 0; i < 3; i++) eta[i][l] = QW_LANE(e[i], l);
   }
   return ok;
 }

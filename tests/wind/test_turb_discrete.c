@@ -242,8 +242,8 @@ static void test_coarse_step_variance(void** st) {
     }
     for (int i = 0; i < 3; i++) {
       printf("  %s %c: V dt/L = 5, variance %.4f, model %.4f\n", models[mi], "uvw"[i], s2[i] / N,
-             m.derived.turb_var[i]);
-      wt_rel(s2[i] / N, m.derived.turb_var[i], 0.03);
+             m.derived.par.turb_var[i]);
+      wt_rel(s2[i] / N, m.derived.par.turb_var[i], 0.03);
     }
     free(d);
   }
@@ -283,11 +283,11 @@ static void test_speed_changing_every_step(void** st) {
         want_lag += exp(-d->wind_state.speed * 0.01 / 5.0);
         prev = u[0];
       }
-      double var0 = m.derived.turb_var[0];
+      double var0 = m.derived.par.turb_var[0];
       for (int i = 0; i < 3; i++) {
         printf("  %s (%s) %c: variance %.4f, model %.4f\n", models[mi], tols[ti], "uvw"[i],
-               s2[i] / N, m.derived.turb_var[i]);
-        wt_rel(s2[i] / N, m.derived.turb_var[i], 0.03);
+               s2[i] / N, m.derived.par.turb_var[i]);
+        wt_rel(s2[i] / N, m.derived.par.turb_var[i], 0.03);
       }
       if (mi != 2) {  // first-order u (the paper's x too)
         printf("  %s lag-one covariance %.4f, expected %.4f\n", models[mi], lag / N,
@@ -342,7 +342,7 @@ static void test_paper_model_is_the_core_step(void** st) {
   qw_rng r;
   qw_rng_seed(&r, 42);
   double x[3];
-  for (int i = 0; i < 3; i++) x[i] = sqrt(m.derived.turb_var[i]) * qw_rng_normal(&r);
+  for (int i = 0; i < 3; i++) x[i] = sqrt(m.derived.par.turb_var[i]) * qw_rng_normal(&r);
   for (int i = 0; i < 3; i++) assert_true(d->wind_state.held[i] == x[i]);
   double pos[3] = {0, 0, -5};
   for (int k = 0; k < 20000; k++) {

@@ -91,7 +91,7 @@ static void test_axes_turned_to_the_mean_wind(void** st) {
                           "wind.turbulence.t_start=0", "wind.turbulence.axes=mean-wind", mdl,
                           az, NULL};
     qw_model m = wt_model(sets);
-    assert_false(m.derived.turb_axes_identity);
+    assert_false(m.derived.par.turb_identity);
     const double c = cos(az_deg * WT_DEG), s = sin(az_deg * WT_DEG);
     qw_data* d = wt_data();
     qw_reset(&m, d, 3);
@@ -122,7 +122,7 @@ static void test_axes_turned_to_the_mean_wind(void** st) {
                         "wind.turbulence.t_start=0", "wind.turbulence.axes=earth",
                         "wind.shear.azimuth=30", NULL};
   qw_model m = wt_model(sets);
-  assert_true(m.derived.turb_axes_identity);
+  assert_true(m.derived.par.turb_identity);
   qw_data* d = wt_data();
   qw_reset(&m, d, 3);
   const double p[3] = {0.0, 0.0, -5.0}, v0[3] = {1.0, -0.5, 0.0};

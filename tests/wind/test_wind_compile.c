@@ -80,7 +80,7 @@ static void test_defaults_are_the_papers(void** st) {
   assert_true(m.wind.gust.enabled && m.wind.gust.form == QW_GUST_TIME);
   assert_true(m.wind.gust.decay == 0.0);
   for (int k = 1; k < QW_GUST_MAX; k++) assert_false(m.wind.gusts[k].enabled);
-  assert_true(m.derived.turb_axes_identity);
+  assert_true(m.derived.par.turb_identity);
   const qw_param* p = qw_param_find("wind.gust.t_peak");
   assert_non_null(p);
   assert_true(qw_param_get_number(&m, p, 0) == 3.0);
@@ -89,9 +89,9 @@ static void test_defaults_are_the_papers(void** st) {
   // the turbulence axes: u along the mean wind
   const char* sets[] = {"wind.shear.azimuth=90", NULL};
   qw_model r = wt_model(sets);
-  assert_false(r.derived.turb_axes_identity);
-  wt_near(r.derived.turb_axes[1][0], 1.0, 1e-15);  // u points east
-  wt_near(r.derived.turb_axes[0][1], -1.0, 1e-15); // v to its right: south
+  assert_false(r.derived.par.turb_identity);
+  wt_near(r.derived.par.turb_axes[1][0], 1.0, 1e-15);  // u points east
+  wt_near(r.derived.par.turb_axes[0][1], -1.0, 1e-15); // v to its right: south
 }
 
 int main(void) {

@@ -1,0 +1,91 @@
+// Fixed-step integrators, the stage (docs/model.md, "Integration"): RK4 (default), explicit
+// Euler, and RK4 with Richardson extrapolation (order 5, the reference); the scalar entry
+// point is src/integrator.c.
+#ifndef QUADWIND_INTEGRATOR_H
+#define QUADWIND_INTEGRATOR_H
+
+#include "rigid_body.h"
+#include "wind_stage.h"
+
+// what a step's derivatives share: the rotor wrench held over the step, the shear's log
+// cache, the wind held over the step and the mean wind's plan
+typedef struct qs_step_in {
+  vd U[4];
+  const vd* lc;    // [3]
+  const vd* held;  // [3]
+  int held_live;
+  const qs_wplan* plan;
+} qs_step_in;
+
+// the derivative at stage st of the step (the stage's mean wind at the height of x)
+static inline __attribute__((always_inline)) void qs_deriv(const qs_ctx* c, const qs_step_in* in,
+                                                           const qs_wstage* st, const vd x[QS_NX],
+                                                           vd dx[QS_NX]) {
+  vd w[3];
+  qs_stage_wind(c, st, -x[2], in->lc, in->held_live, in->held, w);
+  qs_body_deriv(c, x, in->U, w, dx);
+}
+
+// one RK4 step of h in place, the mean wind of plan call k (k1 + 2 k2 + 2 k3 + k4 summed as the
+// stages come, in that order)
+static __attribute__((noinline)) void qs_rk4(const qs_ctx* c, const qs_step_in* in,
+                                                         int call, double h, vd x[QS_NX]) {
+  const qs_wplan* pl = in->plan;
+  const qs_wstage* st[3] = {&pl->one, &pl->one, &pl->one};
+  if (!pl->fixed) st[0] = &pl->at[call][0], st[1] = &pl->at[call][1], st[2] = &pl->at[call][2];
+  vd k[QS_NX], y[QS_NX], s[QS_NX];
+  const vd hh = v1(0.5 * h), hf = v1(h), two = v1(2.0);
+  qs_deriv(c, in, st[0], x, k);
+  for (int i = 0; i < QS_NX; i++) {
+    s[i] = k[i];
+    y[i] = x[i] + hh * k[i];
+  }
+  qs_deriv(c, in, st[1], y, k);
+  for (int i = 0; i < QS_NX; i++) {
+    s[i] = s[i] + two * k[i];
+    y[i] = x[i] + hh * k[i];
+  }
+  qs_deriv(c, in, st[1], y, k);
+  for (int i = 0; i < QS_NX; i++) {
+    s[i] = s[i] + two * k[i];
+    y[i] = x[i] + hf * k[i];
+  }
+  qs_deriv(c, in, st[2], y, k);
+  const vd h6 = v1(h / 6.0);
+  for (int i = 0; i < QS_NX; i++) x[i] = x[i] + h6 * (s[i] + k[i]);
+}
+
+static inline __attribute__((always_inline)) void qs_normalize_quat(vd q[4]) {
+  const vd n = v1(1.0) / vsqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int i = 0; i < 4; i++) q[i] = q[i] * n;
+}
+
+// the state x over one step of scenario.dt with the step's inputs (the plan from the step's
+// start, qw_wind_plan)
+static inline __attribute__((always_inline)) void qs_integrate(const qs_ctx* c, const qs_step_in* in,
+                                                               vd x[QS_NX]) {
+  const double h = c->m->scenario.dt;
+  switch (c->m->scenario.integrator) {
+    case QW_INT_RK4:
+      qs_rk4(c, in, 0, h, x);
+      break;
+    case QW_INT_EULER: {
+      vd dx[QS_NX];
+      qs_deriv(c, in, in->plan->fixed ? &in->plan->one : &in->plan->at[0][0], x, dx);
+      for (int i = 0; i < QS_NX; i++) x[i] = x[i] + v1(h) * dx[i];
+      break;
+    }
+    case QW_INT_RK4_RICH: {
+      vd full[QS_NX], half[QS_NX];
+      for (int i = 0; i < QS_NX; i++) full[i] = half[i] = x[i];
+      qs_rk4(c, in, 0, h, full);
+      qs_rk4(c, in, 1, 0.5 * h, half);
+      qs_rk4(c, in, 2, 0.5 * h, half);
+      for (int i = 0; i < QS_NX; i++) x[i] = half[i] + (half[i] - full[i]) / v1(15.0);
+      break;
+    }
+  }
+  qs_normalize_quat(x + 6);
+}
+
+#endif
