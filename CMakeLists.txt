@@ -80,11 +80,13 @@ include(cmake/install.cmake)
 # Layers, each its own folder, library and header (docs/architecture.md); every
 # arrow points down:
 #   tools/quadwind (the quadwind program) -> campaign/, plot/ -> io/ -> the core
+#   campaign/ and the Python package -> fleet/ (the executor) -> the core
 option(QUADWIND_MPI "quadwind sweep across MPI ranks (mpirun -np K quadwind sweep FILE)" OFF)
 find_package(Threads REQUIRED)
 if(QUADWIND_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
 endif()
+add_subdirectory(fleet)     # quadwind_fleet: many flights on threads, batched where they can
 add_subdirectory(io)        # quadwind_io: scenario files, run output, shared helpers
 add_subdirectory(campaign)  # quadwind_campaign: sweeps and Monte Carlo on threads and MPI
 add_subdirectory(plot)      # quadwind_plot: gnuplot figures and the report
@@ -124,7 +126,7 @@ foreach(t 60 120 180 300)
   math(EXPR QW_T${t} "${t} * ${QW_TSCALE}")
 endforeach()
 if(QUADWIND_TESTS)
-  foreach(dir tests/core tests/vehicles tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism tests/viewer tests/install tests/docs)
+  foreach(dir tests/core tests/fleet tests/vehicles tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism tests/viewer tests/install tests/docs)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

@@ -67,6 +67,7 @@ static double run_once(const qwc_campaign* c, int jobs, qwc_rec* recs, double* w
   memset(&e, 0, sizeof e);
   e.c = c;
   e.jobs = jobs;
+  e.lanes = qw_fleet_lanes_parse(getenv("QUADWIND_LANES"));  // a cap on the lane width
   e.on_rec = keep_rec;
   e.ctx = &k;
   char err[512];

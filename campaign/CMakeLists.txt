@@ -6,7 +6,7 @@
 add_library(quadwind_campaign STATIC
   parse.c parse_axis.c exec.c output.c fmt17.c stats.c results.c)
 target_include_directories(quadwind_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(quadwind_campaign PUBLIC quadwind_io Threads::Threads m)
+target_link_libraries(quadwind_campaign PUBLIC quadwind_io quadwind_fleet Threads::Threads m)
 if(QUADWIND_MPI)
   target_sources(quadwind_campaign PRIVATE exec_mpi.c)
   target_link_libraries(quadwind_campaign PUBLIC MPI::MPI_C)

@@ -13,6 +13,7 @@
 
 #include "quadwind/quadwind.h"
 #include "quadwind/batch.h"
+#include "quadwind/fleet.h"
 
 // ---------------------------------------------------------------- limits
 
@@ -175,6 +176,9 @@ int qwc_campaign_write_base(const qwc_campaign* c, FILE* f);
 typedef struct qwc_exec {
   const qwc_campaign* c;
   int jobs;                      // worker threads in this process (>= 1)
+  int lanes;                     // the widest lane width of the batched step (the fleet's
+                                 // qw_fleet_options.lanes: QW_FLEET_LANES the best, 0 or 1
+                                 // every run alone; quadwind reads it from QUADWIND_LANES)
   int64_t first;                 // the runs before it are done: fly first, first + 1, ...
                                  // (read on rank 0 only and sent to the others)
   atomic_int* stop;              // set non-zero to stop (finished runs are kept); may be

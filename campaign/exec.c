@@ -1,8 +1,8 @@
-// quadwind campaign: running the flights. Worker threads take blocks of up to
-// QWC_BLOCK runs, fly each block's runs that can fly together (of one parameter point, or of
-// points that differ only in values each vehicle may have of its own) as one batch (the
-// vector lanes of include/quadwind/batch.h) and push each finished record into a
-// bounded queue; the main thread
+// quadwind campaign: running the flights. The fleet's threads (include/quadwind/fleet.h)
+// take blocks of up to QWC_BLOCK runs, fly each block's runs that can fly together (of one
+// parameter point, or of points that differ only in values each vehicle may have of its own)
+// as one batch (the vector lanes of include/quadwind/batch.h) and push each finished record
+// into a bounded queue; the main thread
 // drains it. On rank 0 the records pass through a bounded reorder window and
 // reach the caller in run order; no run is handed out that would not fit in
 // it, so the memory is that window's, whatever the number of runs. Without MPI (or on rank 0) the workers share an atomic counter
@@ -14,6 +14,7 @@
 // One const qw_model per point of a worker's block, one qw_data per run: the
 // memory of a worker does not grow with the flight or the campaign.
 #include <errno.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -23,6 +24,7 @@
 #include <unistd.h>
 
 #include "exec.h"
+#include "quadwind/fleet.h"
 
 int qwc_ncores(void) {
   long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -121,128 +123,106 @@ static int points_share(const qwc_campaign* c) {
   return share;
 }
 
-// a worker's models: one per point of its block, and the batches' models by run
+// the fleet's lane policy for the campaign: the caller's, but every run alone where every
+// batch would be of one run (one seed a point, and no two points fly together): decided for
+// the whole campaign, never by block or thread, so that no run's arithmetic depends on them
+static int campaign_lanes(const qwc_exec* e) {
+  return e->c->seeds < 2 && !points_share(e->c) ? 0 : e->lanes;
+}
+
+// ---------------------------------------------------------------- the fleet's feed
+// The fleet's threads (include/quadwind/fleet.h) take blocks of the pending runs here, fly
+// the runs of a block that can fly together as one batch and hand the records back.
+
+// a thread's models: one per parameter point of its block
 typedef struct wmodels {
-  qw_model pm[QWC_BLOCK];        // the block's points' models
-  int64_t point[QWC_BLOCK];      // their points
-  uint64_t key[QWC_BLOCK];       // their batch keys (qw_batch_key)
-  int cls[QWC_BLOCK];            // their class: the first point of the block they fly with
-  const qw_model* ms[QWC_BLOCK]; // a batch's vehicles' models
+  qw_model pm[QWC_BLOCK];
+  int64_t point[QWC_BLOCK];
+  int64_t pos[QWC_BLOCK];
 } wmodels;
 
-// a worker: blocks of up to QWC_BLOCK pending runs; the runs of the block that can fly
-// together (of one point, or of points that differ only in what each vehicle may have of its
-// own: qw_batch_compatible) fly as one batch (include/quadwind/batch.h), or every run one by
-// one where the campaign gains nothing from the lanes (QUADWIND_LANES=0: always)
-static void* worker(void* arg) {
-  qwc_pool* sh = arg;
-  const qwc_campaign* cg = sh->c;
-  const char* lanes_env = getenv("QUADWIND_LANES");  // a cap on the lane width; 0: none
-  const int lanes_cap = lanes_env && *lanes_env ? atoi(lanes_env) : 0;
-  int lanes_off = lanes_env && *lanes_env && lanes_cap <= 0;
-  // one by one where no vector width runs (width 1 is qw_step's bits, and slower), or where
-  // every batch would be of one run (one seed a point, and no two points fly together):
-  // decided for the whole campaign, never by block or thread, so that no run's arithmetic
-  // depends on them
-  if (qw_batch_width_for(2, lanes_cap) == 1 || (cg->seeds < 2 && !points_share(cg))) lanes_off = 1;
-  wmodels* wm = malloc(sizeof *wm);
-  if (!wm) {
+typedef struct feed {
+  qwc_pool* sh;
+  wmodels* wm[QW_FLEET_THREADS_MAX];
+} feed;
+
+static int feed_take(void* ctx, int t, qw_fleet_run* runs, int max) {
+  feed* fd = ctx;
+  qwc_pool* sh = fd->sh;
+  if (!fd->wm[t] && !(fd->wm[t] = malloc(sizeof *fd->wm[t]))) {
     fail(sh, "out of memory (a worker's models)");
-    lanes_off = 1;
+    return 0;
   }
-  qw_batch* bt = NULL;  // kept for the next block while it flies the same single point
-  int64_t bt_point = -1;
-  int64_t pos[QWC_BLOCK];
-  uint64_t seeds[QWC_BLOCK];
-  qwc_rec recs[QWC_BLOCK];
-  int pidx[QWC_BLOCK];  // each run's point, in wm
-  int order[QWC_BLOCK];
-  for (int halted = !wm; !halted;) {
-    int k = take(sh, QWC_BLOCK, pos);
-    if (k == 0) break;
-    // the block's points and their models
-    int np = 0;
-    for (int i = 0; i < k && !halted; i++) {
-      int64_t point = qwc_pool_run(sh, pos[i]) / cg->seeds;
-      int p = np - 1;
-      while (p >= 0 && wm->point[p] != point) p--;
-      if (p < 0) {
-        char err[512];
-        p = np++;
-        wm->point[p] = point;
-        if (qwc_campaign_model(cg, point, &wm->pm[p], err, sizeof err)) {
-          fail(sh, err);
-          halted = 1;
-          break;
-        }
-        wm->key[p] = qw_batch_key(&wm->pm[p]);
-        wm->cls[p] = p;
-        for (int q = 0; q < p && !lanes_off; q++)
-          if (wm->cls[q] == q && wm->key[q] == wm->key[p] && qw_batch_compatible(&wm->pm[q], &wm->pm[p])) {
-            wm->cls[p] = q;
-            break;
-          }
-      }
-      pidx[i] = p;
-      seeds[i] = qwc_campaign_seed_of(cg, qwc_pool_run(sh, pos[i]));
-      memset(&recs[i], 0, sizeof recs[i]);
-    }
-    if (halted) break;
-    if (lanes_off) {
-      for (int i = 0; i < k && !halted; i++)
-        if (qwc_campaign_fly(&wm->pm[pidx[i]], seeds[i], &sh->halt, &recs[i])) halted = 1;
-    } else {
-      // each class as one batch, its runs in block order
-      for (int c = 0; c < np && !halted; c++) {
-        if (wm->cls[c] != c) continue;
-        int n = 0, single = 1;
-        for (int i = 0; i < k; i++)
-          if (wm->cls[pidx[i]] == c) {
-            order[n] = i;
-            wm->ms[n++] = &wm->pm[pidx[i]];
-            if (pidx[i] != c) single = 0;
-          }
-        if (!(single && bt && bt_point == wm->point[c] && qw_batch_size(bt) == n)) {
-          qw_batch_free(bt);
-          const int width = qw_batch_width_for(n, lanes_cap);
-          bt = single ? qw_batch_new(&wm->pm[c], n, width, NULL, 0)
-                      : qw_batch_new_each(wm->ms, n, width, NULL, 0);
-          bt_point = single ? wm->point[c] : -1;
-        }
-        uint64_t cs[QWC_BLOCK];
-        qwc_rec cr[QWC_BLOCK];
-        for (int i = 0; i < n; i++) {
-          cs[i] = seeds[order[i]];
-          memset(&cr[i], 0, sizeof cr[i]);
-        }
-        if (bt) {
-          if (qwc_campaign_fly_batch(bt, cs, &sh->halt, cr)) halted = 1;
-        } else {  // out of memory for the batch: one by one
-          for (int i = 0; i < n && !halted; i++)
-            if (qwc_campaign_fly(wm->ms[i], cs[i], &sh->halt, &cr[i])) halted = 1;
-        }
-        for (int i = 0; i < n; i++) recs[order[i]] = cr[i];
-        if (!single) {  // a batch of many points is not kept
-          qw_batch_free(bt);
-          bt = NULL;
-          bt_point = -1;
-        }
+  wmodels* wm = fd->wm[t];
+  const int k = take(sh, max < QWC_BLOCK ? max : QWC_BLOCK, wm->pos);
+  int np = 0;
+  for (int i = 0; i < k; i++) {
+    const int64_t run = qwc_pool_run(sh, wm->pos[i]), point = run / sh->c->seeds;
+    int p = np - 1;
+    while (p >= 0 && wm->point[p] != point) p--;
+    if (p < 0) {
+      char err[512];
+      p = np++;
+      wm->point[p] = point;
+      if (qwc_campaign_model(sh->c, point, &wm->pm[p], err, sizeof err)) {
+        fail(sh, err);
+        return 0;
       }
     }
-    if (halted) break;
-    for (int i = 0; i < k; i++) {
-      recs[i].run = qwc_pool_run(sh, pos[i]);
-      push(sh, &recs[i]);
-    }
+    runs[i] = (qw_fleet_run){&wm->pm[p], qwc_campaign_seed_of(sh->c, run), run};
   }
-  qw_batch_free(bt);
-  free(wm);
+  return k;
+}
+
+// -0.0 and +0.0 print differently; keep one of them
+static double clean(double v) { return v + 0.0; }
+
+// a run's record from its result (the statistics of stats.c's qwc_campaign_fly)
+static void rec_of(qwc_rec* r, int64_t run, const qw_fleet_result* res) {
+  const qw_stats* s = &res->stats;
+  memset(r, 0, sizeof *r);
+  r->run = run;
+  r->steps = res->steps;
+  r->diverged = res->diverged;
+  r->t_div = res->diverged ? clean(res->time) : NAN;
+  for (int i = 0; i < 3; i++) {
+    const int has = s->pos_err[i].n > 0.0;
+    r->v[QWC_ST_POS_STD_X + i] = has ? clean(qw_stat_std(&s->pos_err[i])) : NAN;
+    r->v[QWC_ST_POS_MEAN_X + i] = has ? clean(s->pos_err[i].mean) : NAN;
+    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s->euler[i].mean * QWIO_DEG) : NAN;
+    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s->euler[i]) * QWIO_DEG) : NAN;
+  }
+  r->v[QWC_ST_MAX_POS_ERR] = s->err_norm.n > 0.0 ? clean(s->err_norm.max) : NAN;
+}
+
+static int feed_done(void* ctx, int t, const qw_fleet_run* runs, const qw_fleet_result* res,
+                     int n) {
+  (void)t;
+  feed* fd = ctx;
+  for (int i = 0; i < n; i++) {
+    qwc_rec r;
+    rec_of(&r, runs[i].id, &res[i]);
+    push(fd->sh, &r);
+  }
+  return 0;
+}
+
+static void feed_fail(void* ctx, int t, const char* err) {
+  (void)t;
+  fail(((feed*)ctx)->sh, err);
+}
+
+static void feed_leave(void* ctx, int t) {
+  feed* fd = ctx;
+  qwc_pool* sh = fd->sh;
+  free(fd->wm[t]);
+  fd->wm[t] = NULL;
   pthread_mutex_lock(&sh->mu);
   sh->alive--;
   pthread_cond_signal(&sh->not_empty);
   pthread_mutex_unlock(&sh->mu);
-  return NULL;
 }
+
 
 int qwc_pool_drain(qwc_pool* sh, qwc_rec* out, int max, double wait_s, int* alive) {
   pthread_mutex_lock(&sh->mu);
@@ -337,23 +317,27 @@ static void pool_destroy(qwc_pool* sh) {
   pthread_cond_destroy(&sh->more);
 }
 
-// start up to jobs workers; returns how many started
-static int start_workers(qwc_pool* sh, pthread_t* th, int jobs) {
-  int started = 0;
-  sh->alive = 0;
-  for (int t = 0; th && t < jobs; t++) {
-    pthread_mutex_lock(&sh->mu);
-    sh->alive++;
-    pthread_mutex_unlock(&sh->mu);
-    if (pthread_create(&th[t], NULL, worker, sh) != 0) {
-      pthread_mutex_lock(&sh->mu);
-      sh->alive--;
-      pthread_mutex_unlock(&sh->mu);
-      break;
-    }
-    started++;
-  }
-  return started;
+// the fleet's threads over the pending runs, jobs of them; *started: how many run
+static qw_fleet_stream* start_fleet(const qwc_exec* e, qwc_pool* sh, feed* fd, int jobs,
+                                    int* started) {
+  *started = 0;
+  if (jobs < 1) return NULL;
+  qw_fleet_options o = qw_fleet_defaults();
+  o.threads = jobs;
+  o.lanes = campaign_lanes(e);
+  o.block = QWC_BLOCK;
+  o.stop = &sh->halt;
+  const qw_fleet_feed f = {feed_take, feed_done, feed_fail, feed_leave, fd};
+  fd->sh = sh;
+  pthread_mutex_lock(&sh->mu);
+  sh->alive = jobs;  // each thread leaves once (feed_leave)
+  pthread_mutex_unlock(&sh->mu);
+  char err[256];
+  qw_fleet_stream* s = qw_fleet_stream_start(&o, &f, started, err, sizeof err);
+  pthread_mutex_lock(&sh->mu);
+  sh->alive -= jobs - *started;
+  pthread_mutex_unlock(&sh->mu);
+  return s;
 }
 
 // rank 0's main thread: records to the caller, the other ranks served, the
@@ -406,7 +390,7 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   qwc_ranks_open(&rk);
   e->finished = 0;
   e->steps = 0;
-  int jobs = e->jobs < 1 ? 1 : e->jobs;
+  int jobs = e->jobs < 1 ? 1 : e->jobs > QW_FLEET_THREADS_MAX ? QW_FLEET_THREADS_MAX : e->jobs;
   int64_t first = e->first < 0 ? 0 : e->first > e->c->runs ? e->c->runs : e->first, total = 0;
   qwc_ranks_share(&rk, &first, jobs, &total);
   qwc_pool* sh = calloc(1, sizeof *sh);
@@ -427,8 +411,9 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
   pool_init(sh, e->c, first, rk.rank == 0, e->stop);
   int64_t nl = sh->nlist;
   if (jobs > nl) jobs = nl > 0 ? (int)nl : 0;
-  pthread_t* th = calloc((size_t)(jobs > 0 ? jobs : 1), sizeof *th);
-  int started = start_workers(sh, th, jobs);
+  feed* fd = calloc(1, sizeof *fd);
+  int started = 0;
+  qw_fleet_stream* fleet = fd ? start_fleet(e, sh, fd, jobs, &started) : NULL;
   int rc = 0, cb_failed = 0;
   if (jobs > 0 && started == 0) {
     qwio_set_err(err, err_sz, "cannot start worker threads: %s", strerror(errno));
@@ -446,8 +431,8 @@ int qwc_campaign_execute(qwc_exec* e, char* err, size_t err_sz) {
     collect(e, sh, &rk, batch, started, &cb_failed);
   }
   qwc_ranks_close(&rk);
-  for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
-  free(th);
+  if (fleet) qw_fleet_stream_join(fleet, NULL, 0);  // its failures are the pool's (feed_fail)
+  free(fd);
   rc = outcome(sh, rc, cb_failed, err, err_sz);
   pool_destroy(sh);
   free(sh->win);

@@ -145,6 +145,7 @@ static int fly(ui* u, int jobs, int* sig, double* wall, char* err, size_t err_sz
   memset(&e, 0, sizeof e);
   e.c = u->res.c;
   e.jobs = jobs;
+  e.lanes = qw_fleet_lanes_parse(getenv("QUADWIND_LANES"));  // a cap on the lane width
   e.first = u->res.ndone;
   e.stop = &g_stop;
   e.on_rec = on_rec;
