@@ -91,6 +91,11 @@ add_subdirectory(io)        # quadwind_io: scenario files, run output, shared he
 add_subdirectory(campaign)  # quadwind_campaign: sweeps and Monte Carlo on threads and MPI
 add_subdirectory(plot)      # quadwind_plot: gnuplot figures and the report
 add_subdirectory(tools/quadwind)
+# the Python package's extension (python/CMakeLists.txt); python/setup.py turns it on
+option(QUADWIND_PYTHON "Build the Python extension quadwind._core (python/)" OFF)
+if(QUADWIND_PYTHON)
+  add_subdirectory(python)
+endif()
 
 add_executable(quadwind-bench bench/bench.c bench/bench_campaign.c bench/bench_batch.c)
 # quadwind-bench --campaign: campaign throughput on 1 and on all cores

@@ -13,6 +13,6 @@ ctest --test-dir "$BUILD" --output-on-failure -j"$(nproc)"
 PY=/usr/bin/python3; [ -x "$PY" ] || PY=python3
 VENV="$BUILD/python-venv"
 [ -x "$VENV/bin/python" ] || "$PY" -m venv --system-site-packages "$VENV"
-rm -rf python/build  # setuptools does not track the library's headers object by object
-"$VENV/bin/pip" install -q --no-build-isolation --no-index ./python
+# setup.py builds the extension with CMake in python/build/ (kept: a rebuild is incremental)
+QUADWIND_WERROR=1 "$VENV/bin/pip" install -q --no-build-isolation --no-index ./python
 QUADWIND_BUILD="$BUILD" "$VENV/bin/python" -m pytest -q -p no:cacheprovider python/tests

@@ -13,10 +13,12 @@ import os
 import numpy as np
 
 from . import _core
-from ._core import LEVELS, OBS_SIZE, divergence_name
+from ._core import (DIVERGENCES, LEVELS, OBS_SIZE, divergence_code_name, divergence_name,
+                    divergence_parse)
 
 __all__ = ["Model", "Sim", "Batch", "Run", "Wind", "wind", "sweep", "params", "vehicles",
-           "LEVELS", "OBS_SIZE", "divergence_name", "STATE_NAMES", "OBS_NAMES", "__version__"]
+           "LEVELS", "OBS_SIZE", "DIVERGENCES", "divergence_name", "divergence_code_name",
+           "divergence_parse", "STATE_NAMES", "OBS_NAMES", "__version__"]
 __version__ = _core.version
 
 _DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
@@ -28,6 +30,12 @@ try:  # optional
     import pandas as _pd
 except ImportError:  # pragma: no cover
     _pd = None
+
+
+def _lanes_cap():
+    """The widest lane width Batch and sweep may use: QUADWIND_LANES as the quadwind program
+    reads it (unset: the best the processor has; 0 or 1: none, vehicle by vehicle)."""
+    return _core.lanes_parse(os.environ.get("QUADWIND_LANES"))
 
 
 def params():
@@ -98,6 +106,8 @@ class Model(_core.Model):
     def load(self, path):
         """Apply a scenario file (libconfig syntax) to this model."""
         path = os.fspath(path)
+        if os.path.isdir(path):
+            raise IsADirectoryError(f"{path}: is a directory, not a scenario file")
         if not os.path.isfile(path):
             raise FileNotFoundError(f"{path}: no such file")
         super().load(path)
@@ -212,33 +222,48 @@ class Sim(_core.Sim):
         return Run(names, data, summary, code)
 
 
+def _table_out(t, pandas):
+    """A runs table (dict of arrays from the C side) as a dict, or a DataFrame with a column
+    per axis of the (n, 3) statistics and per element of an array parameter."""
+    t["divergence"] = np.array(t["divergence"], dtype=str)
+    use = (_pd is not None) if pandas is None else pandas
+    if not use:
+        return t
+    if _pd is None:
+        raise ImportError("pandas is not installed (apt-get install python3-pandas)")
+    cols = {}
+    for k, v in t.items():
+        if isinstance(v, np.ndarray) and v.ndim == 2:
+            if k.startswith("attitude"):
+                names = ("roll", "pitch", "yaw")
+            elif k.startswith("position"):
+                names = ("x", "y", "z")
+            else:  # a swept array parameter: KEY[INDEX], as campaign files name elements
+                names = [f"[{j}]" for j in range(v.shape[1])]
+            for j, a in enumerate(names):
+                cols[f"{k}.{a}" if not a.startswith("[") else f"{k}{a}"] = v[:, j]
+        else:
+            cols[k] = v
+    return _pd.DataFrame(cols)
+
+
 class Batch(_core.Batch):
     """N vehicles (one model, or one per vehicle) stepped in C on `threads` threads.
 
     Batch(model, n, seeds=1, threads=1) or Batch([models...], seeds=..., threads=...).
     seeds: an int s (vehicle i gets s + i) or an (n,) integer array. Arrays state, wind, obs,
     ref, time, code, ended, seeds, steps belong to the batch, are read-only and are updated
-    in place by step(), run() and reset().
+    in place by step(), run() and reset(). lanes: None (the batched step at the best width,
+    within QUADWIND_LANES), 0 (every vehicle alone), 1, 2, 4 or 8 (that width).
     """
+
+    def __init__(self, models, n=-1, seeds=None, threads=1, lanes=None):
+        super().__init__(models, n, seeds, threads, lanes, _lanes_cap())
 
     def table(self, pandas=None):
         """The statistics of every vehicle (summary.json's fields): dict of arrays, or a
         DataFrame with pandas=True (default: when pandas is installed)."""
-        t = self._table()
-        use = (_pd is not None) if pandas is None else pandas
-        if not use:
-            return t
-        if _pd is None:
-            raise ImportError("pandas is not installed")
-        cols = {}
-        for k, v in t.items():
-            if v.ndim == 2:
-                axes = ("roll", "pitch", "yaw") if k.startswith("attitude") else ("x", "y", "z")
-                for j, a in enumerate(axes):
-                    cols[f"{k}.{a}"] = v[:, j]
-            else:
-                cols[k] = v
-        return _pd.DataFrame(cols)
+        return _table_out(self._table(), pandas)
 
 
 class Wind:
@@ -290,40 +315,26 @@ def wind(model, seed=1, duration=None, dt=None, rate=None, at=None, vel=None, pa
 
 def sweep(base, grid=None, seeds=(1,), threads=1, pandas=None, lanes=None):
     """A campaign from Python (quadwind sweep): every combination of grid's values (a dict
-    key -> list), each with every seed, flown on threads (points that can share the batched
-    step fly together in it, as Batch's; lanes as Batch's); returns the runs table with a
-    column per swept key."""
+    key -> list), each with every seed, flown to its end by the library's fleet on threads
+    (the runs that can share the batched step fly together in it, as a campaign's do; lanes
+    as Batch's); returns the runs table with a column per swept key, holding the values the
+    runs flew (an array parameter: a column per element in a DataFrame)."""
     import itertools
 
     grid = dict(grid or {})
     keys = list(grid)
-    models, rows = [], []
+    models, run_seeds = [], []
     for combo in itertools.product(*(list(grid[k]) for k in keys)):
         m = base.copy()
         for k, v in zip(keys, combo):
             m[k] = v
         for s in seeds:
             models.append(m)
-            rows.append((combo, int(s)))
+            run_seeds.append(s)
     if not models:
         raise ValueError("sweep: no runs (empty grid or seeds)")
-    b = Batch(models, seeds=np.array([s for _, s in rows], dtype=np.uint64), threads=threads,
-              lanes=lanes)
-    b.run()
-    t = b._table()
-    out = {}
-    for j, k in enumerate(keys):
-        out[k] = np.array([c[j] for c, _ in rows])
+    t = _core.sweep(models, np.asarray(run_seeds), threads=threads, lanes=lanes,
+                    max_lanes=_lanes_cap())
+    out = {k: np.array([m[k] for m in models]) for k in keys}
     out.update(t)
-    use = (_pd is not None) if pandas is None else pandas
-    if not use:
-        return out
-    cols = {}
-    for k, v in out.items():
-        if isinstance(v, np.ndarray) and v.ndim == 2:
-            axes = ("roll", "pitch", "yaw") if k.startswith("attitude") else ("x", "y", "z")
-            for j, a in enumerate(axes):
-                cols[f"{k}.{a}"] = v[:, j]
-        else:
-            cols[k] = v
-    return _pd.DataFrame(cols)
+    return _table_out(out, pandas)

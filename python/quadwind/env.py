@@ -93,8 +93,10 @@ def make_model(task="hover", wind="paper", severity=None, max_time=30.0, wind_st
     if severity is not None:
         if severity not in SEVERITIES:
             raise ValueError(f"severity '{severity}': one of {', '.join(SEVERITIES)}")
-        if wind == "none":
-            raise ValueError("severity needs a wind with turbulence")
+        if not m["wind.turbulence.enabled"]:
+            raise ValueError(f"severity '{severity}' needs a wind with turbulence, and wind "
+                             f"'{wind}' has none (one of: "
+                             f"{', '.join(w for w in WINDS if WINDS[w].get('wind.turbulence.enabled', True))})")
         if m["wind.turbulence.model"] == "dryden-paper":
             m["wind.turbulence.model"] = "dryden-mil-f-8785c"
         m["wind.turbulence.params"] = "mil"
@@ -128,6 +130,19 @@ def _action_bounds(lim, level, n_rotor):
         v = np.array(lim["vel_max"])
         return np.r_[-v, -pi], np.r_[v, pi]
     return np.full(7, -inf), np.full(7, inf)  # position
+
+
+def _action(out, action, level):
+    """action into out (float64, the shape out has: (k,) for one vehicle, (n, k) for n), as
+    one rule for every env: numbers of exactly that shape, else a ValueError naming the
+    action, its level and both shapes (no broadcasting: one action is not n of them)."""
+    a = np.asarray(action)
+    if a.shape != out.shape:
+        what = "action" if out.ndim == 1 else "actions"
+        raise ValueError(f"{what} at level {level} must have shape {out.shape}, not {a.shape}")
+    if not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
+        raise TypeError(f"actions at level {level} are numbers, not {a.dtype}")
+    np.copyto(out, a, casting="unsafe")
 
 
 def _reward(obs, max_err):
@@ -186,7 +201,7 @@ class QuadwindEnv:
                 "n_clamped": self.sim.n_clamped}
 
     def step(self, action):
-        np.copyto(self._act, action, casting="unsafe")
+        _action(self._act, action, self.level)
         sim, code = self.sim, 0
         for _ in range(self._every):
             code = sim.act(self._act)
@@ -261,7 +276,7 @@ class VecQuadwindEnv:
         return self.batch.obs.copy(), {"seeds": self.batch.seeds.copy()}
 
     def step(self, actions):
-        np.copyto(self._act, actions, casting="unsafe")
+        _action(self._act, actions, self.level)
         b = self.batch
         b.step(self._act, level=self.level, n=self._every)
         obs = b.obs.copy()

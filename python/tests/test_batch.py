@@ -242,3 +242,65 @@ def test_batch_after_fork():
             os._exit(2)
     _, status = os.waitpid(pid, 0)
     assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+
+
+def test_lockstep_obs_are_what_the_controller_senses():
+    """With the sensors on, the batched step's observations are the vehicles' readings (what
+    the coming step's controller senses), as Sim's, bit for bit at width 1."""
+    m = short(duration=4.0)
+    m["scenario.stats_t0"] = 0.0
+    m["sensors.enabled"] = True
+    b = qw.Batch(m, 3, seeds=20, threads=2, lanes=1)
+    sims = [qw.Sim(m, seed=20 + i) for i in range(3)]
+    for _ in range(3):
+        b.step(n=250)
+        assert b.lanes == 1
+        for i, s in enumerate(sims):
+            s.step(250)
+            assert np.array_equal(b.obs[i], s.obs), i
+            assert np.array_equal(b.state[i], s.state), i
+            assert not np.array_equal(s.sensed_pos, s.pos)  # the readings are not the truth
+
+
+def test_lanes_from_the_environment(monkeypatch):
+    """QUADWIND_LANES, read by the package as by the quadwind program: 0 or 1 every vehicle
+    alone, W a cap on the width; lanes= overrides it."""
+    m = short(duration=1.0)
+    m["scenario.stats_t0"] = 0.0
+    monkeypatch.setenv("QUADWIND_LANES", "0")
+    assert qw.Batch(m, 4).lanes == 0
+    monkeypatch.setenv("QUADWIND_LANES", "1")
+    assert qw.Batch(m, 4).lanes == 0
+    assert qw.Batch(m, 4, lanes=1).lanes == 1
+    monkeypatch.setenv("QUADWIND_LANES", "2")
+    assert qw.Batch(m, 8).lanes == 2
+    monkeypatch.delenv("QUADWIND_LANES")
+    assert qw.Batch(m, 8).lanes in (2, 4, 8)
+    t0 = qw.sweep(m, {"wind.shear.v_ref": [3.0, 4.0]}, seeds=[1, 2], pandas=False, lanes=0)
+    monkeypatch.setenv("QUADWIND_LANES", "0")
+    t1 = qw.sweep(m, {"wind.shear.v_ref": [3.0, 4.0]}, seeds=[1, 2], pandas=False)
+    assert np.array_equal(t0["position_std_m"], t1["position_std_m"])
+
+
+def test_sweep_is_the_campaigns_flight():
+    """qw.sweep flies as quadwind sweep does (the fleet): the same table at 1 and 2 threads,
+    the points that share a batch together in it, each run's bits its own."""
+    m = short(duration=6.0)
+    m["scenario.stats_t0"] = 1.0
+    m["wind.turbulence.t_start"] = 0.0
+    grid = {"wind.shear.v_ref": [2.0, 6.0], "aero.case": ["none", "both"]}
+    t1 = qw.sweep(m, grid, seeds=[1, 2], threads=1, pandas=False)
+    t2 = qw.sweep(m, grid, seeds=[1, 2], threads=2, pandas=False)
+    for k in ("position_std_m", "attitude_std_deg", "max_position_error_m", "samples"):
+        assert np.array_equal(t1[k], t2[k]), k
+    alone = qw.sweep(m, grid, seeds=[1, 2], threads=2, pandas=False, lanes=0)
+    for i, (v, case, s) in enumerate([(v, c, s) for v in (2.0, 6.0) for c in ("none", "both")
+                                      for s in (1, 2)]):
+        x = m.copy()
+        x["wind.shear.v_ref"] = v
+        x["aero.case"] = case
+        summ = qw.Sim(x).run(seed=s).summary
+        assert alone["position_std_m"][i, 0] == summ["position_std_m"]["x"]
+        assert t2["position_std_m"][i, 0] == pytest.approx(summ["position_std_m"]["x"], rel=1e-9)
+        assert t2["commands_clamped"][i] == summ["commands_clamped"]
+    assert not np.array_equal(alone["position_std_m"], t2["position_std_m"])  # t2 was batched

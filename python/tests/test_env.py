@@ -101,6 +101,30 @@ def test_wind_options():
         HoverEnv(wind="hurricane")
     with pytest.raises(ValueError):
         HoverEnv(wind="dryden", severity="apocalyptic")
+    # a severity sets the turbulence: a wind without any refuses it, naming both
+    for w in ("none", "shear", "gust"):
+        with pytest.raises(ValueError, match=f"severity 'severe' needs a wind with turbulence, and wind '{w}'"):
+            HoverEnv(wind=w, severity="severe")
+    for w in ("paper", "dryden", "dryden-1797", "von-karman"):
+        assert HoverEnv(wind=w, severity="severe", max_time=1.0).model["wind.turbulence.enabled"]
+
+
+def test_actions_of_the_wrong_shape():
+    """One rule for one env and many: an action of exactly the level's shape, else a
+    ValueError naming the action, the level and both shapes (no broadcasting)."""
+    env = HoverEnv(max_time=1.0)
+    env.reset(seed=1)
+    with pytest.raises(ValueError, match=r"action at level attitude must have shape \(4,\), not \(3,\)"):
+        env.step(np.zeros(3))
+    venv = VecQuadwindEnv(8, max_time=1.0)
+    venv.reset(seed=1)
+    with pytest.raises(ValueError, match=r"actions at level attitude must have shape \(8, 4\), not \(4,\)"):
+        venv.step(np.array([14.2, 0, 0, 0]))
+    with pytest.raises(ValueError, match=r"shape \(8, 4\), not \(8, 3\)"):
+        venv.step(np.zeros((8, 3)))
+    with pytest.raises(TypeError, match="numbers"):
+        env.step(np.array(["a", "b", "c", "d"]))
+    assert env.step([hover_action(env)[0], 0, 0, 0])[2] is False  # a list of the shape: taken
 
 
 @pytest.mark.parametrize("threads,lanes", [(1, 1), (2, 1), (2, 0)])

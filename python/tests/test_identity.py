@@ -45,7 +45,7 @@ def test_timeseries_equals_quadwind_run(cli, tmp_path, file, preset, sets, seed)
     mine = [[fmt9(x) for x in r] for r in run.data]
     assert mine == rows  # every value, as the tool prints it
     summ = json.loads((out / "summary.json").read_text())
-    for key in ("scenario", "case", "seed", "samples", "diverged", "steps"):
+    for key in ("scenario", "case", "seed", "samples", "diverged", "steps", "commands_clamped"):
         assert run.summary[key] == summ[key], key
     for key in ("position_std_m", "position_mean_error_m", "attitude_mean_deg", "attitude_std_deg"):
         for ax, v in summ[key].items():
