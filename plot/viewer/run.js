@@ -471,8 +471,8 @@
       {label: "gust", color: QW.C.orange, data: need("gust_" + p[0] + "_mps")},
       {label: "turbulence", color: QW.C.purple, data: need("turb_" + p[0] + "_mps")}]);
   });
-  tsChart("Rotor speeds", "rad/s", [1, 2, 3, 4].map(function (r, k) {
-    return {label: "ω" + r, color: QW.CYCLE[k], data: need("omega" + r + "_radps")};
+  tsChart("Rotor speeds", "rad/s", W.map(function (w, k) {  // one line per rotor
+    return {label: "ω" + (k + 1), color: QW.CYCLE[k % QW.CYCLE.length], data: w};
   }));
   plots.appendChild(QW.el("p", {class: "qw-help", text:
       "Plots: drag to zoom in on a span, wheel to zoom, shift + drag to pan, double-click to " +

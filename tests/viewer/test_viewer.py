@@ -280,6 +280,19 @@ def check_run_page(b, url, width, what, shots):
     check(not b.errors(), "%s at %d px: no console errors after use %s" % (what, width, b.errors()))
 
 
+def check_rotor_plot(b, url, width, rotors):
+    """the rotor speed plot: one series per rotor of the vehicle, each drawn"""
+    b.open(url, width, 900)
+    got = b.js("(function () { var u = qwViewer.charts.filter(function (c) { return "
+               "c.qwBox.querySelector('figcaption').textContent === 'Rotor speeds'; })[0]; "
+               "return u ? u.series.slice(1).map(function (s) { return [s.label, "
+               "u.data[u.series.indexOf(s)].filter(isFinite).length]; }) : null; })()")
+    labels = [s[0] for s in got or []]
+    check(labels == ["ω%d" % (r + 1) for r in range(rotors)] and all(s[1] > 10 for s in got),
+          "%s at %d px: the rotor speed plot has one drawn series per rotor, %d (%s)"
+          % (url.split("/")[-2], width, rotors, got))
+
+
 def run(cmd, **kw):
     print("$ " + " ".join(cmd), flush=True)
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, **kw)
@@ -299,6 +312,10 @@ def main():
     run([quadwind, "paper", "--out", study, "--no-plots"])
     run([quadwind, "sweep", os.path.join(src, "scenarios/campaigns/quick.cfg"), "--out", camp])
     run([quadwind, "plot", camp])
+    hexa = os.path.join(work, "hexa")
+    run([quadwind, "run", os.path.join(src, "vehicles/hexacopter.cfg"), "--out", hexa,
+         "--set", "scenario.duration=12", "--set", "scenario.stats_t0=2", "--set", "scenario.log_rate=50"])
+    run([quadwind, "plot", hexa])
     for d in (study, camp):
         size = os.path.getsize(os.path.join(d, "report.html"))
         check(size < 5e6, "%s/report.html is %d bytes" % (os.path.basename(d), size))
@@ -323,6 +340,8 @@ def main():
             b.js("window.postMessage({qwTime: 12.5}, '*')")
             b.js("new Promise(function (r) { setTimeout(r, 50); })")
             check(abs(b.js("qwViewer.time()") - 12.5) < 0.05, "a posted message {qwTime: 12.5} moves the replay")
+            check_rotor_plot(b, "file://" + os.path.join(study, "hover/both/viewer.html"), width, 4)
+            check_rotor_plot(b, "file://" + os.path.join(hexa, "viewer.html"), width, 6)
             b.open("file://" + os.path.join(camp, "report.html"), width, 900)
             check(not b.errors(), "campaign at %d px: no console errors %s" % (width, b.errors()))
             no_overflow(b, width, "campaign")
