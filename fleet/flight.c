@@ -76,7 +76,7 @@ int qf_scratch_init(qf_scratch* s, int cap) {
   s->cls = malloc((size_t)cap * sizeof *s->cls);
   s->key = malloc((size_t)cap * sizeof *s->key);
   s->order = malloc((size_t)cap * sizeof *s->order);
-  s->ms = malloc((size_t)cap * sizeof *s->ms);
+  s->ms = malloc((size_t)cap * sizeof(const qw_model*));
   s->seeds = malloc((size_t)cap * sizeof *s->seeds);
   s->cres = malloc((size_t)cap * sizeof *s->cres);
   s->res = malloc((size_t)cap * sizeof *s->res);
@@ -187,10 +187,10 @@ static int any_compatible(const qw_model** u, int64_t n) {
 
 int qw_fleet_gains(const qw_fleet_run* runs, int64_t n) {
   if (n < 2) return 0;
-  const qw_model** u = malloc((size_t)n * sizeof *u);
+  const qw_model** u = malloc((size_t)n * sizeof(const qw_model*));
   if (!u) return -1;
   for (int64_t i = 0; i < n; i++) u[i] = runs[i].model;
-  qsort(u, (size_t)n, sizeof *u, cmp_ptr);
+  qsort(u, (size_t)n, sizeof(const qw_model*), cmp_ptr);
   int64_t m = 0;
   int twice = 0;
   for (int64_t i = 0; i < n; i++) {

@@ -75,7 +75,7 @@ static void eng_locate(const qw_fleet* f, int i, int* w, int* j) {
 static qw_batch* eng_new(qw_fleet* f, int lo, int nw) {
   const int width = qf_width(&f->o, nw);
   if (f->nm == 1) return qw_batch_new(&f->models[0], nw, width, NULL, 0);
-  const qw_model** ms = malloc((size_t)nw * sizeof *ms);
+  const qw_model** ms = malloc((size_t)nw * sizeof(const qw_model*));
   if (!ms) return NULL;
   for (int j = 0; j < nw; j++) ms[j] = &f->models[f->model_of[lo + j]];
   qw_batch* b = qw_batch_new_each(ms, nw, width, NULL, 0);
@@ -358,6 +358,7 @@ static qf_pool* pool_for(qw_fleet* f, int t) {
 int qw_fleet_step(qw_fleet* f, int64_t nsteps, qw_cmd_level level, const double* cmd,
                   size_t stride) {
   const int t = f->o.threads < f->n ? f->o.threads : f->n;
+  if (t < 1) return 0;
   qf_pool* p = pool_for(f, t);
   if (f->sync && f->neng != t) eng_leave(f);  // engines of another thread count: alone
   qf_job local[QW_FLEET_THREADS_MAX];

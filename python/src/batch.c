@@ -87,7 +87,7 @@ static int models_arg(PyObject* mo, int* n, const qw_model*** ms, qw_model** sto
     }
     *n = nm;
   }
-  *ms = PyMem_RawMalloc((size_t)*n * sizeof **ms);
+  *ms = PyMem_RawMalloc((size_t)*n * sizeof(const qw_model*));
   *store = PyMem_RawMalloc((size_t)(list ? *n : 1) * sizeof **store);
   if (!*ms || !*store) {
     Py_XDECREF(list);
