@@ -37,9 +37,9 @@ int qf_scratch_init(qf_scratch* s, int cap);  // 0, or -1 out of memory
 void qf_scratch_free(qf_scratch* s);
 
 // the k runs of a block to their ends into s->res: each class of runs that can share a
-// batch (one model, or compatible models) as one batch where batched, else each run alone;
-// 0, 1 if stopped, -1 with err (a batch could not be made)
+// batch (one model, or compatible models) as one batch where batched (a class the batched
+// step refuses run by run), else each run alone; 0, or 1 if stopped
 int qf_fly_block(const qw_fleet_options* o, int batched, qf_scratch* s, const qw_fleet_run* runs,
-                 int k, char* err, size_t err_sz);
+                 int k);
 
 #endif

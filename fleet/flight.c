@@ -115,20 +115,25 @@ static void classes(qf_scratch* s, const qw_fleet_run* runs, int k) {
   }
 }
 
-// the n runs gathered in s (ms, seeds) as one batch into s->cres; single: of one model
-static int fly_class(const qw_fleet_options* o, qf_scratch* s, int n, int single, char* err,
-                     size_t err_sz) {
+// the n runs gathered in s (ms, seeds) as one batch into s->cres; single: of one model. A
+// class the batched step does not take (qw_batch_new refuses its models: the same for every
+// class of them) flies run by run with qw_step.
+static int fly_class(const qw_fleet_options* o, qf_scratch* s, int n, int single) {
   const int width = qf_width(o, n);
-  qw_batch* b = single ? qw_batch_new(s->ms[0], n, width, err, err_sz)
-                       : qw_batch_new_each(s->ms, n, width, err, err_sz);
-  if (!b) return -1;
+  qw_batch* b = single ? qw_batch_new(s->ms[0], n, width, NULL, 0)
+                       : qw_batch_new_each(s->ms, n, width, NULL, 0);
+  if (!b) {
+    for (int j = 0; j < n; j++)
+      if (qf_fly_one(s->ms[j], s->seeds[j], o->stop, &s->cres[j])) return 1;
+    return 0;
+  }
   int rc = qf_fly_batch(b, s->seeds, o->stop, s->cres);
   qw_batch_free(b);
   return rc;
 }
 
 int qf_fly_block(const qw_fleet_options* o, int batched, qf_scratch* s, const qw_fleet_run* runs,
-                 int k, char* err, size_t err_sz) {
+                 int k) {
   if (!batched) {
     for (int i = 0; i < k; i++)
       if (qf_fly_one(runs[i].model, runs[i].seed, o->stop, &s->res[i])) return 1;
@@ -145,7 +150,7 @@ int qf_fly_block(const qw_fleet_options* o, int batched, qf_scratch* s, const qw
         s->seeds[n++] = runs[i].seed;
         single &= runs[i].model == runs[c].model;
       }
-    int rc = fly_class(o, s, n, single, err, err_sz);
+    int rc = fly_class(o, s, n, single);
     if (rc) return rc;
     for (int j = 0; j < n; j++) s->res[s->order[j]] = s->cres[j];
   }

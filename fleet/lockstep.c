@@ -83,7 +83,8 @@ static qw_batch* eng_new(qw_fleet* f, int lo, int nw) {
   return b;
 }
 
-// (re)start the lockstep from seeds; 0 (also where the vehicles fly alone), -1 out of memory
+// (re)start the lockstep from seeds; where the batched step does not take the models (or
+// there is no memory for it) the vehicles fly alone. 0
 static int eng_start(qw_fleet* f, const uint64_t* seeds) {
   f->sync = 0;
   if (!f->share || !qf_batched(&f->o)) return 0;
@@ -96,7 +97,7 @@ static int eng_start(qw_fleet* f, const uint64_t* seeds) {
       f->eng[w] = eng_new(f, f->eng_lo[w], f->eng_lo[w + 1] - f->eng_lo[w]);
       if (!f->eng[w]) {
         eng_free(f);
-        return -1;
+        return 0;
       }
       f->neng = w + 1;
     }
@@ -217,13 +218,8 @@ qw_fleet* qw_fleet_new(const qw_model* const* ms, int n, const uint64_t* seeds,
   }
   take_models(f, ms);
   for (int i = 0; s1 && i < n; i++) s1[i] = 1 + (uint64_t)i;
-  int rc = qw_fleet_reset(f, seeds ? seeds : s1, NULL);
+  qw_fleet_reset(f, seeds ? seeds : s1, NULL);
   free(s1);
-  if (rc) {
-    qw_fleet_free(f);
-    snprintf(err, err_sz, "out of memory (the batched step of %d vehicles)", n);
-    return NULL;
-  }
   return f;
 }
 

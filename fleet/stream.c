@@ -39,10 +39,9 @@ static void stream_stopped(qw_fleet_stream* s) {
   pthread_mutex_unlock(&s->mu);
 }
 
-// blocks until the feed is dry, a stop, a failure or a done that says end
+// blocks until the feed is dry, a stop or a done that says end
 static void stream_loop(qw_fleet_stream* s, int t, qf_scratch* sc, qw_fleet_run* runs) {
   const int block = sc->cap;
-  char err[512];
   for (;;) {
     if (qf_stopping(s->o.stop)) {
       stream_stopped(s);
@@ -51,13 +50,8 @@ static void stream_loop(qw_fleet_stream* s, int t, qf_scratch* sc, qw_fleet_run*
     int k = s->feed.take(s->feed.ctx, t, runs, block);
     if (k <= 0) return;
     if (k > block) k = block;
-    int rc = qf_fly_block(&s->o, s->batched, sc, runs, k, err, sizeof err);
-    if (rc == 1) {
+    if (qf_fly_block(&s->o, s->batched, sc, runs, k)) {
       stream_stopped(s);
-      return;
-    }
-    if (rc < 0) {
-      stream_fail(s, t, err);
       return;
     }
     if (s->feed.done(s->feed.ctx, t, runs, sc->res, k)) return;

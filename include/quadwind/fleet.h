@@ -72,8 +72,9 @@ typedef struct qw_fleet_run {
 int qw_fleet_gains(const qw_fleet_run* runs, int64_t n);
 
 // fly runs[0..n-1] to their ends on o->threads threads; out[j] is run j's result. Batched
-// where o allows it and qw_fleet_gains says so. 0, 1 if o->stop stopped it (out incomplete),
-// or -1 with the reason in err (out of memory, a model not compiled).
+// where o allows it and qw_fleet_gains says so; runs whose models the batched step refuses
+// (qw_batch_new) fly alone with qw_step. 0, 1 if o->stop stopped it (out incomplete), or -1
+// with the reason in err (out of memory, a model not compiled).
 int qw_fleet_fly(const qw_fleet_options* o, const qw_fleet_run* runs, int64_t n,
                  qw_fleet_result* out, char* err, size_t err_sz);
 
@@ -85,7 +86,7 @@ typedef struct qw_fleet_feed {
   int (*take)(void* ctx, int thread, qw_fleet_run* runs, int max);
   // a block's results, res[j] for runs[j]; non-zero ends the thread
   int (*done)(void* ctx, int thread, const qw_fleet_run* runs, const qw_fleet_result* res, int n);
-  // the block could not fly (err says why): the thread ends; may be NULL
+  // the thread cannot fly (err says why: no memory for its blocks): it ends; may be NULL
   void (*fail)(void* ctx, int thread, const char* err);
   // the thread is done, whatever the reason; may be NULL
   void (*leave)(void* ctx, int thread);
@@ -96,10 +97,11 @@ typedef struct qw_fleet_stream qw_fleet_stream;
 
 // start o->threads threads flying what feed hands out; the runs are batched where o allows
 // (o->lanes >= 2 or o->width: the caller that knows no two runs will share a batch sets lanes
-// 0). *started: the threads that run. NULL with err if none could start.
+// 0), the runs of a block whose models the batched step refuses alone. *started: the threads
+// that run. NULL with err if none could start.
 qw_fleet_stream* qw_fleet_stream_start(const qw_fleet_options* o, const qw_fleet_feed* feed,
                                        int* started, char* err, size_t err_sz);
-// wait for the threads and free the stream: 0, 1 if stopped, -1 with err if a block failed
+// wait for the threads and free the stream: 0, 1 if stopped, -1 with err if a thread failed
 int qw_fleet_stream_join(qw_fleet_stream* s, char* err, size_t err_sz);
 
 // ---------------------------------------------------------------- a fleet in memory
@@ -110,8 +112,9 @@ typedef struct qw_fleet qw_fleet;
 // same pointer share one copy), reset from seeds (NULL: vehicle i from seed 1 + i). Where o
 // allows it (o->lanes >= 2 or o->width) and every model is qw_batch_compatible with ms[0],
 // each thread flies its share of the vehicles (consecutive ones) on the batched step while
-// every vehicle is at the same step: "in lockstep". NULL with err (a model not compiled,
-// out of memory).
+// every vehicle is at the same step: "in lockstep" (where the batched step refuses the
+// models, or has no memory, they fly alone). NULL with err (a model not compiled, out of
+// memory).
 qw_fleet* qw_fleet_new(const qw_model* const* ms, int n, const uint64_t* seeds,
                        const qw_fleet_options* o, char* err, size_t err_sz);
 void qw_fleet_free(qw_fleet* f);

@@ -172,6 +172,7 @@ static void test_gains(void** st) {
 
 typedef struct feed_state {
   int given, blocks, done, failed, left;
+  qw_fleet_result first[3];  // the first block's results
   int stop_after;   // set the stop flag after this many blocks
   atomic_int stop;
   char err[256];
@@ -190,6 +191,7 @@ static int feed_take(void* ctx, int t, qw_fleet_run* runs, int max) {
 static int feed_done(void* ctx, int t, const qw_fleet_run* runs, const qw_fleet_result* res, int n) {
   (void)t, (void)runs, (void)res, (void)n;
   feed_state* s = ctx;
+  if (s->done == 0) memcpy(s->first, res, (size_t)(n < 3 ? n : 3) * sizeof *res);
   if (++s->done == s->stop_after) atomic_store(&s->stop, 1);
   return 0;
 }
@@ -231,18 +233,21 @@ static void test_stream_stop_and_fail(void** st) {
   assert_int_equal(stream(&s2, err, sizeof err), 1);  // stopped: no block after the second
   assert_int_equal(s2.done, 2);
   assert_int_equal(s2.left, 1);
-  // a model the batched step refuses (not compiled): the block fails, with the batch's reason
+  // a model the batched step refuses (here: not compiled) flies alone with qw_step (which
+  // refuses it too); the runs beside it fly as ever
   qw_model raw = qw_model_default();
   const qw_fleet_run saved = g_runs[0];
   g_runs[0].model = &raw;
   feed_state s3 = {0};
   atomic_init(&s3.stop, 0);
-  assert_int_equal(stream(&s3, err, sizeof err), -1);
+  assert_int_equal(stream(&s3, err, sizeof err), 0);
   g_runs[0] = saved;
-  assert_int_equal(s3.failed, 1);
-  assert_int_equal(s3.done, 0);
-  assert_non_null(strstr(err, "compiled"));
-  assert_string_equal(err, s3.err);
+  assert_int_equal(s3.failed, 0);
+  assert_int_equal(s3.done, 10);
+  assert_int_equal(s3.first[0].diverged, QW_ERR_NOT_COMPILED);
+  assert_int_equal(s3.first[0].steps, 0);
+  qw_fleet_result ref = batched_alone(g_runs[1].model, g_runs[1].seed, qw_batch_width_for(1, 0));
+  assert_same(&s3.first[1], &ref, 1);
 }
 
 // ---------------------------------------------------------------- the fleet in memory
