@@ -321,15 +321,11 @@ static PyObject* Model_limits(ModelObject* self, PyObject* noargs) {
   qw_model c = self->m;
   if (qwpy_compile(&c)) return NULL;
   const qw_derived* d = &c.derived;
-  double wlo[QW_ROTOR_MAX], whi[QW_ROTOR_MAX];
-  for (int i = 0; i < d->n_rotor; i++) {
-    wlo[i] = sqrt(d->rotor_w2_lo[i]);
-    whi[i] = sqrt(d->rotor_w2_hi[i]);
-  }
+  const double *wlo = d->par.omega_lo, *whi = d->par.omega_hi;
   return Py_BuildValue("{s:N,s:N,s:N,s:d,s:N,s:N,s:d,s:N,s:d,s:d,s:N}", "omega_min",
                        qwpy_tuple(wlo, d->n_rotor), "omega_max", qwpy_tuple(whi, d->n_rotor),
                        "omega_hover", qwpy_tuple(d->omega_hover, d->n_rotor), "thrust_max",
-                       d->thrust_max, "torque_max", qwpy_tuple(d->torque_max, 3), "rate_max",
+                       d->par.thrust_max, "torque_max", qwpy_tuple(d->par.torque_max, 3), "rate_max",
                        qwpy_tuple(c.controller.rate_max, 3), "tilt_max", c.controller.tilt_max,
                        "vel_max", qwpy_tuple(c.controller.vel_max, 3), "dt", c.scenario.dt,
                        "ctrl_dt", d->ctrl_dt, "ctrl_every", PyLong_FromLong(d->ctrl_every));
