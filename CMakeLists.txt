@@ -42,14 +42,16 @@ endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 set(QW_CORE_SOURCES
-  src/rng.c src/rotation.c src/shear.c src/gust.c src/dryden_paper.c src/wind.c src/wind_compile.c
-  src/turbulence.c src/turb_noise.c src/dryden_mil.c src/von_karman.c src/turb_params.c
-  src/aero.c src/mixer.c src/rigid_body.c src/reference.c
-  src/linalg.c src/model.c src/params.c src/sim.c src/stats.c
-  src/control.c src/control_se3.c src/control_indi.c src/sensors.c
-  src/batch.c src/batch_params.c src/batch_w1.c src/batch_w2.c src/batch_w4.c src/batch_w8.c)
-# (src/batch_w4.c and batch_w8.c set their own targets, AVX2 and AVX-512, on x86-64 only;
-# src/batch.c picks the width at run time, so the library runs where they are absent)
+  src/rng.c src/rotation.c src/linalg.c src/model.c src/params.c src/reference.c
+  src/aero.c src/mixer.c src/rigid_body.c src/sim.c src/stats.c src/sensors.c
+  src/control.c src/control_se3.c src/control_indi.c
+  src/wind/shear.c src/wind/gust.c src/wind/dryden_paper.c src/wind/wind.c src/wind/wind_compile.c
+  src/wind/turbulence.c src/wind/turb_noise.c src/wind/dryden_mil.c src/wind/von_karman.c
+  src/wind/turb_params.c
+  src/batch/batch.c src/batch/batch_params.c src/batch/batch_w1.c src/batch/batch_w2.c
+  src/batch/batch_w4.c src/batch/batch_w8.c)
+# (src/batch/batch_w4.c and batch_w8.c set their own targets, AVX2 and AVX-512, on x86-64 only;
+# src/batch/batch.c picks the width at run time, so the library runs where they are absent)
 
 include(CheckIPOSupported)
 check_ipo_supported(RESULT QW_IPO OUTPUT QW_IPO_MSG LANGUAGES C)
@@ -59,7 +61,8 @@ if(QW_IPO AND QUADWIND_LTO AND NOT QUADWIND_SANITIZE AND NOT QUADWIND_TSAN AND C
 endif()
 
 add_library(quadwind_obj OBJECT ${QW_CORE_SOURCES})
-target_include_directories(quadwind_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(quadwind_obj PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(quadwind_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(quadwind_static STATIC $<TARGET_OBJECTS:quadwind_obj>)

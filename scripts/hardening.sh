@@ -64,7 +64,7 @@ arm64() {  # the core built for AArch64 (NEON's width 2; no AVX) and run under q
   # shellcheck disable=SC2046
   aarch64-linux-gnu-gcc -std=gnu11 -O2 -ffp-contract=off -fno-fast-math -fno-math-errno \
     -fno-tree-vectorize -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-format-truncation \
-    -Werror -Iinclude -Isrc $(ls src/*.c) tests/portable/batch_portable.c -lm \
+    -Werror -Iinclude -Isrc $(ls src/*.c src/*/*.c) tests/portable/batch_portable.c -lm \
     -o build-arm64/batch_portable
   qemu-aarch64 -L /usr/aarch64-linux-gnu build-arm64/batch_portable
 }

@@ -5,6 +5,11 @@
 
 #include "stage.h"
 
+// forces (earth NED, N) and moments (body FRD, N m) of flapping and drag for the compiled model
+// (src/aero.c; qw_aero_parts, quadwind.h, gives them apart)
+void qw_aero_forces(const qw_model* m, const double R_be[3][3], const double airspeed[3],
+                    double force_e[3], double moment_b[3]);
+
 // force (earth NED, N) and moment (body FRD, N m) of flapping (flap) and drag (drag) for the
 // airspeed vk = V_e - V_w (earth NED) at attitude R (body to earth)
 static inline __attribute__((always_inline)) void qs_aero(const qs_par* p, int flap, int drag,

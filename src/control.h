@@ -10,6 +10,15 @@
 #include "control_cascade.h"
 #include "mixer.h"
 
+// at an instant, the command (the model's own for cmd NULL, or cmd) checked and closed to
+// d->omega_ctrl (QW_OK or QW_DIV_COMMAND); its check alone (c's values finite, then within the
+// vehicle's limits: clamped and counted in d, or QW_DIV_COMMAND with the fault in d); then
+// every step d->omega_cmd through the delay (src/control.c)
+int qw_control_run(const qw_model* m, qw_data* d, const qw_command* cmd);
+int qw_control_apply(const qw_model* m, qw_data* d, const qw_command* cmd);
+int qw_control_check(const qw_model* m, qw_data* d, qw_command* c);
+void qw_control_delay(const qw_model* m, qw_data* d);
+
 // the bounds of value i of a command at `level` (docs/controllers.md, "Limits"): 1 with lo
 // and hi, or 0 if value i has none
 static inline int qs_cmd_bounds(const qs_par* p, qw_cmd_level level, int i, vd* lo, vd* hi) {

@@ -6,6 +6,11 @@
 
 #include "control_cascade.h"
 
+// the filter's transition over h seconds (natural frequency f_cut Hz, damping zeta), and the
+// rate loop on d's filters and sensed state: thrust and body rates to thrust and moments
+void qw_indi_filter_phi(double f_cut, double zeta, double h, double phi[2][2]);
+void qw_indi_rates(const qw_model* m, qw_data* d, const double* in, double* out);
+
 // one period of the filter on x = (value, derivative), input u held over the period
 static inline void qs_indi_filter(const qs_par* p, vd x[2], vd u) {
   const vd dx = x[0] - u, v = x[1];

@@ -6,6 +6,9 @@
 
 #include "rigid_body.h"
 
+// the wrench that tracks the reference at d->time from d->sensed (src/control_se3.c)
+void qw_se3_update(const qw_model* m, qw_data* d, double wrench[4]);
+
 static inline void qs_cross(const vd a[3], const vd b[3], vd c[3]) {
   c[0] = a[1] * b[2] - a[2] * b[1];
   c[1] = a[2] * b[0] - a[0] * b[2];

@@ -5,7 +5,7 @@
 #define QUADWIND_INTEGRATOR_H
 
 #include "rigid_body.h"
-#include "wind_stage.h"
+#include "wind/wind_stage.h"
 
 // what a step's derivatives share: the rotor wrench held over the step, the shear's log
 // cache, the wind held over the step and the mean wind's plan

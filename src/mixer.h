@@ -7,6 +7,9 @@
 
 #include "stage.h"
 
+// derived.n_rotor rotor speeds for thrust U1 and moments U2..U4 within the rotors' limits
+void qw_mixer_solve(const qw_model* m, const double u[4], double* omega);
+
 // omega_min^2 <= w2 <= omega_max^2 for each rotor: else thrust and roll/pitch kept and yaw
 // given up first, then roll/pitch (one lane: its values p, n rotors; omega may not alias u)
 void qw_mixer_saturate(const qw_step_par* p, int n, const double u[4], double* omega);

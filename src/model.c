@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "internal.h"
+#include "control_indi.h"
 
 static int rotors_compile(const qw_vehicle* v, double gravity, qw_derived* der, char* key,
                           size_t key_sz, char* err, size_t err_sz);

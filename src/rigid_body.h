@@ -6,6 +6,12 @@
 #include "aero.h"
 #include "rotation.h"
 
+// rotor thrust U1 and moments U2..U4 for the derived.n_rotor rotor speeds omega, and the
+// state derivative of the rigid body under them and wind w (src/rigid_body.c)
+void qw_rotor_wrench(const qw_model* m, const double* omega, double U[4]);
+void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
+                   const double wind[3], qw_body* db);
+
 // U1 (thrust, N) and U2..U4 (moments, body FRD, N m) of n rotor speeds om: U = B om^2
 static inline __attribute__((always_inline)) void qs_rotor_wrench_n(const qs_par* p, const int n,
                                                                     const vd* om, vd U[4]) {

@@ -3,8 +3,8 @@
 #ifndef QUADWIND_ROTATION_H
 #define QUADWIND_ROTATION_H
 
-#include "lanes.h"
-#include "vmath.h"
+#include "lane/lanes.h"
+#include "lane/vmath.h"
 
 // R_e^b of the unit quaternion Q (w, x, y, z)
 static inline __attribute__((always_inline)) void qs_dcm(const vd Q[4], vd R[3][3]) {

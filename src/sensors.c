@@ -7,8 +7,8 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
-#include "wind_internal.h"  // qw_turb_normal: the ziggurat normal deviate
+#include "sensors.h"
+#include "wind/wind_internal.h"  // qw_turb_normal: the ziggurat normal deviate
 
 _Static_assert(offsetof(qw_sensed, rate) == offsetof(qw_body, rate) &&
                    offsetof(qw_sensed, pos) == 0,

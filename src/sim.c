@@ -6,14 +6,15 @@
 #include <string.h>
 
 #include "control.h"
+#include "sensors.h"
 #include "integrator.h"
-#include "sim_stage.h"
-#include "wind_stage.h"
+#include "sim.h"
+#include "wind/wind_stage.h"
 
 _Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
 _Static_assert(sizeof(qw_ctl_trace) == 13 * sizeof(double), "qw_ctl_trace: 13 doubles");
 
-static void update_outputs(const qw_model* m, qw_data* d) {
+static __attribute__((noinline)) void update_outputs(const qw_model* m, qw_data* d) {
   qs_euler(d->body.quat, d->euler);
   qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
@@ -69,7 +70,7 @@ int qw_step1(const qw_model* m, qw_data* d) {
 }
 
 // the rotors, the wind's V and the integration of one step, then the step's end
-static void fly(const qw_model* m, qw_data* d) {
+static __attribute__((noinline)) void fly(const qw_model* m, qw_data* d) {
   const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
   double w_buf[QW_ROTOR_MAX];
   const double* w_fly = d->omega;

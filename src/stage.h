@@ -9,8 +9,8 @@
 #ifndef QUADWIND_STAGE_H
 #define QUADWIND_STAGE_H
 
-#include "lanes.h"
-#include "vmath.h"
+#include "lane/lanes.h"
+#include "lane/vmath.h"
 #include "internal.h"
 
 // the per-vehicle values of the lanes: qw_step_par (QW_STEP_PAR_LIST) with a lane for each

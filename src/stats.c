@@ -1,7 +1,7 @@
 // Running statistics over the window (Welford), no per-step storage.
 #include <math.h>
 
-#include "sim_stage.h"
+#include "sim.h"
 
 static void stat_init(qw_stat* s) {
   s->n = s->mean = s->m2 = 0.0;

@@ -83,6 +83,8 @@ int qw_param_apply(qw_model* m, const char* assignment, char* err, size_t err_sz
 // the scenario's reference at time t (s): position (earth NED, m) and, if vel is not
 // NULL, velocity (earth NED, m/s)
 void qw_reference(const qw_scenario* s, double t, double pos[3], double vel[3]);
+// its acceleration at t, earth NED, m/s^2 (what the SE(3) controller feeds forward)
+void qw_reference_acc(const qw_scenario* s, double t, double acc[3]);
 
 // reset d to the scenario's initial state, RNG seeded with seed; QW_OK, or
 // QW_ERR_NOT_COMPILED if m has not been compiled (d is then zeroed and qw_step refuses it)

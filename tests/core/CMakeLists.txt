@@ -34,7 +34,7 @@ foreach(name IN LISTS QW_CORE_TESTS)
   set_tests_properties(core_${name} PROPERTIES TIMEOUT ${QW_T120} LABELS core)
 endforeach()
 
-# test_vmath: src/vmath.h at width 4 and, from the same file compiled again with
+# test_vmath: src/lane/vmath.h at width 4 and, from the same file compiled again with
 # QWT_VMATH_W1, at width 1 (one width per translation unit: lanes.h's types)
 if(TARGET test_vmath)
   add_library(test_vmath_w1 OBJECT test_vmath.c)
@@ -46,8 +46,8 @@ if(TARGET test_vmath)
   target_link_options(test_vmath PRIVATE -Wno-psabi)  # the link-time optimiser's too
 endif()
 
-# test_vrng: src/vrng.h at widths 1, 2, 4 and 8, the same file compiled again with QWT_VRNG_W
-# (each width's instruction set set inside, as src/batch_w4.c and batch_w8.c set it)
+# test_vrng: src/lane/vrng.h at widths 1, 2, 4 and 8, the same file compiled again with QWT_VRNG_W
+# (each width's instruction set set inside, as src/batch/batch_w4.c and batch_w8.c set it)
 if(TARGET test_vrng)
   foreach(w 1 2 4 8)
     add_library(test_vrng_w${w} OBJECT test_vrng.c)

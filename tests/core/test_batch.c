@@ -369,6 +369,39 @@ static void test_reset_and_refusals(void** state) {
   assert_null(qw_batch_new(&raw, 4, 0, err, sizeof err));
 }
 
+// every value of every choice of the parameter table (the controller type, shear profile,
+// integrator, turbulence model, drag-moment form, aero case, on_limit, tilt unit, gust form,
+// layout, ... and every switch): the batch flies each exactly as qw_step, or the model is
+// refused by qw_model_compile for both. The walk reads the table, so a value added to a
+// choice is flown here without a line of this test. The wind from 0.3 s, 1.5 s flights.
+static void test_every_choice_value(void** state) {
+  (void)state;
+  int n, flown = 0, refused = 0;
+  const qw_param* tab = qw_params(&n);
+  for (int i = 0; i < n; i++) {
+    const qw_param* p = &tab[i];
+    if (p->type != QW_P_ENUM && p->type != QW_P_BOOL && p->type != QW_P_FLAGS) continue;
+    for (int v = 0; p->names[v]; v++) {
+      qw_model m = qw_model_default();
+      char err[256], key[64], kv[160];
+      const char* early[] = {"wind.shear.t_start=0.3", "wind.gust.t_start=0.3", "wind.gust.t_peak=0.4",
+                             "wind.turbulence.t_start=0.3", "scenario.stats_t0=0.2", NULL};
+      for (int e = 0; early[e]; e++) assert_int_equal(qw_param_apply(&m, early[e], err, sizeof err), 0);
+      snprintf(kv, sizeof kv, "%s=%s", p->key, p->names[v]);
+      assert_int_equal(qw_param_apply(&m, kv, err, sizeof err), 0);
+      if (qw_model_compile(&m, key, sizeof key, err, sizeof err)) {
+        refused++;  // the value needs others (a custom layout its rotors, rates a MIL model)
+        continue;
+      }
+      check_model(&m, 1.5);
+      flown++;
+    }
+  }
+  print_message("%d choice values flown in the batch as alone, %d refused by the compiler\n", flown,
+                refused);
+  assert_true(flown >= 90);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_paper_hover_cases),
@@ -378,6 +411,7 @@ int main(void) {
       cmocka_unit_test(test_command_levels),
       cmocka_unit_test(test_get_flies_on),
       cmocka_unit_test(test_reset_and_refusals),
+      cmocka_unit_test(test_every_choice_value),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

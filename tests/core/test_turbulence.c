@@ -12,7 +12,7 @@
 #include <stdlib.h>
 
 #include "test_util.h"
-#include "wind_internal.h"  // qw_turb_advance, qw_turb_variance (src/)
+#include "wind/wind_internal.h"  // qw_turb_advance, qw_turb_variance (src/)
 #ifdef QW_TEST_HAVE_FFTW
 #include <fftw3.h>
 #endif

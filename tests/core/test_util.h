@@ -13,7 +13,9 @@
 #include <cmocka.h>
 
 #include "quadwind/quadwind.h"
-#include "internal.h"  // the engine stages and utilities (src/)
+#include "control.h"  // the engine stages and their entry points (src/)
+#include "sensors.h"
+#include "sim.h"
 
 #define QWT_PI 3.14159265358979323846
 #define QWT_DEG (QWT_PI / 180.0)

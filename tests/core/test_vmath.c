@@ -21,8 +21,8 @@ void qwt_w1_sincos(double x, double* s, double* c);
 #ifdef QWT_VMATH_W1
 
 #define QW_W 1
-#include "lanes.h"
-#include "vmath.h"
+#include "lane/lanes.h"
+#include "lane/vmath.h"
 
 double qwt_w1_exp(double x) { return qv_exp(x); }
 double qwt_w1_log(double x) { return qv_log(x); }
@@ -35,8 +35,8 @@ void qwt_w1_sincos(double x, double* s, double* c) { qv_sincos(x, s, c); }
 #else
 
 #define QW_W 4
-#include "lanes.h"
-#include "vmath.h"
+#include "lane/lanes.h"
+#include "lane/vmath.h"
 #include "test_util.h"
 
 // the bounds of vmath.h's table, in ulps (of the subnormal result for exp's subnormals)

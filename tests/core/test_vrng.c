@@ -59,9 +59,9 @@ int QWT_CAT(qwt_vrng_w, QWT_VRNG_W)(qw_rng* r, const int* fly, double eta[3][8])
 }
 #else
 #define QW_W QWT_VRNG_W
-#include "lanes.h"
-#include "vmath.h"
-#include "vrng.h"
+#include "lane/lanes.h"
+#include "lane/vmath.h"
+#include "lane/vrng.h"
 
 int QWT_CAT(qwt_vrng_w, QWT_VRNG_W)(qw_rng* r, const int* fly, double eta[3][8]) {
   qv_rng g;
@@ -94,7 +94,7 @@ int QWT_CAT(qwt_vrng_w, QWT_VRNG_W)(qw_rng* r, const int* fly, double eta[3][8])
 #include <stdlib.h>
 
 #include "test_util.h"
-#include "batch_internal.h"  // a vehicle's generator in the batch's rows (qb_rng_get, _put)
+#include "batch/batch_internal.h"  // a vehicle's generator in the batch's rows (qb_rng_get, _put)
 
 typedef int (*drawfn)(qw_rng*, const int*, double (*)[8]);
 

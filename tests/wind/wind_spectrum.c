@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "quadwind/quadwind.h"
-#include "wind_internal.h"  // qw_turb_filter_build (src/)
+#include "wind/wind_internal.h"  // qw_turb_filter_build (src/)
 #include "spectra.h"
 
 #define NSAMP (1u << 21)

@@ -14,7 +14,7 @@
 #include <cmocka.h>
 
 #include "quadwind/quadwind.h"
-#include "wind_internal.h"  // the wind sources' internals (src/)
+#include "wind/wind_internal.h"  // the wind sources' internals (src/)
 
 #define WT_PI 3.14159265358979323846
 #define WT_DEG (WT_PI / 180.0)

@@ -9,7 +9,7 @@
 #endif
 #define QW_ISA_AVX 1
 #define QW_W 4
-#include "batch_kernel.h"
+#include "batch/batch_kernel.h"
 #if defined(__clang__)
 #pragma clang attribute pop
 #endif

@@ -13,8 +13,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "wind_internal.h"
-#include "wind_stage.h"
+#include "wind/wind_internal.h"
+#include "wind/wind_stage.h"
 
 #define NX QW_TURB_NX
 

@@ -4,7 +4,7 @@
 // parameters between 1000 and 2000 ft.
 #include <math.h>
 
-#include "wind_internal.h"
+#include "wind/wind_internal.h"
 
 // probability-of-exceedance table (JSBSim's): sigma in ft/s at these altitudes (ft);
 // rows 1..7 = POE 2e-1, 1e-1, 1e-2 (light), 1e-3 (moderate), 1e-4, 1e-5 (severe), 1e-6

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "wind_internal.h"
+#include "wind/wind_internal.h"
 
 qw_wind qw_wind_default(void) {
   qw_wind w;

@@ -6,7 +6,7 @@
 // In z = T s the filters are V-free: H(s) = sigma sqrt(T) k N(z) / D(z).
 #include <math.h>
 
-#include "wind_internal.h"
+#include "wind/wind_internal.h"
 
 qw_tf qw_dryden_mil_tf(int ch) {
   qw_tf t = {0, {0}, {0}, 0.0};

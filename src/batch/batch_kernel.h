@@ -5,11 +5,11 @@
 // is the only difference at widths 2, 4 and 8. What is the same for every vehicle (time,
 // controller instants, reference, the mean wind's plan) is src/batch.c's, once per step.
 // Compiled at each width by src/batch_w1.c, _w2.c, _w4.c, _w8.c.
-#include "batch_internal.h"
+#include "batch/batch_internal.h"
 #include "control.h"
 #include "integrator.h"
-#include "sim_stage.h"
-#include "vrng.h"
+#include "sim.h"
+#include "lane/vrng.h"
 
 #define QB_CAT2(a, b) a##b
 #define QB_CAT(a, b) QB_CAT2(a, b)

@@ -6,7 +6,7 @@
 // from the batch's model.
 #include <string.h>
 
-#include "batch_internal.h"
+#include "batch/batch_internal.h"
 
 // the raw value k of parameter p in m, as bits (+0 for -0: equal values, equal bits)
 static uint64_t raw(const qw_model* m, const qw_param* p, int k) {

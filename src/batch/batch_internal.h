@@ -7,7 +7,7 @@
 
 #include "internal.h"
 #include "quadwind/batch.h"
-#include "wind_stage.h"
+#include "wind/wind_stage.h"
 
 // the rows of the structure of arrays, each b->np doubles (vehicle j at row[j]), as
 // X(name, rows): a group's rows are the fields of its stage struct (src/stage.h) in order,

@@ -2,8 +2,8 @@
 // time-domain form) or over d_m of distance flown through the air (MIL), an optional
 // hold at the peak and an optional 1-cosine fall, by the one evaluator qs_one_cosine
 // (src/wind_stage.h) that the step's gusts use too.
-#include "wind_internal.h"
-#include "wind_stage.h"
+#include "wind/wind_internal.h"
+#include "wind/wind_stage.h"
 
 double qw_gust_shape(const qw_gust* g, double x) {
   double rise = g->form == QW_GUST_DISTANCE ? g->d_m : g->t_peak;

@@ -10,8 +10,8 @@
 // sources (shear, gusts, turbulence models) are called from here and never call back.
 #include <math.h>
 
-#include "wind_internal.h"
-#include "wind_stage.h"
+#include "wind/wind_internal.h"
+#include "wind/wind_stage.h"
 
 static qs_ctx ctx_of(const qw_model* m) {
   qs_ctx c = {m, &m->derived.par, {&m->derived.par}};

@@ -12,8 +12,8 @@
 #ifndef QUADWIND_VRNG_H
 #define QUADWIND_VRNG_H
 
-#include "lanes.h"
-#include "vmath.h"
+#include "lane/lanes.h"
+#include "lane/vmath.h"
 #include "quadwind/util.h"
 
 // the generators of QW_W lanes: xoshiro256**'s four words, the spare normal and whether it

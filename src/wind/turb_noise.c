@@ -5,7 +5,7 @@
 // core's polar method (qw_rng_normal), so its numbers stay those of the core.
 #include <math.h>
 
-#include "wind_internal.h"
+#include "wind/wind_internal.h"
 
 #define ZIG_R 3.442619855899  // start of the tail
 

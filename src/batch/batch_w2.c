@@ -2,4 +2,4 @@
 // every 64-bit target (SSE2 on x86-64, NEON on AArch64), no target set; the same vector maths
 // as widths 4 and 8, so the same bits.
 #define QW_W 2
-#include "batch_kernel.h"
+#include "batch/batch_kernel.h"

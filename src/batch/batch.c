@@ -5,8 +5,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "batch_internal.h"
-#include "wind_internal.h"
+#include "batch/batch_internal.h"
+#include "control.h"
+#include "sensors.h"
+#include "sim.h"
+#include "wind/wind_internal.h"
 
 // ---------------------------------------------------------------- widths
 

@@ -6,8 +6,8 @@
 // src/wind_stage.h, the step's stage for one vehicle and the batch).
 #include <math.h>
 
-#include "wind_internal.h"
-#include "wind_stage.h"
+#include "wind/wind_internal.h"
+#include "wind/wind_stage.h"
 
 // T_i V of axis i for scale length L: L (x), 2L/3 (y, z)
 static double dryden_paper_tau_l(double length, int i) { return (i == 0 ? 1.0 : 2.0 / 3.0) * length; }

@@ -10,7 +10,7 @@
 #include <complex.h>
 #include <math.h>
 
-#include "wind_internal.h"
+#include "wind/wind_internal.h"
 
 qw_tf qw_von_karman_tf(int ch) {
   qw_tf t = {0, {0}, {0}, 0.0};

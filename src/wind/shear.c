@@ -3,8 +3,8 @@
 // with the logs taken directly; the step takes them from the compiled model and its cache.
 #include <math.h>
 
-#include "wind_internal.h"
-#include "wind_stage.h"
+#include "wind/wind_internal.h"
+#include "wind/wind_stage.h"
 
 double qw_shear_speed(const qw_shear* s, double h) {
   const int power = s->profile == QW_SHEAR_POWER;
