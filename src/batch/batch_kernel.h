@@ -163,27 +163,14 @@ static inline void turbulence(const chunk* k, vd speed, vd h0) {
     return;
   }
   vd eta[3];
-  const vi fly = flying(k);
   qv_rng g;
   for (int w = 0; w < 4; w++) memcpy(&g.s[w], rowp(k, QB_RNG + w), sizeof g.s[w]);  // their bits
   g.spare = ld(k, QB_RNG + 4);
   g.has = ld(k, QB_RNG + 5);
-  if (qv_rng_normal3(&g, fly, eta)) {
-    for (int w = 0; w < 4; w++) memcpy(rowp(k, QB_RNG + w), &g.s[w], sizeof g.s[w]);
-    st(k, QB_RNG + 4, g.spare);
-    st(k, QB_RNG + 5, g.has);
-  } else {
-    for (int l = 0; l < QW_W; l++) {
-      qw_rng r;
-      if (!QW_LANE(fly, l)) {
-        for (int i = 0; i < 3; i++) QW_LANE(eta[i], l) = 0.0;
-        continue;
-      }
-      qb_rng_get(b, k->j + l, &r);
-      for (int i = 0; i < 3; i++) QW_LANE(eta[i], l) = qw_rng_normal(&r);
-      qb_rng_put(b, k->j + l, &r);
-    }
-  }
+  qv_rng_normals3(&g, flying(k), eta);
+  for (int w = 0; w < 4; w++) memcpy(rowp(k, QB_RNG + w), &g.s[w], sizeof g.s[w]);
+  st(k, QB_RNG + 4, g.spare);
+  st(k, QB_RNG + 5, g.has);
   vd uvw[3], earth[3];
   ldn(k, QB_TURB, uvw, 3);
   qs_dryden_paper(p->turb_tau_l, p->turb_var, speed, k->c.m->scenario.dt, eta, uvw);
@@ -196,23 +183,18 @@ static inline void turbulence(const chunk* k, vd speed, vd h0) {
 // src/sim.c: update_outputs): Euler angles, shear and gusts
 static inline void outputs(const chunk* k, const qs_body* x, const vd lc[3], vd eu[3]) {
   const qw_batch* b = k->b;
-  const qw_model* m = k->c.m;
-  const qw_derived* der = &m->derived;
-  const double t1 = (double)(b->step + 1) * m->scenario.dt;
-  vd gd[QW_GUST_MAX];
+  const qw_derived* der = &k->c.m->derived;
+  const double t1 = (double)(b->step + 1) * k->c.m->scenario.dt;
+  vd gd[QW_GUST_MAX], earth[3], held[3], sw[3], gw[3];
   if (der->n_gust_dist > 0) ldn(k, QB_GDIST, gd, QW_GUST_MAX);
   if (b->turb_live_end || der->n_gust_dist > 0) {
-    vd hv[3];
-    for (int i = 0; i < 3; i++) hv[i] = b->turb_live_end ? ld(k, QB_TEARTH + i) : v1(0.0);
-    qs_dist_gusts(der, t1, gd, hv);
-    stn(k, QB_HELD, hv, 3);
+    if (b->turb_live_end) ldn(k, QB_TEARTH, earth, 3);
+    qs_held(der, t1, b->turb_live_end, earth, gd, held);
+    stn(k, QB_HELD, held, 3);
   }
   qs_euler(x->quat, eu);
   stn(k, QB_EULER, eu, 3);
-  vd sw[3] = {v1(0.0), v1(0.0), v1(0.0)}, gw[3];
-  if (m->wind.shear.enabled && t1 >= m->wind.shear.t_start) qs_add_shear(&k->c, lc, -x->pos[2], sw);
-  for (int i = 0; i < 3; i++) gw[i] = v1(b->gust_end[i]);
-  if (der->n_gust_dist > 0) qs_dist_gusts(der, t1, gd, gw);
+  qs_mean_sample(&k->c, t1, lc, -x->pos[2], b->gust_end, gd, sw, gw);
   stn(k, QB_SHEAR, sw, 3);
   stn(k, QB_GUST, gw, 3);
 }
@@ -287,7 +269,7 @@ static inline void chunk_step(const chunk* k, const qb_cmd* cmd) {
     ldn(k, QB_LOGH, lc, 3);
   }
   vd speed = ld(k, QB_SPEED);
-  if (b->turb_started || (der->n_gust_dist > 0 && b->time + m->scenario.dt > der->gust_dist_t0)) {
+  if (qs_speed_due(m, b->turb_started, b->time)) {
     vd sh[3], gu[3];
     ldn(k, QB_SHEAR, sh, 3);
     ldn(k, QB_GUST, gu, 3);

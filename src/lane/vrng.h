@@ -135,4 +135,22 @@ static inline int qv_rng_normal3(qv_rng* g, vi fly, vd eta[3]) {
 
 #endif  // QW_W
 
+// qv_rng_normal3, or where the flying lanes disagree on the spare, qw_rng_normal lane by lane
+// (the same normals, each lane its own generator's)
+static inline void qv_rng_normals3(qv_rng* g, vi fly, vd eta[3]) {
+  if (qv_rng_normal3(g, fly, eta)) return;
+  for (int l = 0; l < QW_W; l++) {
+    for (int i = 0; i < 3; i++) QW_LANE(eta[i], l) = 0.0;
+    if (!QW_LANE(fly, l)) continue;
+    qw_rng r;
+    for (int k = 0; k < 4; k++) r.s[k] = QW_LANE(g->s[k], l);
+    r.spare = QW_LANE(g->spare, l);
+    r.has_spare = QW_LANE(g->has, l) != 0.0;
+    for (int i = 0; i < 3; i++) QW_LANE(eta[i], l) = qw_rng_normal(&r);
+    for (int k = 0; k < 4; k++) QW_LANE(g->s[k], l) = r.s[k];
+    QW_LANE(g->spare, l) = r.spare;
+    QW_LANE(g->has, l) = r.has_spare ? 1.0 : 0.0;
+  }
+}
+
 #endif

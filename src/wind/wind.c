@@ -62,11 +62,7 @@ void qw_wind_stage(const qw_model* m, const qw_data* d, double t, double h, doub
 // the wind held over the next step: turbulence plus the distance-domain gusts at d->time
 static void hold(const qw_model* m, qw_data* d) {
   qw_wind_state* ws = &d->wind_state;
-  int live = ws->turb.started;
-  for (int i = 0; i < 3; i++) ws->held[i] = live ? ws->turb.earth[i] : 0.0;
-  if (m->derived.n_gust_dist > 0 && qs_dist_gusts(&m->derived, d->time, ws->gust_dist, ws->held) > 0)
-    live = 1;
-  ws->held_live = live;
+  ws->held_live = qs_held(&m->derived, d->time, ws->turb.started, ws->turb.earth, ws->gust_dist, ws->held);
 }
 
 // start the turbulence if it is enabled and due at d->time; 1 if it started
@@ -83,20 +79,13 @@ void qw_wind_reset(const qw_model* m, qw_data* d) {
   qs_log_cache(-d->body.pos[2], d->wind_state.log_h);
 }
 
-// the wind's V is needed this step: turbulence on, or a distance-domain gust due
-static int speed_due(const qw_model* m, const qw_data* d) {
-  return d->wind_state.turb.started ||
-         (m->derived.n_gust_dist > 0 && d->time + m->scenario.dt > m->derived.gust_dist_t0);
-}
-
 void qw_wind_prepare(const qw_model* m, qw_data* d) {
   qw_wind_state* ws = &d->wind_state;
+  const qs_ctx c = ctx_of(m);
   ws->h = -d->body.pos[2];
   if (m->wind.shear.enabled) qs_log_cache(ws->h, ws->log_h);
-  if (speed_due(m, d)) {  // V: speed relative to the mean wind at the start of the step
-    const qs_ctx c = ctx_of(m);
+  if (qs_speed_due(m, ws->turb.started, d->time))
     ws->speed = qs_wind_speed(&c, d->body.vel, d->wind.shear, d->wind.gust);
-  }
 }
 
 void qw_wind_advance(const qw_model* m, qw_data* d) {
@@ -127,10 +116,9 @@ void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double po
                   qw_wind_sample* w) {
   const qs_ctx c = ctx_of(m);
   const qw_wind_state* ws = &d->wind_state;
-  double sh[3] = {0.0, 0.0, 0.0}, gu[3] = {0.0, 0.0, 0.0};
-  if (m->wind.shear.enabled && t >= m->wind.shear.t_start) qs_add_shear(&c, ws->log_h, -pos[2], sh);
-  time_gusts(m, t, gu);
-  if (m->derived.n_gust_dist > 0) qs_dist_gusts(&m->derived, t, ws->gust_dist, gu);
+  double sh[3], gu[3], tg[3] = {0.0, 0.0, 0.0};
+  time_gusts(m, t, tg);
+  qs_mean_sample(&c, t, ws->log_h, -pos[2], tg, ws->gust_dist, sh, gu);
   const int tu = ws->turb.started;
   for (int i = 0; i < 3; i++) {
     const double tb = tu ? ws->turb.earth[i] : 0.0;

@@ -243,4 +243,35 @@ static inline int qs_dist_gusts(const qw_derived* der, double t, const vd gdist[
   return live;
 }
 
+// ---------------------------------------------------------------- the step's start and end
+
+// the wind's V is needed for the step from t: the turbulence has begun, or a distance-domain
+// gust is due by its end
+static inline int qs_speed_due(const qw_model* m, int started, double t) {
+  return started || (m->derived.n_gust_dist > 0 && t + m->scenario.dt > m->derived.gust_dist_t0);
+}
+
+// the wind held over the next step from t: the turbulence in earth NED (started) plus the
+// distance-domain gusts; whether any of it is live
+static inline int qs_held(const qw_derived* der, double t, int started, const vd earth[3],
+                          const vd gdist[QW_GUST_MAX], vd held[3]) {
+  for (int i = 0; i < 3; i++) held[i] = started ? earth[i] : v1(0.0);
+  const int gusts = der->n_gust_dist > 0 && qs_dist_gusts(der, t, gdist, held) > 0;
+  return started || gusts;
+}
+
+// the outputs' mean wind at t and height h (earth NED): the shear with the step's log cache,
+// and the gusts: the time-domain ones (tgust, the same for every lane) and the distance-domain
+static inline void qs_mean_sample(const qs_ctx* c, double t, const vd lc[3], vd h,
+                                  const double tgust[3], const vd gdist[QW_GUST_MAX],
+                                  vd shear[3], vd gust[3]) {
+  const qw_shear* sh = &c->m->wind.shear;
+  for (int i = 0; i < 3; i++) {
+    shear[i] = v1(0.0);
+    gust[i] = v1(tgust[i]);
+  }
+  if (sh->enabled && t >= sh->t_start) qs_add_shear(c, lc, h, shear);
+  if (c->m->derived.n_gust_dist > 0) qs_dist_gusts(&c->m->derived, t, gdist, gust);
+}
+
 #endif
