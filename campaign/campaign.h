@@ -153,8 +153,13 @@ int qwc_campaign_runs_header(const qwc_campaign* c, FILE* f);
 size_t qwc_campaign_row_prefix(const qwc_campaign* c, int64_t run, char* buf, size_t sz);
 // a whole row (with '\n') into buf; returns its length
 size_t qwc_campaign_format_row(const qwc_campaign* c, const qwc_rec* r, char* buf, size_t sz);
-// parse the part of a row after the prefix into r; 0 or -1
-int qwc_campaign_parse_row_tail(const qwc_campaign* c, const char* tail, qwc_rec* r);
+// a row of runs.csv (its fields f[0..n-1], as io's CSV reader splits them) into r: 0, or
+// -1 unless it is a whole row of run r->run of this campaign (its run, point, seed and
+// swept values as this campaign writes them)
+int qwc_campaign_parse_row(const qwc_campaign* c, const char* const* f, int n, qwc_rec* r);
+// 1 if f[0..n-1] is the header of c's runs.csv, 2 the header of a folder of an earlier
+// build (the swept columns without their units), 0 neither
+int qwc_campaign_header_is(const qwc_campaign* c, const char* const* f, int n);
 
 // aggregate.csv and aggregate.json from all runs (recs[i].run == i for all i)
 int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
@@ -164,7 +169,7 @@ int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FIL
 void qwc_campaign_agg_begin(const qwc_campaign* c, FILE* csv, FILE* json);
 void qwc_campaign_agg_point(const qwc_campaign* c, int64_t point, const qwc_point_acc* a,
                             FILE* csv, FILE* json, double* tq, int64_t* tq_df);
-void qwc_campaign_agg_end(FILE* json);
+void qwc_campaign_agg_end(const qwc_campaign* c, FILE* json);
 // campaign.json: what the campaign is, with its fingerprint
 int qwc_campaign_write_manifest(const qwc_campaign* c, FILE* f);
 // the base scenario, every parameter (libconfig syntax)

@@ -8,7 +8,7 @@
 // one value of a sweep
 typedef struct qwc_value {
   char* text;     // as applied (the value part of --set KEY=VALUE)
-  char* json;     // as written in aggregate.json
+  json_t* json;   // as written in aggregate.json and campaign.json (jansson)
   char* csv;      // as written in the CSV files (quoted if needed)
   int is_string;
   int line;       // where it was written

@@ -18,21 +18,13 @@ static int fmt17(char* buf, size_t sz, double v) {
   return (int)qwc_fmt17(buf, sz, v + 0.0);
 }
 
-// aggregates: %.9g; empty (CSV) or null (JSON) for NaN. Each value of vals
-// preceded by a comma (CSV), or after the first by sep (JSON)
+// aggregates: %.9g, empty for NaN; each value of vals preceded by a comma
 static void csv9(FILE* f, const double* vals, int n) {
   for (int i = 0; i < n; i++) {
     fputc(',', f);
     if (isfinite(vals[i])) fprintf(f, "%.9g", vals[i] + 0.0);
   }
 }
-static void json9(FILE* f, const double* vals, int n, const char* sep) {
-  for (int i = 0; i < n; i++) {
-    if (i) fputs(sep, f);
-    qwio_json_num(f, vals[i] + 0.0);
-  }
-}
-
 void qwc_axis_column(const qwc_axis* a, char* buf, size_t sz) {
   const char* u = a->p && a->p->unit ? a->p->unit : "";
   if (u[0])
@@ -144,55 +136,63 @@ size_t qwc_campaign_format_row(const qwc_campaign* c, const qwc_rec* r, char* bu
   return b.n;
 }
 
-// one number field; "" is NaN. Returns the end of the field or NULL.
-static const char* field(const char* s, double* v) {
-  const char* e = s;
-  while (*e && *e != ',' && *e != '\n') e++;
-  if (e == s) {
-    *v = NAN;
-    return e;
-  }
-  char buf[48];
-  size_t n = (size_t)(e - s);
-  if (n >= sizeof buf) return NULL;
-  memcpy(buf, s, n);
-  buf[n] = '\0';
-  char* end = NULL;
-  errno = 0;
-  *v = strtod(buf, &end);
-  if (*end != '\0' || errno == ERANGE || !isfinite(*v)) return NULL;
-  return e;
+// field s, a %.17g number of runs.csv; "" is NaN. 0, or -1
+static int number17(const char* s, double* v) {
+  return qwio_csv_number(s, v) == 0 && (!*s || isfinite(*v)) ? 0 : -1;
 }
 
-int qwc_campaign_parse_row_tail(const qwc_campaign* c, const char* s, qwc_rec* r) {
-  // diverged,divergence,divergence_time_s,stats...
-  if ((s[0] != '0' && s[0] != '1') || s[1] != ',') return -1;
-  int div = s[0] == '1';
-  s += 2;
-  const char* e = strchr(s, ',');
-  if (!e) return -1;
-  char code[32];
-  size_t cl = (size_t)(e - s);
-  if (cl >= sizeof code) return -1;
-  memcpy(code, s, cl);
-  code[cl] = '\0';
-  int dc = qwc_div_parse(code);
-  if (dc < 0 || (dc != 0) != div) return -1;
+// 1 if field s is the whole number u as format_row writes it
+static int is_count(const char* s, uint64_t u) {
+  char b[24];
+  snprintf(b, sizeof b, "%llu", (unsigned long long)u);
+  return strcmp(s, b) == 0;
+}
+
+int qwc_campaign_parse_row(const qwc_campaign* c, const char* const* f, int n, qwc_rec* r) {
+  memset(r, 0, sizeof *r);
+  // run,point,seed_index,seed,values...,diverged,divergence,divergence_time_s,stats...
+  const int tail = 4 + c->naxes;
+  char* end = NULL;
+  long long run = n > 0 ? strtoll(f[0], &end, 10) : -1;
+  if (n != tail + 3 + c->nsel || end == f[0] || *end || run < 0 || run >= c->runs) return -1;
+  int64_t point = run / c->seeds;
+  if (!is_count(f[0], (uint64_t)run) || !is_count(f[1], (uint64_t)point) ||
+      !is_count(f[2], (uint64_t)(run % c->seeds)) || !is_count(f[3], qwc_campaign_seed_of(c, run)))
+    return -1;
+  for (int k = 0; k < c->naxes; k++)
+    if (strcmp(f[4 + k], c->ax[k].vals[qwc_axis_index(c, point, k)].text) != 0) return -1;
+  const char* const* t = f + tail;
+  int div = !strcmp(t[0], "1");
+  int dc = qwc_div_parse(t[1]);
+  if ((!div && strcmp(t[0], "0")) || dc < 0 || (dc != 0) != div) return -1;
+  r->run = run;
   r->diverged = dc;
-  r->pad_ = 0;
-  s = e + 1;
-  double t;
-  s = field(s, &t);
-  if (!s || (div && !isfinite(t)) || (!div && isfinite(t))) return -1;
-  r->t_div = t;
+  if (number17(t[2], &r->t_div) || isfinite(r->t_div) != div) return -1;
   for (int k = 0; k < QWC_NSTAT; k++) r->v[k] = NAN;
-  for (int k = 0; k < c->nsel; k++) {
-    if (*s != ',') return -1;
-    s = field(s + 1, &r->v[c->sel[k]]);
-    if (!s) return -1;
-  }
-  if (*s != '\n') return -1;
+  for (int k = 0; k < c->nsel; k++)
+    if (number17(t[3 + k], &r->v[c->sel[k]])) return -1;
   return 0;
+}
+
+int qwc_campaign_header_is(const qwc_campaign* c, const char* const* f, int n) {
+  const int tail = 4 + c->naxes;
+  static const char* const head[4] = {"run", "point", "seed_index", "seed"};
+  static const char* const div[3] = {"diverged", "divergence", "divergence_time_s"};
+  if (n != tail + 3 + c->nsel) return 0;
+  int units = 1, plain = 1;
+  for (int k = 0; k < 4; k++)
+    if (strcmp(f[k], head[k])) return 0;
+  for (int k = 0; k < c->naxes; k++) {
+    char col[160];
+    qwc_axis_column(&c->ax[k], col, sizeof col);
+    units &= !strcmp(f[4 + k], col);
+    plain &= !strcmp(f[4 + k], c->ax[k].key);
+  }
+  for (int k = 0; k < 3; k++)
+    if (strcmp(f[tail + k], div[k])) return 0;
+  for (int k = 0; k < c->nsel; k++)
+    if (strcmp(f[tail + 3 + k], qwc_stat_column(c->sel[k]))) return 0;
+  return units ? 1 : plain ? 2 : 0;
 }
 
 // ---------------------------------------------------------------- aggregates
@@ -264,45 +264,68 @@ static void agg_csv_row(const qwc_campaign* c, int64_t p, const point_agg* a, FI
   fputc('\n', csv);
 }
 
-static void agg_json_head(const qwc_campaign* c, FILE* json) {
-  fprintf(json, "{\n  \"quadwind_version\": \"%s\",\n  \"campaign\": \"%s\",\n", QW_VERSION_STRING,
-          c->name);
-  fprintf(json, "  \"fingerprint\": \"%016llx\",\n", (unsigned long long)c->fingerprint);
-  fprintf(json, "  \"seeds\": %lld,\n  \"points\": %lld,\n  \"runs\": %lld,\n", (long long)c->seeds,
-          (long long)c->points, (long long)c->runs);
-  fputs("  \"confidence\": \"95% Student t interval of the mean over the runs that did not "
-        "diverge; Wilson interval for the diverged share\",\n",
-        json);
-  fputs("  \"results\": [\n", json);
+// what every JSON file of the folder starts with
+static void json_intro(qwio_json_out* o, const qwc_campaign* c) {
+  char fp[24];
+  snprintf(fp, sizeof fp, "%016llx", (unsigned long long)c->fingerprint);
+  qwio_json_str(o, "quadwind_version", QW_VERSION_STRING);
+  qwio_json_str(o, "campaign", c->name);
+  qwio_json_str(o, "fingerprint", fp);
 }
 
+// aggregate.json up to its list of results, left open
+static void agg_json_head(const qwc_campaign* c, FILE* json) {
+  qwio_json_out o;
+  qwio_json_begin(&o, json);
+  qwio_json_open(&o, NULL, '{', 1);
+  json_intro(&o, c);
+  qwio_json_int(&o, "seeds", (long long)c->seeds);
+  qwio_json_int(&o, "points", (long long)c->points);
+  qwio_json_int(&o, "runs", (long long)c->runs);
+  qwio_json_str(&o, "confidence", "95% Student t interval of the mean over the runs that did "
+                                  "not diverge; Wilson interval for the diverged share");
+  qwio_json_open(&o, "results", '[', 1);
+}
+
+// a list of two numbers at 9 digits
+static void json_pair(qwio_json_out* o, const char* key, double a, double b) {
+  qwio_json_open(o, key, '[', 0);
+  qwio_json_num(o, NULL, a, 9);
+  qwio_json_num(o, NULL, b, 9);
+  qwio_json_close(o);
+}
+
+// point p's entry in the list of results (the points before it written)
 static void agg_json_entry(const qwc_campaign* c, int64_t p, const point_agg* a, FILE* json) {
-  fprintf(json, "    {\"point\": %lld, \"parameters\": {", (long long)p);
+  qwio_json_out o;
+  qwio_json_resume(&o, json, "{[", (long)p);
+  qwio_json_open(&o, NULL, '{', 1);
+  qwio_json_int(&o, "point", (long long)p);
+  qwio_json_open(&o, "parameters", '{', 0);
   for (int k = 0; k < c->naxes; k++)
-    fprintf(json, "%s\"%s\": %s", k ? ", " : "", c->ax[k].key,
-            c->ax[k].vals[qwc_axis_index(c, p, k)].json);
-  fprintf(json, "},\n     \"runs\": %lld, \"diverged\": %lld, \"diverged_share\": ",
-          (long long)a->runs, (long long)a->diverged);
-  json9(json, &a->share, 1, "");
-  fputs(", \"diverged_share_ci95\": [", json);
-  const double ci[2] = {a->share_lo, a->share_hi};
-  json9(json, ci, 2, ", ");
-  fputs("],\n     \"divergence_time_s\": {\"mean\": ", json);
-  const double td[2] = {a->tdiv_mean, a->tdiv_min};
-  json9(json, td, 2, ", \"min\": ");
-  fprintf(json, "}, \"n\": %lld,\n     \"statistics\": {", (long long)(a->runs - a->diverged));
+    qwio_json_put(&o, c->ax[k].key, json_incref(c->ax[k].vals[qwc_axis_index(c, p, k)].json), 0);
+  qwio_json_close(&o);
+  qwio_json_int(&o, "runs", (long long)a->runs);
+  qwio_json_int(&o, "diverged", (long long)a->diverged);
+  qwio_json_num(&o, "diverged_share", a->share, 9);
+  json_pair(&o, "diverged_share_ci95", a->share_lo, a->share_hi);
+  qwio_json_open(&o, "divergence_time_s", '{', 0);
+  qwio_json_num(&o, "mean", a->tdiv_mean, 9);
+  qwio_json_num(&o, "min", a->tdiv_min, 9);
+  qwio_json_close(&o);
+  qwio_json_int(&o, "n", (long long)(a->runs - a->diverged));
+  qwio_json_open(&o, "statistics", '{', 1);
   for (int k = 0; k < c->nsel; k++) {
     const qwc_agg* g = &a->st[c->sel[k]];
-    fprintf(json, "%s\n       \"%s\": {\"n\": %lld, \"mean\": ", k ? "," : "",
-            qwc_stat_column(c->sel[k]), (long long)g->n);
-    const double ms[2] = {g->mean, g->std};
-    json9(json, ms, 2, ", \"std\": ");
-    fputs(", \"ci95\": [", json);
-    const double gci[2] = {g->ci_lo, g->ci_hi};
-    json9(json, gci, 2, ", ");
-    fputs("]}", json);
+    qwio_json_open(&o, qwc_stat_column(c->sel[k]), '{', 0);
+    qwio_json_int(&o, "n", (long long)g->n);
+    qwio_json_num(&o, "mean", g->mean, 9);
+    qwio_json_num(&o, "std", g->std, 9);
+    json_pair(&o, "ci95", g->ci_lo, g->ci_hi);
+    qwio_json_close(&o);
   }
-  fprintf(json, "}}%s\n", p + 1 < c->points ? "," : "");
+  qwio_json_close(&o);
+  qwio_json_close(&o);
 }
 
 void qwc_campaign_agg_begin(const qwc_campaign* c, FILE* csv, FILE* json) {
@@ -318,7 +341,13 @@ void qwc_campaign_agg_point(const qwc_campaign* c, int64_t point, const qwc_poin
   agg_json_entry(c, point, &a, json);
 }
 
-void qwc_campaign_agg_end(FILE* json) { fputs("  ]\n}\n", json); }
+void qwc_campaign_agg_end(const qwc_campaign* c, FILE* json) {
+  qwio_json_out o;
+  qwio_json_resume(&o, json, "{[", (long)c->points);
+  qwio_json_close(&o);
+  qwio_json_close(&o);
+  qwio_json_end(&o);
+}
 
 int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FILE* csv,
                                  FILE* json) {
@@ -331,32 +360,42 @@ int qwc_campaign_write_aggregate(const qwc_campaign* c, const qwc_rec* recs, FIL
     for (int64_t i = 0; i < c->seeds; i++) qwc_point_acc_add(&a, &recs[p * c->seeds + i]);
     qwc_campaign_agg_point(c, p, &a, csv, json, &tq, &tq_df);
   }
-  qwc_campaign_agg_end(json);
+  qwc_campaign_agg_end(c, json);
   return ferror(csv) || ferror(json) ? -1 : 0;
 }
 
 int qwc_campaign_write_manifest(const qwc_campaign* c, FILE* f) {
-  fprintf(f, "{\n  \"quadwind_version\": \"%s\",\n  \"campaign\": \"%s\",\n", QW_VERSION_STRING,
-          c->name);
-  fprintf(f, "  \"fingerprint\": \"%016llx\",\n", (unsigned long long)c->fingerprint);
-  fprintf(f, "  \"seed\": %llu,\n  \"seeds\": %lld,\n  \"common_seeds\": %s,\n",
-          (unsigned long long)c->seed, (long long)c->seeds, c->common_seeds ? "true" : "false");
-  fprintf(f, "  \"combine\": \"%s\",\n  \"points\": %lld,\n  \"runs\": %lld,\n",
-          c->zip ? "zip" : "grid", (long long)c->points, (long long)c->runs);
-  fputs("  \"sweep\": [", f);
+  qwio_json_out o;
+  qwio_json_begin(&o, f);
+  qwio_json_open(&o, NULL, '{', 1);
+  json_intro(&o, c);
+  qwio_json_u64(&o, "seed", c->seed);
+  qwio_json_int(&o, "seeds", (long long)c->seeds);
+  qwio_json_bool(&o, "common_seeds", c->common_seeds);
+  qwio_json_str(&o, "combine", c->zip ? "zip" : "grid");
+  qwio_json_int(&o, "points", (long long)c->points);
+  qwio_json_int(&o, "runs", (long long)c->runs);
+  qwio_json_open(&o, "sweep", '[', 1);
   for (int k = 0; k < c->naxes; k++) {
+    const qwc_axis* a = &c->ax[k];
     char col[160];
-    qwc_axis_column(&c->ax[k], col, sizeof col);
-    fprintf(f, "%s\n    {\"key\": \"%s\", \"column\": \"%s\", \"unit\": \"%s\", \"values\": [",
-            k ? "," : "", c->ax[k].key, col, c->ax[k].p && c->ax[k].p->unit ? c->ax[k].p->unit : "");
-    for (int i = 0; i < c->ax[k].n; i++) fprintf(f, "%s%s", i ? ", " : "", c->ax[k].vals[i].json);
-    fputs("]}", f);
+    qwc_axis_column(a, col, sizeof col);
+    qwio_json_open(&o, NULL, '{', 0);
+    qwio_json_str(&o, "key", a->key);
+    qwio_json_str(&o, "column", col);
+    qwio_json_str(&o, "unit", a->p && a->p->unit ? a->p->unit : "");
+    qwio_json_open(&o, "values", '[', 0);
+    for (int i = 0; i < a->n; i++) qwio_json_put(&o, NULL, json_incref(a->vals[i].json), 0);
+    qwio_json_close(&o);
+    qwio_json_close(&o);
   }
-  fputs(c->naxes ? "\n  ],\n" : "],\n", f);
-  fputs("  \"statistics\": [", f);
-  for (int k = 0; k < c->nsel; k++) fprintf(f, "%s\"%s\"", k ? ", " : "", qwc_stat_column(c->sel[k]));
-  fputs("],\n  \"base\": \"base.cfg\"\n}\n", f);
-  return ferror(f) ? -1 : 0;
+  qwio_json_close(&o);
+  qwio_json_open(&o, "statistics", '[', 0);
+  for (int k = 0; k < c->nsel; k++) qwio_json_str(&o, NULL, qwc_stat_column(c->sel[k]));
+  qwio_json_close(&o);
+  qwio_json_str(&o, "base", "base.cfg");
+  qwio_json_close(&o);
+  return qwio_json_end(&o);
 }
 
 int qwc_campaign_write_base(const qwc_campaign* c, FILE* f) { return qwio_write_scenario(f, &c->base); }

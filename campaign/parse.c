@@ -514,7 +514,7 @@ static void free_axes(qwc_campaign* c) {
   for (int k = 0; k < QWC_SWEEP_MAX_AXES; k++) {
     for (int i = 0; i < c->ax[k].n; i++) {
       free(c->ax[k].vals[i].text);
-      free(c->ax[k].vals[i].json);
+      json_decref(c->ax[k].vals[i].json);
       free(c->ax[k].vals[i].csv);
     }
     free(c->ax[k].vals);

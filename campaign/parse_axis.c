@@ -66,43 +66,33 @@ static void fmt_double(char* buf, size_t sz, double v) {
   }
 }
 
-// a string in JSON quotes, escaped
-static void json_quote(char* json, size_t jsz, const char* v) {
-  size_t k = 0;
-  json[k++] = '"';
-  for (const char* p = v; *p && k + 8 < jsz; p++) {
-    if (*p == '"' || *p == '\\') json[k++] = '\\';
-    if ((unsigned char)*p < 0x20) continue;
-    json[k++] = *p;
-  }
-  json[k++] = '"';
-  json[k] = '\0';
-}
-
-// a number as a libconfig-free text that the parameter table reads
-static int scalar_text(const config_setting_t* s, char* text, size_t tsz, char* json, size_t jsz,
+// a value as libconfig-free text that the parameter table reads, and as JSON (*json,
+// new, for aggregate.json and campaign.json)
+static int scalar_text(const config_setting_t* s, char* text, size_t tsz, json_t** json,
                        int* is_string) {
   *is_string = 0;
   switch (config_setting_type(s)) {
     case CONFIG_TYPE_FLOAT:
       fmt_double(text, tsz, config_setting_get_float(s) + 0.0);
+      *json = json_real(config_setting_get_float(s) + 0.0);
       break;
     case CONFIG_TYPE_INT:
     case CONFIG_TYPE_INT64:
       snprintf(text, tsz, "%lld", (long long)config_setting_get_int64(s));
+      *json = json_integer((json_int_t)config_setting_get_int64(s));
       break;
     case CONFIG_TYPE_BOOL:
       snprintf(text, tsz, "%s", config_setting_get_bool(s) ? "true" : "false");
+      *json = json_boolean(config_setting_get_bool(s));
       break;
     case CONFIG_TYPE_STRING:
       snprintf(text, tsz, "%s", config_setting_get_string(s));
-      json_quote(json, jsz, config_setting_get_string(s));
+      *json = qwio_json_text_of(config_setting_get_string(s));
       *is_string = 1;
-      return 0;
+      break;
     default: return -1;
   }
-  snprintf(json, jsz, "%s", text);
-  return 0;
+  return *json ? 0 : -1;
 }
 
 // a CSV field: quoted when it holds a comma, a quote or a space
@@ -121,11 +111,13 @@ static void csv_field(char* out, size_t sz, const char* v) {
   out[k] = '\0';
 }
 
-static int add_value(qwc_axis* a, const char* text, const char* json, int is_string, int line) {
+// value text (and json, taken) onto sweep a; 0, or -1 out of memory
+static int add_value(qwc_axis* a, const char* text, json_t* json, int is_string, int line) {
+  if (!json) return -1;
   if (a->n >= a->cap) {
     int cap = a->cap ? 2 * a->cap : 16;
     qwc_value* v = realloc(a->vals, (size_t)cap * sizeof *v);
-    if (!v) return -1;
+    if (!v) return json_decref(json), -1;
     a->vals = v;
     a->cap = cap;
   }
@@ -133,7 +125,7 @@ static int add_value(qwc_axis* a, const char* text, const char* json, int is_str
   char csv[600];
   csv_field(csv, sizeof csv, text);
   v->text = xstrdup(text);
-  v->json = xstrdup(json);
+  v->json = json;
   v->csv = xstrdup(csv);
   v->is_string = is_string;
   v->line = line;
@@ -178,10 +170,10 @@ static int parse_key(qwc_axis* a, const char* key, const char* file, int line, c
 
 // ---------------------------------------------------------------- values = [...]
 
-// value i, a list: the elements of an array parameter ("[a,b,c]")
+// value i, a list: the elements of an array parameter ("[a,b,c]"; *json new)
 static int vector_value(const qwc_axis* a, const config_setting_t* v, int i, int vl,
-                        const char* file, char* text, size_t tsz, char* json, size_t jsz,
-                        char* err, size_t err_sz) {
+                        const char* file, char* text, size_t tsz, json_t** json, char* err,
+                        size_t err_sz) {
   const char* K = a->key;
   if (!(a->p && a->elem < 0 && a->p->count > 1))
     return qwio_fail_at(err, err_sz, file, vl, "%s: value %d is a list, but %s takes one value", K,
@@ -190,19 +182,22 @@ static int vector_value(const qwc_axis* a, const config_setting_t* v, int i, int
   if (ne != a->p->count && ne != 1)
     return qwio_fail_at(err, err_sz, file, vl, "%s: value %d has %d elements, expected %d", K,
                         i + 1, ne, a->p->count);
-  size_t tk = 0, jk = 0;
+  size_t tk = 0;
   text[tk++] = '[';
-  json[jk++] = '[';
+  *json = json_array();
   for (int j = 0; j < ne; j++) {
-    char et[128], ej[160];
+    char et[128];
+    json_t* ej = NULL;
     int s2;
-    if (scalar_text(config_setting_get_elem(v, (unsigned)j), et, sizeof et, ej, sizeof ej, &s2))
+    if (scalar_text(config_setting_get_elem(v, (unsigned)j), et, sizeof et, &ej, &s2) || s2) {
+      json_decref(ej);
+      json_decref(*json);
       return qwio_fail_at(err, err_sz, file, vl, "%s: value %d: expected numbers", K, i + 1);
+    }
     tk += (size_t)snprintf(text + tk, tsz - tk, "%s%s", j ? "," : "", et);
-    jk += (size_t)snprintf(json + jk, jsz - jk, "%s%s", j ? ", " : "", ej);
+    json_array_append_new(*json, ej);
   }
   snprintf(text + tk, tsz - tk, "]");
-  snprintf(json + jk, jsz - jk, "]");
   return 0;
 }
 
@@ -218,12 +213,12 @@ static int list_values(qwc_axis* a, const config_setting_t* values, const char* 
   for (int i = 0; i < nv; i++) {
     const config_setting_t* v = config_setting_get_elem(values, (unsigned)i);
     int vl = qwc_line_of(v) ? qwc_line_of(v) : ln;
-    char text[512], json[600];
+    char text[512];
+    json_t* json = NULL;
     int is_str = 0;
     if (qwc_is_list(v)) {
-      if (vector_value(a, v, i, vl, file, text, sizeof text, json, sizeof json, err, err_sz))
-        return -1;
-    } else if (scalar_text(v, text, sizeof text, json, sizeof json, &is_str)) {
+      if (vector_value(a, v, i, vl, file, text, sizeof text, &json, err, err_sz)) return -1;
+    } else if (scalar_text(v, text, sizeof text, &json, &is_str)) {
       return qwio_fail_at(err, err_sz, file, vl,
                           "%s: value %d: expected a number, a name in quotes or true/false", K,
                           i + 1);
@@ -323,7 +318,8 @@ static int range_values(qwc_axis* a, const config_setting_t* const r[4], int lin
       v = nv == 1 ? f : (i == nv - 1 ? tv : round12(f + (double)i * (tv - f) / (double)(nv - 1)));
     char text[64];
     fmt_double(text, sizeof text, v + 0.0);
-    if (add_value(a, text, text, 0, line))
+    int whole = a->p && a->p->type == QW_P_INT && v == nearbyint(v) && fabs(v) < 9e15;
+    if (add_value(a, text, whole ? json_integer((json_int_t)v) : json_real(v + 0.0), 0, line))
       return qwio_fail_at(err, err_sz, file, line, "%s: out of memory", K);
   }
   return 0;

@@ -348,7 +348,7 @@ int qwc_results_finish(qwc_results* k, char* err, size_t err_sz) {
     if (!f) {
       bad = io_fail(k, pj);
     } else {
-      qwc_campaign_agg_end(f);
+      qwc_campaign_agg_end(k->c, f);
       bad = ferror(f) != 0 || sync_file(f) != 0;
       bad |= fclose(f) != 0;
       if (bad) io_fail(k, pj);
@@ -376,46 +376,18 @@ int qwc_results_finish(qwc_results* k, char* err, size_t err_sz) {
 
 // the fingerprint in DIR/campaign.json; 0 if none
 static uint64_t read_fingerprint(const char* path) {
-  FILE* f = fopen(path, "r");
-  if (!f) return 0;
-  char line[512];
+  json_t* man = qwio_json_load(path, NULL, 0);
+  char hex[24];
   uint64_t fp = 0;
-  while (fgets(line, sizeof line, f)) {
-    const char* p = strstr(line, "\"fingerprint\": \"");
-    if (p) {
-      fp = strtoull(p + 16, NULL, 16);
-      break;
-    }
-  }
-  fclose(f);
+  if (man && qwio_json_string(man, "fingerprint", hex, sizeof hex) == 0)
+    fp = strtoull(hex, NULL, 16);
+  json_decref(man);
   return fp;
 }
 
-// one data row of runs.csv into r; 0, or -1 if damaged or of another campaign
-static int parse_row(const qwc_campaign* c, const char* line, qwc_rec* r, char* prefix,
-                     size_t prefix_sz) {
-  char* end = NULL;
-  long long run = strtoll(line, &end, 10);
-  memset(r, 0, sizeof *r);
-  if (end == line || *end != ',' || run < 0 || run >= qwc_campaign_runs(c)) return -1;
-  size_t pl = qwc_campaign_row_prefix(c, run, prefix, prefix_sz);
-  if (strncmp(line, prefix, pl) != 0 || qwc_campaign_parse_row_tail(c, line + pl, r) != 0)
-    return -1;
-  r->run = run;
-  r->steps = 0;
-  return 0;
-}
-
-// the header runs.csv must start with (units 0: as written before the swept
-// columns had their units, which a resume still reads)
-static char* runs_header(const qwc_campaign* c, int units) {
-  char* hdr = NULL;
-  size_t hlen = 0;
-  FILE* hm = open_memstream(&hdr, &hlen);
-  if (!hm) return NULL;
-  qwc_campaign_runs_header_v(c, hm, units);
-  fclose(hm);
-  return hdr;
+// a row of runs.csv (io's CSV reader) into r; 0, or -1 if damaged or of another campaign
+static int parse_row(const qwc_campaign* c, const qwio_csv_row* row, qwc_rec* r) {
+  return qwc_campaign_parse_row(c, (const char* const*)row->f, row->n, r);
 }
 
 // ---------------------------------------------------------------- the lock
@@ -588,23 +560,20 @@ static long long line_at(const char* path, int64_t off) {
 // order from ndone: into runs.h5 and the aggregates; the file cut after the
 // last of them (a row cut short by a kill is flown again). 0; 2 (err)
 static int reread_tail(qwc_results* k, int64_t from, char* err, size_t err_sz) {
-  FILE* f = fopen(k->runs_path, "r");
-  if (!f || fseeko(f, (off_t)from, SEEK_SET) != 0) {
+  qwio_csv_reader rd;
+  if (qwio_csv_open(&rd, k->runs_path, err, err_sz)) return 1;
+  if (qwio_csv_seek(&rd, from, 0)) {
     qwio_set_err(err, err_sz, "cannot read '%s': %s", k->runs_path, strerror(errno));
-    if (f) fclose(f);
+    qwio_csv_close(&rd);
     return 1;
   }
-  char* line = NULL;
-  size_t cap = 0;
-  ssize_t len;
   int64_t good = from;
-  int rc = 0;
-  char prefix[16384];
-  while ((len = getline(&line, &cap, f)) > 0 && line[len - 1] == '\n') {
+  int rc = 0, got;
+  while ((got = qwio_csv_next(&rd, err, err_sz)) > 0 && rd.row.whole) {
     qwc_rec r;
-    if (parse_row(k->c, line, &r, prefix, sizeof prefix) || r.run != k->ndone) {
+    if (parse_row(k->c, &rd.row, &r) || r.run != k->ndone) {
       qwio_set_err(err, err_sz, "%s:%lld: this row is damaged or belongs to another campaign",
-                   k->runs_path, line_at(k->runs_path, good));
+                   k->runs_path, line_at(k->runs_path, rd.row.offset));
       rc = 2;
       break;
     }
@@ -613,10 +582,10 @@ static int reread_tail(qwc_results* k, int64_t from, char* err, size_t err_sz) {
       rc = 1;
       break;
     }
-    good += len;
+    good = rd.row.end;
   }
-  free(line);
-  fclose(f);
+  if (got < 0) rc = 1;
+  qwio_csv_close(&rd);
   if (rc == 0 && fflush(k->runs) == 0 && cut(k->runs_path, good)) {
     qwio_set_err(err, err_sz, "cannot truncate '%s': %s", k->runs_path, strerror(errno));
     rc = 1;
@@ -676,24 +645,50 @@ static int resume_ckpt(qwc_results* k, const ckpt* ck, char* err, size_t err_sz)
   return 0;
 }
 
-// the rows of f; *good: the length of the whole rows read. 0, or -1 (err)
+// reading runs.csv back without a checkpoint
 typedef struct reread {
-  FILE* f;
-  const char* path;
-  char* line;
-  size_t cap;
-  char prefix[16384];
+  qwio_csv_reader rd;
   int64_t* off;  // rows out of run order (an earlier build's folder): where each run is
-  long long lineno;
 } reread;
 
-// row `line` (number rr->lineno) into r; 0, or -1 (err)
-static int row_of(qwc_results* k, reread* rr, const char* line, qwc_rec* r, char* err,
-                  size_t err_sz) {
-  if (parse_row(k->c, line, r, rr->prefix, sizeof rr->prefix) == 0) return 0;
-  qwio_set_err(err, err_sz, "%s:%lld: this row is damaged or belongs to another campaign",
-               rr->path, rr->lineno);
+// the row just read into r; 0, or -1 (err)
+static int row_of(qwc_results* k, const reread* rr, qwc_rec* r, char* err, size_t err_sz) {
+  if (parse_row(k->c, &rr->rd.row, r) == 0) return 0;
+  qwio_set_err(err, err_sz, "%s:%ld: this row is damaged or belongs to another campaign",
+               rr->rd.path, rr->rd.row.line);
   return -1;
+}
+
+// a row out of run order: remember where it is (the first of each run)
+static int keep_offset(qwc_results* k, reread* rr, const qwc_rec* r, char* err, size_t err_sz) {
+  int64_t runs = qwc_campaign_runs(k->c);
+  if (!rr->off) {
+    rr->off = malloc((size_t)runs * sizeof *rr->off);
+    if (!rr->off) {
+      qwio_set_err(err, err_sz, "out of memory for the rows of '%s'", rr->rd.path);
+      return -1;
+    }
+    for (int64_t i = 0; i < runs; i++) rr->off[i] = -1;
+  }
+  if (rr->off[r->run] < 0) rr->off[r->run] = rr->rd.row.offset;
+  return 0;
+}
+
+// the rows kept out of order, in run order from ndone on, as far as they follow
+static int put_kept(qwc_results* k, reread* rr, char* err, size_t err_sz) {
+  int64_t runs = qwc_campaign_runs(k->c);
+  while (rr->off && k->ndone < runs && rr->off[k->ndone] >= 0) {
+    qwc_rec r;
+    if (qwio_csv_seek(&rr->rd, rr->off[k->ndone], 0) || qwio_csv_next(&rr->rd, err, err_sz) <= 0) {
+      qwio_set_err(err, err_sz, "cannot read '%s': %s", rr->rd.path, strerror(errno));
+      return -1;
+    }
+    if (parse_row(k->c, &rr->rd.row, &r) || put(k, &r, 1)) {
+      qwio_set_err(err, err_sz, "%s", k->io_failed ? k->io_err : "cannot read the rows again");
+      return -1;
+    }
+  }
+  return 0;
 }
 
 // the runs of runs.csv from the first on, in run order, into the new files:
@@ -701,53 +696,31 @@ static int row_of(qwc_results* k, reread* rr, const char* line, qwc_rec* r, char
 // folder of an earlier build, whose rows came as runs finished), where each
 // run's row is, and then those rows in run order. A repeated run keeps its
 // first row; a last row cut short is dropped; the first run missing ends it.
-static int reread_rows(qwc_results* k, reread* rr, const char* hdr, const char* old_hdr,
-                       char* err, size_t err_sz) {
-  int64_t runs = qwc_campaign_runs(k->c);
-  ssize_t len;
-  off_t pos = 0;
-  while ((len = getline(&rr->line, &rr->cap, rr->f)) > 0) {
-    off_t here = pos;
-    pos += len;
-    ++rr->lineno;
-    if (rr->line[len - 1] != '\n') break;  // cut short by a kill: run again
-    if (rr->lineno == 1) {
-      if (strcmp(rr->line, hdr) != 0 && strcmp(rr->line, old_hdr) != 0) {
-        qwio_set_err(err, err_sz, "%s:1: the columns are not those of this campaign", rr->path);
+// 0, or -1 (err); *lines: the lines read
+static int reread_rows(qwc_results* k, reread* rr, long* lines, char* err, size_t err_sz) {
+  int got;
+  while ((got = qwio_csv_next(&rr->rd, err, err_sz)) > 0) {
+    const qwio_csv_row* row = &rr->rd.row;
+    *lines = row->line;
+    if (!row->whole) break;  // cut short by a kill: run again
+    if (row->line == 1) {
+      if (!qwc_campaign_header_is(k->c, (const char* const*)row->f, row->n)) {
+        qwio_set_err(err, err_sz, "%s:1: the columns are not those of this campaign", rr->rd.path);
         return -1;
       }
       continue;
     }
     qwc_rec r;
-    if (row_of(k, rr, rr->line, &r, err, err_sz)) return -1;
+    if (row_of(k, rr, &r, err, err_sz)) return -1;
     if (!rr->off && r.run == k->ndone) {
       if (put(k, &r, 1)) return -1;
       continue;
     }
     if (r.run < k->ndone) continue;  // a repeat
-    if (!rr->off) {
-      rr->off = malloc((size_t)runs * sizeof *rr->off);
-      if (!rr->off) {
-        qwio_set_err(err, err_sz, "out of memory for the rows of '%s'", rr->path);
-        return -1;
-      }
-      for (int64_t i = 0; i < runs; i++) rr->off[i] = -1;
-    }
-    if (rr->off[r.run] < 0) rr->off[r.run] = (int64_t)here;
+    if (keep_offset(k, rr, &r, err, err_sz)) return -1;
   }
-  while (rr->off && k->ndone < runs && rr->off[k->ndone] >= 0) {
-    if (fseeko(rr->f, (off_t)rr->off[k->ndone], SEEK_SET) != 0 ||
-        getline(&rr->line, &rr->cap, rr->f) <= 0) {
-      qwio_set_err(err, err_sz, "cannot read '%s': %s", rr->path, strerror(errno));
-      return -1;
-    }
-    qwc_rec r;
-    if (parse_row(k->c, rr->line, &r, rr->prefix, sizeof rr->prefix) || put(k, &r, 1)) {
-      qwio_set_err(err, err_sz, "%s", k->io_failed ? k->io_err : "cannot read the rows again");
-      return -1;
-    }
-  }
-  return 0;
+  if (got < 0) return -1;
+  return put_kept(k, rr, err, err_sz);
 }
 
 // --resume without a checkpoint: runs.csv read back, from the first run on as
@@ -759,35 +732,24 @@ static int resume_reparse(qwc_results* k, char* err, size_t err_sz) {
   memset(&rr, 0, sizeof rr);
   char keep[1200];
   memcpy(keep, k->runs_path, sizeof keep);
-  rr.path = keep;
-  rr.f = fopen(k->runs_path, "r");
-  if (!rr.f) {
-    qwio_set_err(err, err_sz, "cannot read '%s': %s", k->runs_path, strerror(errno));
-    return 2;
-  }
-  char* hdr = runs_header(k->c, 1);
-  char* old_hdr = runs_header(k->c, 0);
+  if (qwio_csv_open(&rr.rd, keep, err, err_sz)) return 2;
   char tmp[1210];
   snprintf(tmp, sizeof tmp, "%s.tmp", k->runs_path);
   // the rows go to runs.csv.tmp, renamed onto runs.csv once read
   snprintf(k->runs_path, sizeof k->runs_path, "%s", tmp);
-  int rc = !hdr || !old_hdr ? (qwio_set_err(err, err_sz, "out of memory"), 1)
-           : open_files(k, 1)  ? (qwio_set_err(err, err_sz, "%s", k->io_err), 1)
-                               : 0;
+  int rc = open_files(k, 1) ? (qwio_set_err(err, err_sz, "%s", k->io_err), 1) : 0;
   if (rc == 0 && (k->format & QWC_FMT_HDF5) &&
       !(k->h5 = qwc_h5_create(k->c, k->h5_path, err, err_sz)))
     rc = 1;
-  if (rc == 0 && reread_rows(k, &rr, hdr, old_hdr, err, err_sz)) rc = k->io_failed ? 1 : 2;
-  if (rc == 0 && rr.lineno == 0) {
+  long lines = 0;
+  if (rc == 0 && reread_rows(k, &rr, &lines, err, err_sz)) rc = k->io_failed ? 1 : 2;
+  if (rc == 0 && lines == 0) {
     qwio_set_err(err, err_sz, "%s is empty", keep);
     rc = 2;
   }
   memcpy(k->runs_path, keep, sizeof keep);
-  fclose(rr.f);
-  free(rr.line);
+  qwio_csv_close(&rr.rd);
   free(rr.off);
-  free(hdr);
-  free(old_hdr);
   if (rc == 0 && (fflush(k->runs) != 0 || rename(tmp, k->runs_path) != 0)) {
     qwio_set_err(err, err_sz, "cannot write '%s': %s", k->runs_path, strerror(errno));
     rc = 1;

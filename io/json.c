@@ -1,6 +1,10 @@
-// quadwind io: JSON, as the tool writes it (summary.json, aggregate.json) and a
-// small lookup by dotted path for reading it back (the figures and the report).
+// quadwind io: JSON through jansson. Every key, string and number of the tool's
+// JSON files is encoded by jansson (its one string escaper); the writer here only
+// lays the members out, one a line where a container asks for it, so that
+// aggregate.json can be streamed and each number keep its own precision. The
+// reader loads a file with jansson and looks values up by dotted path.
 #include <errno.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,130 +12,226 @@
 
 #include "qwio_util.h"
 
-void qwio_json_num(FILE* f, double v) {
-  if (isfinite(v))
-    fprintf(f, "%.9g", v);
-  else
-    fputs("null", f);
+// ---------------------------------------------------------------- numbers
+
+json_t* qwio_json_real(double v) { return isfinite(v) ? json_real(v + 0.0) : json_null(); }
+
+json_t* qwio_json_text_of(const char* s) {
+  json_t* j = json_string(s ? s : "");
+  if (j) return j;
+  // not UTF-8: every byte past ASCII as '?'
+  char* t = strdup(s);
+  if (!t) return NULL;
+  for (char* p = t; *p; p++)
+    if ((unsigned char)*p >= 0x80) *p = '?';
+  j = json_string(t);
+  free(t);
+  return j;
 }
 
-// ---------------------------------------------------------------- lookup
-
-const char* qwio_json_ws(const char* p) {
-  while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
+// the fewest significant digits (1..17) whose %g text reads back to v, and more
+// where that keeps an exponent away (10, not 1e1)
+static int shortest_digits(double v) {
+  char b[40];
+  int p = 1;
+  for (; p < 17; p++) {
+    snprintf(b, sizeof b, "%.*g", p, v);
+    if (strtod(b, NULL) == v) break;
+  }
+  for (int q = p; q <= 17; q++) {
+    snprintf(b, sizeof b, "%.*g", q, v);
+    if (!strchr(b, 'e')) return q;
+  }
   return p;
 }
 
-// p at '"': pointer after the closing quote, or NULL
-static const char* js_string_end(const char* p) {
-  for (p++; *p; p++) {
-    if (*p == '\\') {
-      if (!*++p) return NULL;
-    } else if (*p == '"') {
-      return p + 1;
+// digits for the reals of v: the most any of them needs to read back
+static int digits_of(const json_t* v) {
+  int d = 1;
+  if (json_is_real(v)) return shortest_digits(json_real_value(v));
+  if (json_is_array(v)) {
+    for (size_t i = 0; i < json_array_size(v); i++) {
+      int e = digits_of(json_array_get(v, i));
+      if (e > d) d = e;
+    }
+  } else if (json_is_object(v)) {
+    const char* k;
+    const json_t* e;
+    json_object_foreach((json_t*)v, k, e) {
+      int x = digits_of(e);
+      if (x > d) d = x;
     }
   }
-  return NULL;
+  return d;
 }
 
-// pointer after the value at p, or NULL
-static const char* js_skip(const char* p, int depth) {
-  p = qwio_json_ws(p);
-  if (depth > 64) return NULL;
-  if (*p == '"') return js_string_end(p);
-  if (*p == '{' || *p == '[') {
-    char close = *p == '{' ? '}' : ']';
-    p = qwio_json_ws(p + 1);
-    if (*p == close) return p + 1;
-    for (;;) {
-      if (close == '}') {
-        if (*p != '"' || !(p = js_string_end(p))) return NULL;
-        p = qwio_json_ws(p);
-        if (*p++ != ':') return NULL;
-      }
-      if (!(p = js_skip(p, depth + 1))) return NULL;
-      p = qwio_json_ws(p);
-      if (*p == close) return p + 1;
-      if (*p++ != ',') return NULL;
-      p = qwio_json_ws(p);
-    }
+// ---------------------------------------------------------------- writing
+
+void qwio_json_begin(qwio_json_out* o, FILE* f) {
+  memset(o, 0, sizeof *o);
+  o->f = f;
+}
+
+void qwio_json_resume(qwio_json_out* o, FILE* f, const char* kinds, long n) {
+  qwio_json_begin(o, f);
+  for (const char* k = kinds; *k && o->depth < QWIO_JSON_DEPTH; k++) {
+    o->kind[o->depth] = *k;
+    o->multi[o->depth] = 1;
+    o->n[o->depth] = 1;  // the outer containers have members before this one
+    o->depth++;
   }
-  const char* s = p;
-  while (*p && !strchr(",}] \t\r\n", *p)) p++;
-  return p > s ? p : NULL;
+  if (o->depth) o->n[o->depth - 1] = n;
+  o->opened = 1;
 }
 
-// the value of member key (len bytes) of the object at p, or NULL
-static const char* js_member(const char* p, const char* key, size_t len) {
-  p = qwio_json_ws(p);
-  if (*p != '{') return NULL;
-  p = qwio_json_ws(p + 1);
-  while (*p == '"') {
-    const char* k = p + 1;
-    const char* e = js_string_end(p);
-    if (!e) return NULL;
-    p = qwio_json_ws(e);
-    if (*p++ != ':') return NULL;
-    p = qwio_json_ws(p);
-    if ((size_t)(e - 1 - k) == len && memcmp(k, key, len) == 0) return p;
-    if (!(p = js_skip(p, 0))) return NULL;
-    p = qwio_json_ws(p);
-    if (*p != ',') return NULL;
-    p = qwio_json_ws(p + 1);
+// jansson's text of v (taken) to the file, reals at digits (0: the shortest)
+static void dump(qwio_json_out* o, json_t* v, int digits) {
+  if (!v) {
+    o->failed = 1;
+    return;
   }
-  return NULL;
+  size_t flags = JSON_ENCODE_ANY | o->flags;
+  flags |= JSON_REAL_PRECISION(digits > 0 ? digits : digits_of(v));
+  if (json_dumpf(v, o->f, flags) != 0) o->failed = 1;
+  json_decref(v);
 }
 
-const char* qwio_json_find(const char* json, const char* path) {
-  const char* v = json;
+// the separator and key before a member of the innermost container
+static void member_start(qwio_json_out* o, const char* key) {
+  if (o->depth == 0) {
+    if (o->opened) o->failed = 1;  // one value at the top
+    o->opened = 1;
+    return;
+  }
+  int d = o->depth - 1;
+  if (o->multi[d])
+    fprintf(o->f, "%s\n%*s", o->n[d] ? "," : "", 2 * o->depth, "");
+  else if (o->n[d])
+    fputs(", ", o->f);
+  o->n[d]++;
+  if (o->kind[d] == '{') {
+    dump(o, qwio_json_text_of(key), 1);
+    fputs(": ", o->f);
+  }
+}
+
+void qwio_json_open(qwio_json_out* o, const char* key, char kind, int one_a_line) {
+  member_start(o, key);
+  if (o->depth >= QWIO_JSON_DEPTH) {
+    o->failed = 1;
+    return;
+  }
+  fputc(kind == '[' ? '[' : '{', o->f);
+  // inside a container on one line, everything stays on it
+  int inline_parent = o->depth > 0 && !o->multi[o->depth - 1];
+  o->kind[o->depth] = kind == '[' ? '[' : '{';
+  o->multi[o->depth] = one_a_line && !inline_parent;
+  o->n[o->depth] = 0;
+  o->depth++;
+}
+
+void qwio_json_close(qwio_json_out* o) {
+  if (o->depth == 0) {
+    o->failed = 1;
+    return;
+  }
+  int d = --o->depth;
+  if (o->multi[d] && o->n[d]) fprintf(o->f, "\n%*s", 2 * d, "");
+  fputc(o->kind[d] == '[' ? ']' : '}', o->f);
+}
+
+void qwio_json_put(qwio_json_out* o, const char* key, json_t* v, int digits) {
+  member_start(o, key);
+  dump(o, v, digits);
+}
+
+void qwio_json_num(qwio_json_out* o, const char* key, double v, int digits) {
+  qwio_json_put(o, key, qwio_json_real(v), digits);
+}
+
+void qwio_json_str(qwio_json_out* o, const char* key, const char* s) {
+  qwio_json_put(o, key, qwio_json_text_of(s), 1);
+}
+
+void qwio_json_int(qwio_json_out* o, const char* key, long long v) {
+  qwio_json_put(o, key, json_integer(v), 1);
+}
+
+void qwio_json_u64(qwio_json_out* o, const char* key, uint64_t v) {
+  if (v <= (uint64_t)INT64_MAX) {
+    qwio_json_int(o, key, (long long)v);
+    return;
+  }
+  // jansson's integers are signed 64-bit: a seed above 2^63 - 1 as its digits
+  member_start(o, key);
+  fprintf(o->f, "%" PRIu64, v);
+}
+
+void qwio_json_bool(qwio_json_out* o, const char* key, int v) {
+  qwio_json_put(o, key, json_boolean(v), 1);
+}
+
+int qwio_json_end(qwio_json_out* o) {
+  if (o->depth != 0) o->failed = 1;
+  fputc('\n', o->f);
+  return o->failed || ferror(o->f) ? -1 : 0;
+}
+
+int qwio_json_dump_tree(FILE* f, json_t* v, size_t flags) {
+  int rc = v && json_dumpf(v, f, JSON_ENCODE_ANY | flags) == 0 ? 0 : -1;
+  json_decref(v);
+  return rc;
+}
+
+// ---------------------------------------------------------------- reading
+
+json_t* qwio_json_load(const char* path, char* err, size_t err_sz) {
+  json_error_t e;
+  json_t* root = json_load_file(path, 0, &e);
+  if (!root && strstr(e.text, "too big integer"))
+    root = json_load_file(path, JSON_DECODE_INT_AS_REAL, &e);  // a seed above 2^63 - 1
+  if (!root) {
+    if (e.line > 0)
+      qwio_set_err(err, err_sz, "%s:%d: %s", path, e.line, e.text);
+    else
+      qwio_set_err(err, err_sz, "%s: %s", path, e.text);
+  }
+  return root;
+}
+
+json_t* qwio_json_at(const json_t* root, const char* path) {
+  const json_t* v = root;
   while (v && *path) {
     const char* dot = strchr(path, '.');
     size_t len = dot ? (size_t)(dot - path) : strlen(path);
-    v = js_member(v, path, len);
+    v = json_is_object(v) ? json_object_getn(v, path, len) : NULL;
     path += len + (dot ? 1 : 0);
   }
-  return v ? qwio_json_ws(v) : NULL;
+  return (json_t*)v;
 }
 
-int qwio_json_number(const char* json, const char* path, double* v) {
-  const char* p = qwio_json_find(json, path);
-  if (!p || !(*p == '-' || (*p >= '0' && *p <= '9'))) return -1;
-  char* end;
-  errno = 0;
-  double x = strtod(p, &end);
-  if (end == p || errno == ERANGE) return -1;
-  *v = x;
+int qwio_json_number(const json_t* root, const char* path, double* v) {
+  const json_t* x = qwio_json_at(root, path);
+  if (!json_is_number(x)) return -1;
+  *v = json_number_value(x);
   return 0;
 }
 
-int qwio_json_string(const char* json, const char* path, char* out, size_t out_sz) {
-  const char* p = qwio_json_find(json, path);
-  if (!p || *p != '"' || out_sz == 0) return -1;
-  size_t n = 0;
-  for (p++; *p && *p != '"'; p++) {
-    char c = *p;
-    if (c == '\\') {
-      c = *++p;
-      if (!c) return -1;
-      if (c == 'n') c = '\n';
-      else if (c == 't') c = '\t';
-      else if (c == 'u') {  // keep \uXXXX as '?': the tool writes none
-        for (int i = 0; i < 4 && p[1]; i++) p++;
-        c = '?';
-      }
-    }
-    if (n + 1 < out_sz) out[n++] = c;
-  }
-  out[n] = '\0';
-  return *p == '"' ? 0 : -1;
+int qwio_json_string(const json_t* root, const char* path, char* out, size_t out_sz) {
+  const json_t* x = qwio_json_at(root, path);
+  if (!json_is_string(x) || out_sz == 0) return -1;
+  snprintf(out, out_sz, "%s", json_string_value(x));
+  return 0;
 }
 
-int qwio_json_token(const char* json, const char* path, char* out, size_t out_sz) {
-  const char* p = qwio_json_find(json, path);
-  if (!p || out_sz == 0) return -1;
-  if (*p == '"') return qwio_json_string(json, path, out, out_sz);
-  const char* e = js_skip(p, 0);
-  if (!e) return -1;
-  snprintf(out, out_sz, "%.*s", (int)(e - p), p);
+int qwio_json_text(const json_t* root, const char* path, char* out, size_t out_sz) {
+  const json_t* x = qwio_json_at(root, path);
+  if (!x || out_sz == 0) return -1;
+  if (json_is_string(x)) return qwio_json_string(root, path, out, out_sz);
+  // the files' numbers have at most 9 digits but the seeds (integers)
+  char* s = json_dumps(x, JSON_ENCODE_ANY | JSON_REAL_PRECISION(9));
+  if (!s) return -1;
+  snprintf(out, out_sz, "%s", s);
+  free(s);
   return 0;
 }

@@ -1,13 +1,15 @@
 // quadwind io, the shared helpers of the tool side (not installed): time,
 // paths and files, files written through a temporary and a rename, JSON
-// writing and lookup, error messages, libconfig reading, and the parameter
+// (jansson) writing and reading, error messages, libconfig reading, and the parameter
 // aliases of the command line. The one home of each: the campaign, plot and
 // tool layers include this header (quadwind_io's include path) instead of
 // writing their own.
 #ifndef QUADWIND_IO_UTIL_H
 #define QUADWIND_IO_UTIL_H
 
+#include <jansson.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "quadwind/io.h"
@@ -110,27 +112,142 @@ void qwio_atomic_abort(qwio_atomic* a);
 int qwio_write_atomic(const char* path, int (*fn)(const void* arg, FILE* f), const void* arg,
                       char* err, size_t err_sz);
 
-// ---------------------------------------------------------------- JSON
+// ---------------------------------------------------------------- numbers in CSV
 
 // v as "%.9g" with ".0" after a whole number (timeseries.csv, the wind export);
 // returns the length written into buf
 size_t qwio_fmt_float(char* buf, size_t sz, double v);
 
-// a number as %.9g, or null when not finite
-void qwio_json_num(FILE* f, double v);
+// ---------------------------------------------------------------- JSON (io/json.c)
+// Through jansson: every key, string and number is jansson's text (one escaper);
+// the writer lays the members out, a container's members one a line where it
+// asks for it, so that a file can be streamed (aggregate.json) and each number
+// keep its own precision. NaN and the infinities are written as null.
 
-// lookup by dotted path ("position_std_m.x") in an object text: the start of
-// the value, or NULL
-const char* qwio_json_find(const char* json, const char* path);
-// whitespace skipped from p
-const char* qwio_json_ws(const char* p);
+#define QWIO_JSON_DEPTH 8
+
+typedef struct qwio_json_out {
+  FILE* f;
+  size_t flags;                    // more jansson flags for every value (e.g. JSON_ESCAPE_SLASH)
+  int depth;                       // containers open
+  char kind[QWIO_JSON_DEPTH];      // '{' or '[' of each
+  int multi[QWIO_JSON_DEPTH];      // its members one a line
+  long n[QWIO_JSON_DEPTH];         // members written in each
+  int opened, failed;
+} qwio_json_out;
+
+// write one JSON value to f (then qwio_json_open, _put, ..., and qwio_json_end)
+void qwio_json_begin(qwio_json_out* o, FILE* f);
+// go on inside containers that an earlier writer left open in f: kinds from the
+// outside in ("{[": an array in an object, each with its members one a line), n
+// members written in the innermost
+void qwio_json_resume(qwio_json_out* o, FILE* f, const char* kinds, long n);
+// open an object ('{') or an array ('[') as member key (NULL in an array or at
+// the top); one_a_line: its members each on a line (inside a one-line container
+// everything stays on that line)
+void qwio_json_open(qwio_json_out* o, const char* key, char kind, int one_a_line);
+void qwio_json_close(qwio_json_out* o);
+// member key (NULL in an array) = v, which is taken (json_decref); digits: the
+// significant digits of the reals in v, 0 for the fewest that read back exactly
+void qwio_json_put(qwio_json_out* o, const char* key, json_t* v, int digits);
+void qwio_json_num(qwio_json_out* o, const char* key, double v, int digits);  // NaN: null
+void qwio_json_str(qwio_json_out* o, const char* key, const char* s);
+void qwio_json_int(qwio_json_out* o, const char* key, long long v);
+void qwio_json_u64(qwio_json_out* o, const char* key, uint64_t v);  // the whole range
+void qwio_json_bool(qwio_json_out* o, const char* key, int v);
+// a newline after the value; 0 if all of it was written and closed, else -1
+int qwio_json_end(qwio_json_out* o);
+
+// a finite v as a jansson real, else null
+json_t* qwio_json_real(double v);
+// s as a jansson string; bytes that are not UTF-8 become '?'
+json_t* qwio_json_text_of(const char* s);
+// v (taken) written whole by jansson with flags; 0 or -1
+int qwio_json_dump_tree(FILE* f, json_t* v, size_t flags);
+
+// read path as JSON (jansson); NULL with "path:line: message" in err (err may be
+// NULL). An integer beyond 64-bit signed (a seed above 2^63 - 1) is read as a real.
+// The caller json_decref's the result.
+json_t* qwio_json_load(const char* path, char* err, size_t err_sz);
+// the value at a dotted path of objects ("position_std_m.x"), or NULL
+json_t* qwio_json_at(const json_t* root, const char* path);
 // 0 and *v for a number; else -1
-int qwio_json_number(const char* json, const char* path, double* v);
-// 0 and the unescaped string; else -1
-int qwio_json_string(const char* json, const char* path, char* out, size_t out_sz);
-// 0 and the raw text of the value (a number as written, true, null, [20, 60]; a
-// string unescaped, without its quotes); else -1
-int qwio_json_token(const char* json, const char* path, char* out, size_t out_sz);
+int qwio_json_number(const json_t* root, const char* path, double* v);
+// 0 and the string; else -1
+int qwio_json_string(const json_t* root, const char* path, char* out, size_t out_sz);
+// 0 and the value as text: a string without its quotes, else jansson's text (a
+// real at 9 digits, as the files write them: 20.0, [20.0, 60.0], true, null); else -1
+int qwio_json_text(const json_t* root, const char* path, char* out, size_t out_sz);
+
+// ---------------------------------------------------------------- CSV (io/csv.c)
+// The one reader of the tool's CSV files (timeseries.csv, runs.csv, aggregate.csv,
+// paper_table.csv, quadwind wind's path): a header line, then a row a line, fields
+// separated by commas. A field in double quotes may hold commas ("" is a quote in
+// it); "\r\n" ends a line as "\n" does; blank lines are skipped; no field spans lines.
+
+// row by row, for files of any length
+typedef struct qwio_csv_row {
+  int n;           // fields
+  char** f;        // f[0..n-1], unquoted, valid until the next row
+  long line;       // its line number (1: the file's first)
+  int64_t offset;  // the byte offset of its line, and of the line after it
+  int64_t end;
+  int whole;       // it ended with a line end (0: the file's last line, perhaps cut short)
+} qwio_csv_row;
+
+typedef struct qwio_csv_reader {
+  const char* path;
+  FILE* f;
+  qwio_csv_row row;  // the row qwio_csv_next read
+  char* buf;
+  size_t cap;
+  char** fields;
+  int fields_cap;
+  int64_t pos;
+  long line_no;
+} qwio_csv_reader;
+
+// open path; 0, or -1 with "path: cannot read the file: reason" (a folder: "path: is a
+// folder, not a CSV file")
+int qwio_csv_open(qwio_csv_reader* r, const char* path, char* err, size_t err_sz);
+// the next row into r->row: 1, 0 at the end, -1 with a message
+int qwio_csv_next(qwio_csv_reader* r, char* err, size_t err_sz);
+// go back (or on) to the line that starts at byte offset, line number line; 0 or -1
+int qwio_csv_seek(qwio_csv_reader* r, int64_t offset, long line);
+void qwio_csv_close(qwio_csv_reader* r);
+
+// a whole table in memory: the header and the data rows
+typedef struct qwio_csv_table {
+  int cols;      // the header's fields
+  long rows;     // data rows
+  char** cell;   // (rows + 1) x cols, row by row, the header first
+  long* line;    // each row's line number, the header first
+  char* text;
+} qwio_csv_table;
+
+// qwio_csv_load flags: every row has the header's number of fields (else an error
+// naming the line; without it a short row's missing fields are "" and a long row's
+// extra ones dropped); a last line without its line end (a file being written) is
+// not a row
+#define QWIO_CSV_EXACT 1
+#define QWIO_CSV_DROP_CUT 2
+
+// read path into t; 0, or -1 with "path:line: ..." (t then holds nothing)
+int qwio_csv_load(const char* path, int flags, qwio_csv_table* t, char* err, size_t err_sz);
+// field col of data row row (-1: the header); "" out of range
+const char* qwio_csv_cell(const qwio_csv_table* t, long row, int col);
+// the column named name, or -1
+int qwio_csv_col(const qwio_csv_table* t, const char* name);
+// the line number of data row row (-1: the header), for messages
+long qwio_csv_line(const qwio_csv_table* t, long row);
+void qwio_csv_free(qwio_csv_table* t);
+
+// one line of text split in place (its line end dropped): the first max fields into
+// fields; returns how many it has (what both readers above do to each line)
+int qwio_csv_split(char* line, char** fields, int max);
+
+// a number field: 0 and *v (an empty field is NaN), or -1 if s is not a number
+int qwio_csv_number(const char* s, double* v);
 
 // ---------------------------------------------------------------- libconfig
 

@@ -29,25 +29,24 @@ double qwio_wind_onset(const qw_model* m) {
 
 // ---------------------------------------------------------------- timeseries.csv
 
-// the columns before and after the rotor speeds omega1_radps .. omegaN_radps (N rotors)
-static const char* const header_head =
-    "t_s,x_m,y_m,z_m,h_m,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,p_dps,q_dps,r_dps,";
-static const char* const header_tail =
-    "x_cmd_m,y_cmd_m,z_cmd_m,"
-    "roll_cmd_deg,pitch_cmd_deg,yaw_cmd_deg,thrust_cmd_N,"
-    "shear_x_mps,shear_y_mps,shear_z_mps,gust_x_mps,gust_y_mps,gust_z_mps,"
-    "turb_x_mps,turb_y_mps,turb_z_mps,wind_x_mps,wind_y_mps,wind_z_mps,"
-    "airspeed_x_mps,airspeed_y_mps,airspeed_z_mps,"
-    "flap_fx_N,flap_fy_N,flap_fz_N,flap_mx_Nm,flap_my_Nm,flap_mz_Nm,"
-    "drag_fx_N,drag_fy_N,drag_fz_N,drag_mx_Nm,drag_my_Nm,drag_mz_Nm\n";
+#define QWIO_SERIES_NAME_(id, name) name,
+static const char* const k_series[QWIO_SERIES_FIXED] = {QWIO_SERIES_LIST(QWIO_SERIES_NAME_)};
+#undef QWIO_SERIES_NAME_
 
-// columns of a row besides the rotor speeds
-#define QWIO_SERIES_COLS 48
+const char* qwio_series_col_name(int id) {
+  return id >= 0 && id < QWIO_SERIES_FIXED ? k_series[id] : NULL;
+}
+
+int qwio_series_index(const qw_model* m, int id) {
+  if (id < 0 || id >= QWIO_SERIES_FIXED) return -1;
+  return id < QWIO_COL_X_CMD ? id : id + m->derived.n_rotor;
+}
 
 static void write_header(FILE* f, const qw_model* m) {
-  fputs(header_head, f);
-  for (int i = 0; i < m->derived.n_rotor; i++) fprintf(f, "omega%d_radps,", i + 1);
-  fputs(header_tail, f);
+  char b[64];
+  for (int i = 0; i < qwio_series_cols(m); i++)
+    fprintf(f, "%s%s", i ? "," : "", qwio_series_name(m, i, b, sizeof b));
+  fputc('\n', f);
 }
 
 size_t qwio_fmt_float(char* buf, size_t sz, double v) {
@@ -65,19 +64,15 @@ size_t qwio_fmt_float(char* buf, size_t sz, double v) {
   return (size_t)w;
 }
 
-int qwio_series_cols(const qw_model* m) { return QWIO_SERIES_COLS + m->derived.n_rotor; }
+int qwio_series_cols(const qw_model* m) { return QWIO_SERIES_FIXED + m->derived.n_rotor; }
 
 const char* qwio_series_name(const qw_model* m, int i, char* buf, size_t sz) {
   const int n = m->derived.n_rotor;
   if (i < 0 || i >= qwio_series_cols(m) || sz == 0) return NULL;
-  if (i >= 14 && i < 14 + n) {
-    snprintf(buf, sz, "omega%d_radps", i - 14 + 1);
-    return buf;
-  }
-  const char* p = i < 14 ? header_head : header_tail;
-  for (int k = i < 14 ? i : i - 14 - n; k > 0; k--) p = strchr(p, ',') + 1;
-  size_t len = strcspn(p, ",\n");
-  snprintf(buf, sz, "%.*s", (int)len, p);
+  if (i >= QWIO_COL_X_CMD && i < QWIO_COL_X_CMD + n)
+    snprintf(buf, sz, QWIO_SERIES_ROTOR_FMT, i - QWIO_COL_X_CMD + 1);
+  else
+    snprintf(buf, sz, "%s", k_series[i < QWIO_COL_X_CMD ? i : i - n]);
   return buf;
 }
 
@@ -98,14 +93,15 @@ void qwio_series_row(const qw_model* m, const qw_data* d, double* v) {
   for (int i = 0; i < 3; i++) v[k++] = d->wind.turb[i];
   for (int i = 0; i < 3; i++) v[k++] = d->wind.total[i];
   for (int i = 0; i < 3; i++) v[k++] = d->airspeed[i];
+  _Static_assert(QWIO_COL_FLAP_FX == QWIO_SERIES_FIXED - 12, "the aero columns come last");
   qw_aero_parts(m, d, v + k, v + k + 6);
 }
 
 static void write_row(FILE* f, const qw_model* m, const qw_data* d) {
-  double v[QWIO_SERIES_COLS + QW_ROTOR_MAX];
+  double v[QWIO_SERIES_FIXED + QW_ROTOR_MAX];
   qwio_series_row(m, d, v);
   const int k = qwio_series_cols(m);
-  char line[(QWIO_SERIES_COLS + QW_ROTOR_MAX) * 24];
+  char line[(QWIO_SERIES_FIXED + QW_ROTOR_MAX) * 24];
   size_t n = 0;
   for (int i = 0; i < k; i++) {
     if (i) line[n++] = ',';
@@ -212,7 +208,7 @@ double qwio_series_bytes(const qw_model* m) {
   if (!(m->scenario.log_rate > 0.0) || !(m->scenario.dt > 0.0)) return 0.0;
   double steps = nearbyint(m->scenario.duration / m->scenario.dt);
   double rows = floor(steps / (double)log_every(m)) + 1.0;
-  double cols = QWIO_SERIES_COLS + (double)m->derived.n_rotor;
+  double cols = QWIO_SERIES_FIXED + (double)m->derived.n_rotor;
   return rows * cols * QWIO_ROW_VALUE_MAX;
 }
 
@@ -224,7 +220,7 @@ int qwio_check_output(const qw_model* m, char* err, size_t err_sz) {
   if (bytes <= lim) return 0;
   double steps = nearbyint(m->scenario.duration / m->scenario.dt);
   double rows = floor(steps / (double)log_every(m)) + 1.0;
-  double cols = QWIO_SERIES_COLS + (double)m->derived.n_rotor;
+  double cols = QWIO_SERIES_FIXED + (double)m->derived.n_rotor;
   qwio_set_err(err, err_sz, "timeseries.csv would take up to %.3g GB (%.4g rows of %.0f columns: "
                "scenario.log_rate = %g Hz over scenario.duration = %g s), above the limit of "
                "%.3g GB: lower scenario.log_rate (0: no time series), or raise the limit with "
@@ -235,45 +231,43 @@ int qwio_check_output(const qw_model* m, char* err, size_t err_sz) {
 
 // ---------------------------------------------------------------- model.json
 
+// element j of parameter p of m as JSON (jansson)
+static json_t* param_value(const qw_model* m, const qw_param* p, int j) {
+  double v = qw_param_get_number(m, p, j);
+  if (p->type == QW_P_BOOL) return json_boolean(v != 0.0);
+  if (p->type == QW_P_ENUM || p->type == QW_P_FLAGS) {
+    int k = (int)v, ok = 0;
+    for (int c = 0; p->names && p->names[c]; c++) ok |= c == k;
+    return json_string(ok ? p->names[k] : "?");
+  }
+  if (p->type == QW_P_INT) return json_integer((json_int_t)v);
+  // angles at 15 digits, below the noise of the radian-degree conversion: 30, not
+  // 29.999999999999996
+  if (p->type == QW_P_ANGLE && isfinite(v)) {
+    char b[40];
+    snprintf(b, sizeof b, "%.15g", v);
+    v = strtod(b, NULL);
+  }
+  return qwio_json_real(v);
+}
+
 int qwio_write_model_json(FILE* f, const qw_model* m) {
   int n;
   const qw_param* t = qw_params(&n);
-  fputs("{\n", f);
+  qwio_json_out o;
+  qwio_json_begin(&o, f);
+  qwio_json_open(&o, NULL, '{', 1);
   for (int i = 0; i < n; i++) {
     const qw_param* p = &t[i];
-    fprintf(f, "  \"%s\": {\"value\": %s", p->key, p->count > 1 ? "[" : "");
-    for (int j = 0; j < p->count; j++) {
-      double v = qw_param_get_number(m, p, j);
-      if (j) fputs(", ", f);
-      if (p->type == QW_P_BOOL)
-        fputs(v != 0.0 ? "true" : "false", f);
-      else if (p->type == QW_P_ENUM || p->type == QW_P_FLAGS) {
-        int k = (int)v, ok = 0;
-        for (int c = 0; p->names && p->names[c]; c++) ok |= c == k;
-        fprintf(f, "\"%s\"", ok ? p->names[k] : "?");
-      } else if (p->type == QW_P_INT)
-        fprintf(f, "%.0f", v);
-      else if (!isfinite(v))
-        fputs("null", f);
-      else {
-        // the shortest text that reads back to the same double
-        char b[40];
-        int w = 0;
-        // (angles: 15 digits, below the noise of the radian-degree conversion: 30, not
-        // 29.999999999999996)
-        for (int prec = 15; prec <= 17; prec++) {
-          w = snprintf(b, sizeof b, "%.*g", prec, v + 0.0);
-          if (p->type == QW_P_ANGLE || strtod(b, NULL) == v) break;
-        }
-        // a float stays a float in JSON readers: 2 as 2.0
-        fprintf(f, "%s%s", b, w > 0 && !strpbrk(b, ".en") ? ".0" : "");
-      }
-    }
-    fprintf(f, "%s, \"unit\": \"%s\"}%s\n", p->count > 1 ? "]" : "", p->unit ? p->unit : "",
-            i + 1 < n ? "," : "");
+    qwio_json_open(&o, p->key, '{', 0);
+    json_t* v = p->count > 1 ? json_array() : param_value(m, p, 0);
+    for (int j = 0; p->count > 1 && j < p->count; j++) json_array_append_new(v, param_value(m, p, j));
+    qwio_json_put(&o, "value", v, 0);  // each number the shortest that reads back
+    qwio_json_str(&o, "unit", p->unit ? p->unit : "");
+    qwio_json_close(&o);
   }
-  fputs("}\n", f);
-  return ferror(f) ? -1 : 0;
+  qwio_json_close(&o);
+  return qwio_json_end(&o);
 }
 
 // ---------------------------------------------------------------- the flight
@@ -320,66 +314,108 @@ int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result*
 
 // ---------------------------------------------------------------- summary.json
 
-static void jxyz(FILE* f, const char* name, const char* const k[3], const double v[3]) {
-  fprintf(f, "  \"%s\": {", name);
-  for (int i = 0; i < 3; i++) {
-    fprintf(f, "%s\"%s\": ", i ? ", " : "", k[i]);
-    qwio_json_num(f, v[i]);
-  }
-  fputs("},\n", f);
-}
+static const char* const k_xyz[3] = {"x", "y", "z"};
+static const char* const k_rpy[3] = {"roll", "pitch", "yaw"};
 
-// "  "key": value" and what follows it
-static void jfield(FILE* f, const char* key, double v, const char* after) {
-  fprintf(f, "  \"%s\": ", key);
-  qwio_json_num(f, v);
-  fputs(after, f);
-}
+// the fields' names and kinds, in the file's order (QWIO_SUMMARY_LIST)
+#define QWIO_SUMMARY_ROW_(id, name, kind) {name, QWIO_SUM_##kind},
+static const struct {
+  const char* name;
+  qwio_summary_kind kind;
+} k_summary[QWIO_SUMMARY_FIELDS] = {QWIO_SUMMARY_LIST(QWIO_SUMMARY_ROW_)};
+#undef QWIO_SUMMARY_ROW_
 
-static void write_summary_text(FILE* f, const qw_model* m, uint64_t seed, const qwio_result* r) {
-  static const char* const xyz[3] = {"x", "y", "z"};
-  static const char* const rpy[3] = {"roll", "pitch", "yaw"};
+int qwio_summary(const qw_model* m, uint64_t seed, const qwio_result* r, qwio_summary_field* f) {
   const qw_stats* s = &r->stats;
   int any = s->err_norm.n > 0;
-  double std[3], mean[3], am[3], as[3];
-  for (int i = 0; i < 3; i++) {
-    std[i] = qw_stat_std(&s->pos_err[i]);
-    mean[i] = s->pos_err[i].n > 0 ? s->pos_err[i].mean : NAN;
-    am[i] = s->euler[i].n > 0 ? s->euler[i].mean * QWIO_DEG : NAN;
-    as[i] = qw_stat_std(&s->euler[i]) * QWIO_DEG;
+  for (int i = 0; i < QWIO_SUMMARY_FIELDS; i++) {
+    memset(&f[i], 0, sizeof f[i]);
+    f[i].name = k_summary[i].name;
+    f[i].kind = k_summary[i].kind;
+    f[i].sub = f[i].kind == QWIO_SUM_XYZ ? k_xyz : f[i].kind == QWIO_SUM_RPY ? k_rpy : NULL;
+    f[i].v[0] = f[i].v[1] = f[i].v[2] = NAN;
   }
-  fprintf(f, "{\n  \"quadwind_version\": \"%s\",\n", QW_VERSION_STRING);
-  fprintf(f, "  \"scenario\": \"%s\",\n  \"case\": \"%s\",\n", qwio_scenario_name(m),
-          qw_aero_case_name(&m->aero));
-  fprintf(f, "  \"seed\": %llu,\n", (unsigned long long)seed);
-  fputs("  \"window_s\": [", f);
-  qwio_json_num(f, any ? s->t0 : NAN);
-  fputs(", ", f);
-  qwio_json_num(f, any ? s->t1 : NAN);
-  fprintf(f, "],\n  \"samples\": %.0f,\n", s->err_norm.n);
-  jxyz(f, "position_std_m", xyz, std);
-  jxyz(f, "position_mean_error_m", xyz, mean);
-  jfield(f, "max_position_error_m", any ? s->err_norm.max : NAN, ",\n");
-  jxyz(f, "attitude_mean_deg", rpy, am);
-  jxyz(f, "attitude_std_deg", rpy, as);
-  fprintf(f, "  \"diverged\": %s,\n", r->diverged ? "true" : "false");
-  if (r->diverged)
-    fprintf(f, "  \"divergence\": {\"time_s\": %.9g, \"reason\": \"%s\"},\n", r->t_end,
-            qw_divergence_name(r->diverged));
-  else
-    fputs("  \"divergence\": null,\n", f);
-  fprintf(f, "  \"wind_onset_s\": %.9g,\n", qwio_wind_onset(m));
-  fprintf(f, "  \"commands_clamped\": %llu,\n", (unsigned long long)r->commands_clamped);
-  fprintf(f, "  \"duration_s\": %.9g,\n  \"steps\": %llu,\n  \"wall_time_s\": %.6f\n}\n",
-          m->scenario.duration, (unsigned long long)r->steps, r->wall_s);
+  f[QWIO_SUMMARY_VERSION].text = QW_VERSION_STRING;
+  f[QWIO_SUMMARY_SCENARIO].text = qwio_scenario_name(m);
+  f[QWIO_SUMMARY_CASE].text = qw_aero_case_name(&m->aero);
+  f[QWIO_SUMMARY_SEED].count = seed;
+  if (any) f[QWIO_SUMMARY_WINDOW].v[0] = s->t0, f[QWIO_SUMMARY_WINDOW].v[1] = s->t1;
+  f[QWIO_SUMMARY_SAMPLES].count = (uint64_t)s->err_norm.n;
+  for (int i = 0; i < 3; i++) {
+    // no samples (a run that diverged before the window): NaN, never 0
+    f[QWIO_SUMMARY_POS_STD].v[i] = qw_stat_std(&s->pos_err[i]);
+    f[QWIO_SUMMARY_POS_MEAN].v[i] = s->pos_err[i].n > 0 ? s->pos_err[i].mean : NAN;
+    f[QWIO_SUMMARY_ATT_MEAN].v[i] = s->euler[i].n > 0 ? s->euler[i].mean * QWIO_DEG : NAN;
+    f[QWIO_SUMMARY_ATT_STD].v[i] = qw_stat_std(&s->euler[i]) * QWIO_DEG;
+  }
+  f[QWIO_SUMMARY_MAX_ERROR].v[0] = any ? s->err_norm.max : NAN;
+  f[QWIO_SUMMARY_DIVERGED].count = r->diverged != 0;
+  f[QWIO_SUMMARY_DIVERGENCE].count = (uint64_t)(r->diverged > 0 ? r->diverged : 0);
+  f[QWIO_SUMMARY_DIVERGENCE].v[0] = r->t_end;
+  f[QWIO_SUMMARY_DIVERGENCE].text = qw_divergence_name(r->diverged);
+  f[QWIO_SUMMARY_ONSET].v[0] = qwio_wind_onset(m);
+  f[QWIO_SUMMARY_CLAMPED].count = r->commands_clamped;
+  f[QWIO_SUMMARY_DURATION].v[0] = m->scenario.duration;
+  f[QWIO_SUMMARY_STEPS].count = r->steps;
+  f[QWIO_SUMMARY_WALL].v[0] = r->wall_s;
+  return QWIO_SUMMARY_FIELDS;
+}
+
+// one field into o; numbers at 9 digits
+static void put_field(qwio_json_out* o, const qwio_summary_field* f) {
+  switch (f->kind) {
+    case QWIO_SUM_TEXT: qwio_json_str(o, f->name, f->text); break;
+    case QWIO_SUM_COUNT: qwio_json_u64(o, f->name, f->count); break;
+    case QWIO_SUM_NUMBER: qwio_json_num(o, f->name, f->v[0], 9); break;
+    case QWIO_SUM_BOOL: qwio_json_bool(o, f->name, f->count != 0); break;
+    case QWIO_SUM_PAIR:
+    case QWIO_SUM_XYZ:
+    case QWIO_SUM_RPY:
+      qwio_json_open(o, f->name, f->kind == QWIO_SUM_PAIR ? '[' : '{', 0);
+      for (int i = 0; i < (f->kind == QWIO_SUM_PAIR ? 2 : 3); i++)
+        qwio_json_num(o, f->kind == QWIO_SUM_PAIR ? NULL : f->sub[i], f->v[i], 9);
+      qwio_json_close(o);
+      break;
+    case QWIO_SUM_DIVERGENCE:
+      if (!f->count) {
+        qwio_json_put(o, f->name, json_null(), 1);
+        break;
+      }
+      qwio_json_open(o, f->name, '{', 0);
+      qwio_json_num(o, "time_s", f->v[0], 9);
+      qwio_json_str(o, "reason", f->text);
+      qwio_json_str(o, "code", qw_divergence_code_name((int)f->count));
+      qwio_json_close(o);
+      break;
+  }
+}
+
+int qwio_write_summary_json(FILE* f, const qw_model* m, uint64_t seed, const qwio_result* r) {
+  qwio_summary_field fl[QWIO_SUMMARY_FIELDS];
+  int n = qwio_summary(m, seed, r, fl);
+  qwio_json_out o;
+  qwio_json_begin(&o, f);
+  qwio_json_open(&o, NULL, '{', 1);
+  for (int i = 0; i < n; i++) put_field(&o, &fl[i]);
+  qwio_json_close(&o);
+  return qwio_json_end(&o);
+}
+
+typedef struct summary_args {
+  const qw_model* m;
+  uint64_t seed;
+  const qwio_result* r;
+} summary_args;
+
+static int write_summary_to(const void* arg, FILE* f) {
+  const summary_args* a = arg;
+  return qwio_write_summary_json(f, a->m, a->seed, a->r);
 }
 
 int qwio_write_summary(const char* dir, const qw_model* m, uint64_t seed, const qwio_result* r,
                        char* err, size_t err_sz) {
   char path[QWIO_PATH];
   qwio_join(path, sizeof path, dir, "summary.json");
-  qwio_atomic a;
-  if (qwio_atomic_open(&a, path, err, err_sz)) return -1;
-  write_summary_text(a.f, m, seed, r);
-  return qwio_atomic_commit(&a, err, err_sz) ? -1 : 0;
+  summary_args a = {m, seed, r};
+  return qwio_write_atomic(path, write_summary_to, &a, err, err_sz);
 }

@@ -55,15 +55,17 @@ const qwc_figure* qwc_plot_study_figures(int* count) {
 
 // most rotor speed columns (QW_ROTOR_MAX of quadwind/types.h)
 #define QWC_ROTOR_MAX 8
+// rotor speeds every run figure has (the rotors figure draws at least four)
+#define QWC_ROTORS_NEEDED 4
 
-// the timeseries.csv columns the scripts use (docs/output.md)
-static const char* const k_cols[] = {
-    "t_s", "x_m", "y_m", "z_m", "roll_deg", "pitch_deg", "yaw_deg",
-    "omega1_radps", "omega2_radps", "omega3_radps", "omega4_radps",
-    "x_cmd_m", "y_cmd_m", "z_cmd_m", "roll_cmd_deg", "pitch_cmd_deg", "yaw_cmd_deg",
-    "shear_x_mps", "shear_y_mps", "shear_z_mps", "gust_x_mps", "gust_y_mps", "gust_z_mps",
-    "turb_x_mps", "turb_y_mps", "turb_z_mps", "wind_x_mps", "wind_y_mps", "wind_z_mps",
-    "airspeed_x_mps", "airspeed_y_mps", "airspeed_z_mps"};
+// the timeseries.csv columns the scripts use, by io's ids (docs/output.md)
+static const int k_cols[] = {
+    QWIO_COL_T, QWIO_COL_X, QWIO_COL_Y, QWIO_COL_Z, QWIO_COL_ROLL, QWIO_COL_PITCH,
+    QWIO_COL_YAW, QWIO_COL_X_CMD, QWIO_COL_Y_CMD, QWIO_COL_Z_CMD, QWIO_COL_ROLL_CMD,
+    QWIO_COL_PITCH_CMD, QWIO_COL_YAW_CMD, QWIO_COL_SHEAR_X, QWIO_COL_SHEAR_Y, QWIO_COL_SHEAR_Z,
+    QWIO_COL_GUST_X, QWIO_COL_GUST_Y, QWIO_COL_GUST_Z, QWIO_COL_TURB_X, QWIO_COL_TURB_Y,
+    QWIO_COL_TURB_Z, QWIO_COL_WIND_X, QWIO_COL_WIND_Y, QWIO_COL_WIND_Z, QWIO_COL_AIRSPEED_X,
+    QWIO_COL_AIRSPEED_Y, QWIO_COL_AIRSPEED_Z};
 #define QWC_NCOLS ((int)(sizeof k_cols / sizeof k_cols[0]))
 
 // what the scripts need to know about one run folder
@@ -118,73 +120,51 @@ static int find_gnuplot(char* out, size_t out_sz) {
 
 static int col_index(const char* name) {
   for (int i = 0; i < QWC_NCOLS; i++)
-    if (strcmp(k_cols[i], name) == 0) return i;
+    if (strcmp(qwio_series_col_name(k_cols[i]), name) == 0) return i;
   return -1;
+}
+
+// the header of timeseries.csv: the columns the scripts use, 1-based, and the rotors'
+static int header_columns(const qwio_csv_row* h, const char* path, qwc_run_info* ri, char* err,
+                          size_t err_sz) {
+  for (int c = 0; c < h->n; c++) {
+    int k = col_index(h->f[c]), r = 0;
+    if (k >= 0 && ri->col[k] == 0) ri->col[k] = c + 1;
+    if (sscanf(h->f[c], QWIO_SERIES_ROTOR_FMT, &r) == 1 && r >= 1 && r <= QWC_ROTOR_MAX) {
+      ri->rotor_col[r - 1] = c + 1;
+      if (r > ri->n_rotor) ri->n_rotor = r;
+    }
+  }
+  for (int i = 0; i < QWC_NCOLS + QWC_ROTORS_NEEDED; i++) {
+    if (i < QWC_NCOLS ? ri->col[i] : ri->rotor_col[i - QWC_NCOLS]) continue;
+    char rotor[32];
+    snprintf(rotor, sizeof rotor, QWIO_SERIES_ROTOR_FMT, i - QWC_NCOLS + 1);
+    qwio_set_err(err, err_sz, "%s has no column %s (docs/output.md)", path,
+                 i < QWC_NCOLS ? qwio_series_col_name(k_cols[i]) : rotor);
+    return -1;
+  }
+  return 0;
 }
 
 // header columns, row count and the log interval of timeseries.csv
 static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t err_sz) {
-  FILE* f = fopen(path, "r");
-  if (!f) {
-    qwio_set_err(err, err_sz, "cannot open %s: %s", path, strerror(errno));
-    return -1;
-  }
-  char* line = NULL;
-  size_t cap = 0;
-  ssize_t n = getline(&line, &cap, f);
-  int rc = 0;
-  if (n <= 0) {
-    qwio_set_err(err, err_sz, "%s is empty", path);
-    rc = -1;
-  }
-  for (int i = 0; i < QWC_NCOLS; i++) ri->col[i] = 0;
-  ri->n_rotor = 0;
-  if (rc == 0) {
-    int c = 1;
-    char* save = NULL;
-    for (char* tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), c++) {
-      int k = col_index(tok), r = 0;
-      if (k >= 0 && ri->col[k] == 0) ri->col[k] = c;
-      if (sscanf(tok, "omega%d_radps", &r) == 1 && r >= 1 && r <= QWC_ROTOR_MAX) {
-        ri->rotor_col[r - 1] = c;
-        if (r > ri->n_rotor) ri->n_rotor = r;
-      }
-    }
-    for (int i = 0; i < QWC_NCOLS && rc == 0; i++)
-      if (ri->col[i] == 0) {
-        qwio_set_err(err, err_sz, "%s has no column %s (docs/output.md)", path, k_cols[i]);
-        rc = -1;
-      }
-  }
+  qwio_csv_reader r;
+  if (qwio_csv_open(&r, path, err, err_sz)) return -1;
+  int got = qwio_csv_next(&r, err, err_sz), rc = got > 0 ? 0 : -1;
+  if (got == 0) qwio_set_err(err, err_sz, "%s is empty", path);
+  if (rc == 0) rc = header_columns(&r.row, path, ri, err, err_sz);
   // the first two times give the log interval; then count the rows
   double t[2] = {0.0, 0.0};
   long rows = 0;
-  while (rc == 0 && rows < 2 && getline(&line, &cap, f) > 0) {
-    char* end;
-    t[rows] = strtod(line, &end);
-    if (end == line) {
-      qwio_set_err(err, err_sz, "%s: row %ld does not start with a time", path, rows + 2);
+  while (rc == 0 && (got = qwio_csv_next(&r, err, err_sz)) > 0) {
+    if (rows < 2 && (qwio_csv_number(r.row.f[0], &t[rows]) || !isfinite(t[rows]))) {
+      qwio_set_err(err, err_sz, "%s:%ld: the row does not start with a time", path, r.row.line);
       rc = -1;
     }
     rows++;
   }
-  if (rc == 0) {
-    char buf[65536];
-    size_t got;
-    unsigned char last = '\n';
-    while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
-      for (size_t i = 0; i < got; i++)
-        if (buf[i] == '\n') rows++;
-      last = (unsigned char)buf[got - 1];
-    }
-    if (last != '\n') rows++;  // a last row without its newline
-    if (ferror(f)) {
-      qwio_set_err(err, err_sz, "cannot read %s", path);
-      rc = -1;
-    }
-  }
-  free(line);
-  fclose(f);
+  if (got < 0) rc = -1;
+  qwio_csv_close(&r);
   if (rc == 0 && rows < 2) {
     qwio_set_err(err, err_sz, "%s has %ld data rows: nothing to plot (scenario.log_rate 0?)", path, rows);
     rc = -1;
@@ -204,6 +184,37 @@ static void copy_clean(char* dst, size_t sz, const char* src) {
   dst[n] = '\0';
 }
 
+// a string of summary.json, cleaned of line breaks, or dflt
+static void summary_text(const json_t* js, const char* key, const char* dflt, char* out,
+                         size_t sz) {
+  char tmp[160];
+  if (qwio_json_text(js, key, tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "%s", dflt);
+  copy_clean(out, sz, tmp);
+}
+
+// what the scripts take from summary.json
+static void summary_facts(const json_t* js, qwc_run_info* ri) {
+  char tmp[160];
+  qwio_json_string(js, "scenario", tmp, sizeof tmp);
+  copy_clean(ri->scenario, sizeof ri->scenario, tmp);
+  ri->hover = strcmp(tmp, "hover") == 0;
+  summary_text(js, "case", "?", ri->acase, sizeof ri->acase);
+  summary_text(js, "seed", "?", ri->seed, sizeof ri->seed);
+  summary_text(js, "quadwind_version", "?", ri->version, sizeof ri->version);
+  if (qwio_json_number(js, "wind_onset_s", &ri->onset) != 0) ri->onset = 10.0;
+  const json_t* w = qwio_json_at(js, "window_s");  // [t0, t1]
+  if (json_is_number(json_array_get(w, 0)) && json_is_number(json_array_get(w, 1))) {
+    ri->w0 = json_number_value(json_array_get(w, 0));
+    ri->w1 = json_number_value(json_array_get(w, 1));
+    ri->have_window = ri->w1 > ri->w0;
+  }
+  ri->diverged = json_is_true(qwio_json_at(js, "diverged"));
+  if (ri->diverged) {
+    if (qwio_json_number(js, "divergence.time_s", &ri->div_t) != 0) ri->div_t = NAN;
+    summary_text(js, "divergence.reason", "", ri->div_reason, sizeof ri->div_reason);
+  }
+}
+
 // summary.json and the timeseries.csv shape of run folder dir
 static int load_run(const char* dir, qwc_run_info* ri, char* err, size_t err_sz) {
   memset(ri, 0, sizeof *ri);
@@ -212,43 +223,15 @@ static int load_run(const char* dir, qwc_run_info* ri, char* err, size_t err_sz)
     qwio_set_err(err, err_sz, "path too long: %s", dir);
     return -1;
   }
-  char* js;
-  if (qwio_read_text(path, &js, NULL, err, err_sz) != 0) return -1;
-  char tmp[160];
-  if (qwio_json_string(js, "scenario", tmp, sizeof tmp) != 0) {
+  json_t* js = qwio_json_load(path, err, err_sz);
+  if (!js) return -1;
+  if (!json_is_string(qwio_json_at(js, "scenario"))) {
     qwio_set_err(err, err_sz, "%s: no \"scenario\" (not a quadwind summary?)", path);
-    free(js);
+    json_decref(js);
     return -1;
   }
-  copy_clean(ri->scenario, sizeof ri->scenario, tmp);
-  ri->hover = strcmp(tmp, "hover") == 0;
-  if (qwio_json_string(js, "case", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
-  copy_clean(ri->acase, sizeof ri->acase, tmp);
-  if (qwio_json_token(js, "seed", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
-  copy_clean(ri->seed, sizeof ri->seed, tmp);
-  if (qwio_json_string(js, "quadwind_version", tmp, sizeof tmp) != 0) snprintf(tmp, sizeof tmp, "?");
-  copy_clean(ri->version, sizeof ri->version, tmp);
-  if (qwio_json_number(js, "wind_onset_s", &ri->onset) != 0) ri->onset = 10.0;
-  // window_s: [t0, t1]
-  const char* w = qwio_json_find(js, "window_s");
-  if (w && *w == '[') {
-    char* end;
-    ri->w0 = strtod(w + 1, &end);
-    const char* q = qwio_json_ws(end);
-    if (end != w + 1 && *q == ',') {
-      const char* b = q + 1;
-      ri->w1 = strtod(b, &end);
-      ri->have_window = end != b && ri->w1 > ri->w0;
-    }
-  }
-  const char* dv = qwio_json_find(js, "diverged");
-  ri->diverged = dv && strncmp(dv, "true", 4) == 0;
-  if (ri->diverged) {
-    if (qwio_json_number(js, "divergence.time_s", &ri->div_t) != 0) ri->div_t = NAN;
-    if (qwio_json_string(js, "divergence.reason", tmp, sizeof tmp) != 0) tmp[0] = '\0';
-    copy_clean(ri->div_reason, sizeof ri->div_reason, tmp);
-  }
-  free(js);
+  summary_facts(js, ri);
+  json_decref(js);
   if (qwio_join(path, sizeof path, dir, "timeseries.csv") != 0) {
     qwio_set_err(err, err_sz, "path too long: %s", dir);
     return -1;
@@ -366,9 +349,12 @@ static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
   fprintf(f, "set datafile separator comma columnheaders\n");
   fprintf(f, "# columns of timeseries.csv, numbered from its header\n");
   for (int i = 0; i < QWC_NCOLS; i++)
-    fprintf(f, "%s = %d%s", k_cols[i], ri->col[i], (i % 6 == 5 || i + 1 == QWC_NCOLS) ? "\n" : "; ");
-  for (int i = 4; i < ri->n_rotor; i++)  // rotors past the fourth
-    fprintf(f, "omega%d_radps = %d%s", i + 1, ri->rotor_col[i], i + 1 == ri->n_rotor ? "\n" : "; ");
+    fprintf(f, "%s = %d%s", qwio_series_col_name(k_cols[i]), ri->col[i],
+            (i % 6 == 5 || i + 1 == QWC_NCOLS) ? "\n" : "; ");
+  for (int i = 0; i < ri->n_rotor; i++) {
+    fprintf(f, QWIO_SERIES_ROTOR_FMT, i + 1);
+    fprintf(f, " = %d%s", ri->rotor_col[i], i + 1 == ri->n_rotor || i % 6 == 5 ? "\n" : "; ");
+  }
   fprintf(f, "# ---- the figure\n");
   fprintf(f, "set grid lc rgb c_grid\n");
   fprintf(f, "set key at screen key_x, graph 1 left top Left reverse samplen 2 spacing 1.1\n");
@@ -552,7 +538,11 @@ static void fig_rotors(FILE* f, const qwc_run_info* ri) {
   int n = ri->n_rotor >= 4 ? ri->n_rotor : 4;
   char cols[32 + 16 * QWC_ROTOR_MAX], what[48];
   int k = snprintf(cols, sizeof cols, "t_s");
-  for (int i = 1; i <= n; i++) k += snprintf(cols + k, sizeof cols - (size_t)k, ":omega%d_radps", i);
+  for (int i = 1; i <= n; i++) {
+    char r[32];
+    snprintf(r, sizeof r, QWIO_SERIES_ROTOR_FMT, i);
+    k += snprintf(cols + k, sizeof cols - (size_t)k, ":%s", r);
+  }
   snprintf(what, sizeof what, "1 t, 2-%d rotor speeds 1-%d", n + 1, n);
   gp_table(f, "$qw_rot", what, "data", cols);
   gp_tables_done(f);

@@ -13,8 +13,6 @@
 #include "viewer.h"
 
 #define QWC_PATH QWIO_PATH
-#define QWC_TABLE_ROWS 64
-#define QWC_TABLE_COLS 32
 
 static const char* const k_paper_title =
     "Analysis of Motion Characteristics of Quadcopters in Complex Wind Field Environments";
@@ -113,6 +111,13 @@ static int rel_exists(const qwc_rep* r, const char* rel) {
   return qwio_file_nonempty(p);
 }
 
+// base/rel as JSON, NULL if absent or not JSON (caller json_decref's)
+static json_t* rel_json(const qwc_rep* r, const char* rel) {
+  char p[QWC_PATH];
+  if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return NULL;
+  return qwio_file_nonempty(p) ? qwio_json_load(p, NULL, 0) : NULL;
+}
+
 // read base/rel, NULL if absent (caller frees)
 static char* rel_read(const qwc_rep* r, const char* rel) {
   char p[QWC_PATH];
@@ -142,62 +147,10 @@ static void file_links(const qwc_rep* r, const char* prefix, const char* const* 
 
 // ---------------------------------------------------------------- the table
 
-typedef struct qwc_table {
-  char* text;  // the CSV, split in place
-  int rows, cols;
-  const char* cell[QWC_TABLE_ROWS][QWC_TABLE_COLS];
-  const char* head[QWC_TABLE_COLS];
-} qwc_table;
+// paper_table.csv, read by io's CSV reader
+typedef qwio_csv_table qwc_table;
 
-// a simple CSV (no quoted fields): header, then rows; 0 on success
-static int table_read(const char* path, qwc_table* t, char* err, size_t err_sz) {
-  memset(t, 0, sizeof *t);
-  if (qwio_read_text(path, &t->text, NULL, err, err_sz) != 0) return -1;
-  char* p = t->text;
-  int line = 0;
-  while (*p) {
-    char* end = strchr(p, '\n');
-    if (end) *end = '\0';
-    size_t len = strlen(p);
-    if (len > 0 && p[len - 1] == '\r') p[--len] = '\0';
-    if (len > 0) {
-      if (line > QWC_TABLE_ROWS) {
-        qwio_set_err(err, err_sz, "%s: more than %d rows", path, QWC_TABLE_ROWS);
-        return -1;
-      }
-      const char** dst = line == 0 ? t->head : t->cell[line - 1];
-      int c = 0;
-      for (char* q = p;; c++) {
-        if (c >= QWC_TABLE_COLS) {
-          qwio_set_err(err, err_sz, "%s: more than %d columns", path, QWC_TABLE_COLS);
-          return -1;
-        }
-        char* comma = strchr(q, ',');
-        if (comma) *comma = '\0';
-        dst[c] = q;
-        if (!comma) break;
-        q = comma + 1;
-      }
-      if (line == 0) t->cols = c + 1;
-      for (int k = c + 1; k < t->cols; k++) dst[k] = "";  // short row
-      line++;
-    }
-    if (!end) break;
-    p = end + 1;
-  }
-  t->rows = line > 0 ? line - 1 : 0;
-  if (t->cols == 0) {
-    qwio_set_err(err, err_sz, "%s is empty", path);
-    return -1;
-  }
-  return 0;
-}
-
-static int table_col(const qwc_table* t, const char* name) {
-  for (int c = 0; c < t->cols; c++)
-    if (strcmp(t->head[c], name) == 0) return c;
-  return -1;
-}
+static int table_col(const qwc_table* t, const char* name) { return qwio_csv_col(t, name); }
 
 // the study table: ours beside the paper's
 static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* err, size_t err_sz) {
@@ -224,14 +177,13 @@ static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* e
                 "| std pitch [°] | paper | std roll [°] | max \\|error\\| [m] |\n");
   fprintf(r->m, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   static const int order[10] = {SCN, CASE, SX, PX, SY, PY, SZ, PZ, SP, PP};
-  for (int row = 0; row < t->rows; row++) {
-    const char* const* c = t->cell[row];
+  for (long row = 0; row < t->rows; row++) {
     fprintf(r->h, "<tr>");
     fprintf(r->m, "|");
     for (int k = 0; k < 12; k++) {
       int col = k < 10 ? order[k] : (k == 10 ? SR : MAXE);
       char b0[8];
-      const char* v = shown(c[ix[col]], b0, sizeof b0);
+      const char* v = shown(qwio_csv_cell(t, row, ix[col]), b0, sizeof b0);
       int paper = col >= PX;
       if (paper && !v[0]) v = "–";
       h_out(r, "<td%S>%s</td>", k < 2 ? "" : paper ? " class=\"num paper\"" : " class=\"num\"", v);
@@ -248,7 +200,7 @@ static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* e
 // ---------------------------------------------------------------- one run
 
 // the summary.json numbers, as written there
-static void write_summary(qwc_rep* r, const char* js) {
+static void write_summary(qwc_rep* r, const json_t* js) {
   static const struct {
     const char* label;
     const char* key;
@@ -268,7 +220,7 @@ static void write_summary(qwc_rep* r, const char* js) {
     m_out(r, "| %S |", rows[i].label);
     for (int k = 0; k < 3; k++) {
       snprintf(path, sizeof path, "%s.%s", rows[i].key, rows[i].sub[k]);
-      if (qwio_json_token(js, path, v, sizeof v) != 0) snprintf(v, sizeof v, "–");
+      if (qwio_json_text(js, path, v, sizeof v) != 0) snprintf(v, sizeof v, "–");
       char b0[8];
       h_out(r, "<td class=\"num\">%s</td>", shown(v, b0, sizeof b0));
       m_out(r, " %s |", shown(v, b0, sizeof b0));
@@ -298,7 +250,7 @@ static void write_summary(qwc_rep* r, const char* js) {
   fprintf(r->h, "<p class=\"facts\">");
   int first = 1;
   for (size_t i = 0; i < sizeof facts / sizeof facts[0]; i++) {
-    if (qwio_json_token(js, facts[i].key, v, sizeof v) != 0) continue;
+    if (qwio_json_text(js, facts[i].key, v, sizeof v) != 0) continue;
     char b0[8];
     const char* sv = strcmp(facts[i].key, "max_position_error_m") ? v : shown(v, b0, sizeof b0);
     h_out(r, "%S%S: <b>%s</b>", first ? "" : " · ", facts[i].label, sv);
@@ -370,10 +322,10 @@ static int write_run(qwc_rep* r, const char* prefix, const char* heading, const 
   h_out(r, "<section id=\"%S\">\n<h%d>%s</h%d>\n", id, level, heading, level);
   m_out(r, "%S %s\n\n", &"######"[6 - level], heading);
   rel_path(rel, sizeof rel, prefix, "summary.json");
-  char* js = rel_read(r, rel);
+  json_t* js = rel_json(r, rel);
   if (js) {
     write_summary(r, js);
-    free(js);
+    json_decref(js);
   } else {
     fprintf(r->h, "<p class=\"note\">No <code>summary.json</code>: the run did not finish.</p>\n");
     fprintf(r->m, "*No `summary.json`: the run did not finish.*\n\n");
@@ -421,14 +373,14 @@ static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz
     for (int c = 0; c < 4; c++) {
       char rel[256], v[128];
       snprintf(rel, sizeof rel, "%s/%s/summary.json", qwc_study_scenarios[s], qwc_study_cases[c]);
-      char* js = rel_read(r, rel);
+      json_t* js = rel_json(r, rel);
       if (!js) continue;
-      if (qwio_json_token(js, key, v, sizeof v) == 0) {
+      if (qwio_json_text(js, key, v, sizeof v) == 0) {
         if (!any) snprintf(out, sz, "%s", v);
         else if (strcmp(out, v) != 0) same = 0;
         any = 1;
       }
-      free(js);
+      json_decref(js);
     }
   if (!any) snprintf(out, sz, "unknown");
   else if (!same) snprintf(out, sz, "varies by run (see each run)");
@@ -460,12 +412,12 @@ static void write_comparison(qwc_rep* r, const qwc_table* t) {
   int cy = table_col(t, "pos_std_y_m"), cz = table_col(t, "pos_std_z_m");
   int cx = table_col(t, "pos_std_x_m"), cp = table_col(t, "pitch_std_deg");
   double x = NAN, y = NAN, z = NAN, pt = NAN;
-  for (int row = 0; row < t->rows && cs >= 0 && cc >= 0; row++)
-    if (!strcmp(t->cell[row][cs], "hover") && !strcmp(t->cell[row][cc], "both")) {
-      if (cx >= 0) x = strtod(t->cell[row][cx], NULL);
-      if (cy >= 0) y = strtod(t->cell[row][cy], NULL);
-      if (cz >= 0) z = strtod(t->cell[row][cz], NULL);
-      if (cp >= 0) pt = strtod(t->cell[row][cp], NULL);
+  for (long row = 0; row < t->rows && cs >= 0 && cc >= 0; row++)
+    if (!strcmp(qwio_csv_cell(t, row, cs), "hover") && !strcmp(qwio_csv_cell(t, row, cc), "both")) {
+      if (cx >= 0) x = strtod(qwio_csv_cell(t, row, cx), NULL);
+      if (cy >= 0) y = strtod(qwio_csv_cell(t, row, cy), NULL);
+      if (cz >= 0) z = strtod(qwio_csv_cell(t, row, cz), NULL);
+      if (cp >= 0) pt = strtod(qwio_csv_cell(t, row, cp), NULL);
     }
   char ratios[512];
   if (y > 0 && z > 0)
@@ -498,16 +450,8 @@ static void write_comparison(qwc_rep* r, const qwc_table* t) {
 static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz) {
   char path[QWC_PATH];
   snprintf(path, sizeof path, "%s/paper_table.csv", r->base);
-  qwc_table* t = malloc(sizeof *t);  // ~17 KiB of cell pointers
-  if (!t) {
-    qwio_set_err(err, err_sz, "out of memory");
-    return -1;
-  }
-  if (table_read(path, t, err, err_sz) != 0) {
-    free(t->text);
-    free(t);
-    return -1;
-  }
+  qwc_table table, *t = &table;
+  if (qwio_csv_load(path, 0, t, err, err_sz) != 0) return -1;
   char seed[128], window[128], run_version[128];
   common_token(r, "seed", seed, sizeof seed);
   common_token(r, "window_s", window, sizeof window);
@@ -522,8 +466,7 @@ static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz
   fprintf(r->m, "## Our figures beside the paper's\n\n");
   int rc = write_table(r, t, path, err, err_sz);
   if (rc == 0) write_comparison(r, t);
-  free(t->text);
-  free(t);
+  qwio_csv_free(t);
   if (rc != 0) return -1;
   static const char* const tables[] = {"paper_table.csv", "paper_table.md"};
   file_links(r, "", tables, 2);
@@ -561,16 +504,16 @@ static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz
 }
 
 static int write_single(qwc_rep* r, const char* version) {
-  char* js = rel_read(r, "summary.json");
+  json_t* js = rel_json(r, "summary.json");
   char scn[64] = "run", acase[64] = "", seed[64] = "unknown", window[64] = "unknown",
        run_version[64] = "";
   if (js) {
-    qwio_json_token(js, "scenario", scn, sizeof scn);
-    qwio_json_token(js, "case", acase, sizeof acase);
-    qwio_json_token(js, "seed", seed, sizeof seed);
-    qwio_json_token(js, "window_s", window, sizeof window);
-    qwio_json_token(js, "quadwind_version", run_version, sizeof run_version);
-    free(js);
+    qwio_json_text(js, "scenario", scn, sizeof scn);
+    qwio_json_text(js, "case", acase, sizeof acase);
+    qwio_json_text(js, "seed", seed, sizeof seed);
+    qwio_json_text(js, "window_s", window, sizeof window);
+    qwio_json_text(js, "quadwind_version", run_version, sizeof run_version);
+    json_decref(js);
   }
   char title[160];
   snprintf(title, sizeof title, "quadwind: %s%s%s", scn, acase[0] ? ", aero case " : "", acase);

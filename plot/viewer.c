@@ -14,40 +14,19 @@
 #include "qwio_util.h"
 #include "viewer_assets.h"
 
-#define QWP_MAX_COLS 128
+// JSON for inside <script type="application/json">: jansson's text with "/" as "\/", so
+// that no "</script>" closes the element early
+#define QWP_SCRIPT_JSON JSON_ESCAPE_SLASH
 
-// a whole file, NUL-terminated (caller frees); NULL and a message if unreadable
-static char* read_all(const char* path, char* err, size_t err_sz) {
-  char* text = NULL;
-  return qwio_read_text(path, &text, NULL, err, err_sz) == 0 ? text : NULL;
+// v (taken) as such JSON; 0 or -1
+static int put_json(FILE* f, json_t* v, int digits) {
+  return qwio_json_dump_tree(f, v, QWP_SCRIPT_JSON | JSON_COMPACT | JSON_REAL_PRECISION(digits));
 }
 
-// ---------------------------------------------------------------- output
-
-// text for inside <script type="application/json">: "</" becomes "<\/"
-static void put_script_safe(FILE* f, const char* s) {
-  for (; *s; s++) {
-    if (s[0] == '<' && s[1] == '/') fputs("<\\", f);
-    else fputc(*s, f);
-  }
-}
-
-// a JSON string
-static void put_json_str(FILE* f, const char* s, size_t n) {
-  fputc('"', f);
-  for (size_t i = 0; i < n && s[i]; i++) {
-    unsigned char c = (unsigned char)s[i];
-    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-    else if (c == '<') fputs("\\u003c", f);
-    else if (c < 0x20) fprintf(f, "\\u%04x", c);
-    else fputc(c, f);
-  }
-  fputc('"', f);
-}
-
-static void put_num(FILE* f, double v) {
-  if (isfinite(v)) fprintf(f, "%.6g", v + 0.0);
-  else fputs("null", f);
+// a file of the folder as such JSON (null if it is missing or not JSON)
+static void put_json_file(FILE* f, const char* path) {
+  json_t* v = qwio_file_nonempty(path) ? qwio_json_load(path, NULL, 0) : NULL;
+  put_json(f, v ? v : json_null(), 17);
 }
 
 static void put_asset(FILE* f, const unsigned char* a, size_t n) { fwrite(a, 1, n, f); }
@@ -81,94 +60,39 @@ static void page_scripts(FILE* f, const unsigned char* js, size_t js_len) {
 
 // ---------------------------------------------------------------- CSV
 
-// a CSV split in place: header names, then rows of fields (no quoting)
-typedef struct csv {
-  char* text;
-  int cols;
-  const char* head[QWP_MAX_COLS];
-  char** line;  // start of each data row
-  long rows;
-} csv;
-
-static void csv_free(csv* c) {
-  free(c->text);
-  free(c->line);
-}
-
-// read path; every row must have the header's number of fields
-static int csv_read(const char* path, csv* c, char* err, size_t err_sz) {
-  memset(c, 0, sizeof *c);
-  if (!(c->text = read_all(path, err, err_sz))) return -1;
-  long n = 0;
-  for (const char* p = c->text; *p; p++) n += *p == '\n';
-  c->line = malloc((size_t)(n + 1) * sizeof *c->line);
-  if (!c->line) {
-    qwio_set_err(err, err_sz, "out of memory reading %s", path);
-    return -1;
+// the columns of t into out: "cols": [names], "data": [[column 0], ...] with the rows
+// every stride (and the last); a field that is not a number is a string if strings,
+// else an error naming its line and column. out (taken) is returned, or NULL.
+static json_t* table_json(json_t* out, const qwio_csv_table* t, long stride, int strings,
+                          const char* path, char* err, size_t err_sz) {
+  json_t* cols = json_array();
+  json_t* data = json_array();
+  if (json_object_set_new(out, "cols", cols) || json_object_set_new(out, "data", data)) {
+    json_decref(out);
+    out = NULL;
   }
-  char* p = c->text;
-  long lineno = 0;
-  while (*p) {
-    char* end = strchr(p, '\n');
-    if (end) *end = '\0';
-    size_t len = strlen(p);
-    if (len && p[len - 1] == '\r') p[--len] = '\0';
-    lineno++;
-    if (len) {
-      if (!c->cols) {
-        for (char* q = p;; c->cols++) {
-          if (c->cols >= QWP_MAX_COLS) {
-            qwio_set_err(err, err_sz, "%s:1: more than %d columns", path, QWP_MAX_COLS);
-            return -1;
-          }
-          c->head[c->cols] = q;
-          char* comma = strchr(q, ',');
-          if (!comma) break;
-          *comma = '\0';
-          q = comma + 1;
-        }
-        c->cols++;
+  for (int k = 0; out && k < t->cols; k++) {
+    json_array_append_new(cols, qwio_json_text_of(qwio_csv_cell(t, -1, k)));
+    json_t* col = json_array();
+    json_array_append_new(data, col);
+    for (long i = 0; i < t->rows; i++) {
+      if (i % stride != 0 && i != t->rows - 1) continue;
+      const char* s = qwio_csv_cell(t, i, k);
+      double v;
+      if (qwio_csv_number(s, &v) == 0) {
+        json_array_append_new(col, qwio_json_real(v));
+      } else if (strings) {
+        json_array_append_new(col, qwio_json_text_of(s));
       } else {
-        int k = 1;
-        for (const char* q = p; *q; q++) k += *q == ',';
-        if (k != c->cols) {
-          qwio_set_err(err, err_sz, "%s:%ld: %d fields, the header has %d", path, lineno, k, c->cols);
-          return -1;
-        }
-        c->line[c->rows++] = p;
+        qwio_set_err(err, err_sz, "%s:%ld: column %s is not a number", path, qwio_csv_line(t, i),
+                     qwio_csv_cell(t, -1, k));
+        json_decref(out);
+        return NULL;
       }
     }
-    if (!end) break;
-    p = end + 1;
   }
-  if (!c->cols) {
-    qwio_set_err(err, err_sz, "%s is empty", path);
-    return -1;
-  }
-  return 0;
-}
-
-// field k of row text (fields separated by ','), copied into out
-static void csv_field(const char* row, int k, char* out, size_t sz) {
-  for (; k > 0 && *row; row++)
-    if (*row == ',') k--;
-  size_t n = 0;
-  while (row[n] && row[n] != ',') n++;
-  if (n >= sz) n = sz - 1;
-  memcpy(out, row, n);
-  out[n] = '\0';
-}
-
-// 0 and *v if s is a whole number (empty: NaN), else -1
-static int parse_num(const char* s, double* v) {
-  if (!*s) {
-    *v = NAN;
-    return 0;
-  }
-  char* end;
-  errno = 0;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0' ? 0 : -1;
+  if (!out) qwio_set_err(err, err_sz, "out of memory for %s", path);
+  return out;
 }
 
 // ---------------------------------------------------------------- run page
@@ -186,62 +110,47 @@ static void write_vehicle(FILE* f, const char* run_dir) {
     m = qw_model_default();
     qwio_compile(&m, NULL, err, sizeof err);
   }
-  fprintf(f, "{\"arm_m\": %.6g, \"rotors\": [", m.vehicle.arm);
+  json_t* rotors = json_array();
   for (int i = 0; i < m.derived.n_rotor; i++)
-    fprintf(f, "%s[%.6g, %.6g, %g]", i ? ", " : "", m.derived.rotor_pos[i][0] + 0.0,
-            m.derived.rotor_pos[i][1] + 0.0, m.derived.rotor_spin[i]);
-  fputs("]}", f);
+    json_array_append_new(rotors, json_pack("[f,f,f]", m.derived.rotor_pos[i][0] + 0.0,
+                                            m.derived.rotor_pos[i][1] + 0.0,
+                                            m.derived.rotor_spin[i]));
+  put_json(f, json_pack("{s:f,s:o}", "arm_m", m.vehicle.arm, "rotors", rotors), 6);
 }
 
-// the decimated columns of timeseries.csv as JSON: {"cols": [...], "data": [[...], ...]}
-static int write_series(FILE* f, const csv* c, const char* path, char* err, size_t err_sz) {
-  long stride = (c->rows + QWP_VIEWER_MAX_SAMPLES - 1) / QWP_VIEWER_MAX_SAMPLES;
+// the decimated columns of timeseries.csv as JSON: {"stride": k, "rows": n, "cols": [...],
+// "data": [[...], ...]}
+static int write_series(FILE* f, const qwio_csv_table* t, const char* path, char* err,
+                        size_t err_sz) {
+  long stride = (t->rows + QWP_VIEWER_MAX_SAMPLES - 1) / QWP_VIEWER_MAX_SAMPLES;
   if (stride < 1) stride = 1;
-  long kept = c->rows ? (c->rows - 1) / stride + 1 + ((c->rows - 1) % stride != 0) : 0;
-  double* v = malloc((size_t)(kept ? kept : 1) * (size_t)c->cols * sizeof *v);
-  if (!v) {
-    qwio_set_err(err, err_sz, "out of memory for %s", path);
+  json_t* v = json_pack("{s:I,s:I}", "stride", (json_int_t)stride, "rows", (json_int_t)t->rows);
+  if (!(v = table_json(v, t, stride, 0, path, err, err_sz))) return -1;
+  return put_json(f, v, 6);
+}
+
+// the columns the replay draws, by io's ids, and the first four rotor speeds
+static int check_columns(const qwio_csv_table* t, const char* path, char* err, size_t err_sz) {
+  static const int needed[] = {
+      QWIO_COL_T, QWIO_COL_X, QWIO_COL_Y, QWIO_COL_Z, QWIO_COL_X_CMD, QWIO_COL_Y_CMD,
+      QWIO_COL_Z_CMD, QWIO_COL_ROLL, QWIO_COL_PITCH, QWIO_COL_YAW, QWIO_COL_ROLL_CMD,
+      QWIO_COL_PITCH_CMD, QWIO_COL_YAW_CMD, QWIO_COL_SHEAR_X, QWIO_COL_SHEAR_Y, QWIO_COL_SHEAR_Z,
+      QWIO_COL_GUST_X, QWIO_COL_GUST_Y, QWIO_COL_GUST_Z, QWIO_COL_TURB_X, QWIO_COL_TURB_Y,
+      QWIO_COL_TURB_Z, QWIO_COL_WIND_X, QWIO_COL_WIND_Y, QWIO_COL_WIND_Z};
+  const int n = (int)(sizeof needed / sizeof needed[0]);
+  for (int i = 0; i < n + 4; i++) {
+    char rotor[32];
+    snprintf(rotor, sizeof rotor, QWIO_SERIES_ROTOR_FMT, i - n + 1);
+    const char* name = i < n ? qwio_series_col_name(needed[i]) : rotor;
+    if (qwio_csv_col(t, name) < 0) {
+      qwio_set_err(err, err_sz, "%s:1: no column %s", path, name);
+      return -1;
+    }
+  }
+  if (t->rows == 0) {
+    qwio_set_err(err, err_sz, "%s has no rows", path);
     return -1;
   }
-  long j = 0;
-  for (long i = 0; i < c->rows; i++) {
-    if (i % stride != 0 && i != c->rows - 1) continue;
-    const char* q = c->line[i];
-    for (int k = 0; k < c->cols; k++) {
-      char field[64];
-      size_t n = 0;
-      while (q[n] && q[n] != ',') n++;
-      int ok = n < sizeof field;
-      if (ok) {
-        memcpy(field, q, n);
-        field[n] = '\0';
-        ok = parse_num(field, &v[(size_t)k * (size_t)kept + (size_t)j]) == 0;
-      }
-      if (!ok) {
-        qwio_set_err(err, err_sz, "%s:%ld: column %s is not a number", path, i + 2, c->head[k]);
-        free(v);
-        return -1;
-      }
-      q += n + (q[n] == ',');
-    }
-    j++;
-  }
-  fprintf(f, "{\"stride\": %ld, \"rows\": %ld, \"cols\": [", stride, c->rows);
-  for (int k = 0; k < c->cols; k++) {
-    if (k) fputc(',', f);
-    put_json_str(f, c->head[k], strlen(c->head[k]));
-  }
-  fputs("],\n\"data\": [", f);
-  for (int k = 0; k < c->cols; k++) {
-    fputs(k ? ",\n[" : "[", f);
-    for (long i = 0; i < j; i++) {
-      if (i) fputc(',', f);
-      put_num(f, v[(size_t)k * (size_t)kept + (size_t)i]);
-    }
-    fputc(']', f);
-  }
-  fputs("]}", f);
-  free(v);
   return 0;
 }
 
@@ -252,47 +161,25 @@ int qwp_viewer_run_page(const char* run_dir, char* err, size_t err_sz) {
     qwio_set_err(err, err_sz, "path too long: %s", run_dir);
     return -1;
   }
-  csv c;
-  if (csv_read(p_ts, &c, err, err_sz) != 0) {
-    csv_free(&c);
-    return -1;
-  }
-  static const char* const needed[] = {
-      "t_s", "x_m", "y_m", "z_m", "x_cmd_m", "y_cmd_m", "z_cmd_m", "roll_deg", "pitch_deg",
-      "yaw_deg", "roll_cmd_deg", "pitch_cmd_deg", "yaw_cmd_deg", "omega1_radps", "omega2_radps",
-      "omega3_radps", "omega4_radps", "shear_x_mps", "shear_y_mps", "shear_z_mps", "gust_x_mps",
-      "gust_y_mps", "gust_z_mps", "turb_x_mps", "turb_y_mps", "turb_z_mps", "wind_x_mps",
-      "wind_y_mps", "wind_z_mps"};
-  for (size_t i = 0; i < sizeof needed / sizeof needed[0]; i++) {
-    int k = 0;
-    while (k < c.cols && strcmp(c.head[k], needed[i]) != 0) k++;
-    if (k == c.cols || c.rows == 0) {
-      if (k == c.cols) qwio_set_err(err, err_sz, "%s:1: no column %s", p_ts, needed[i]);
-      else qwio_set_err(err, err_sz, "%s has no rows", p_ts);
-      csv_free(&c);
-      return -1;
-    }
-  }
-  char* sum = qwio_file_nonempty(p_sum) ? read_all(p_sum, NULL, 0) : NULL;
+  qwio_csv_table t;
+  if (qwio_csv_load(p_ts, QWIO_CSV_EXACT, &t, err, err_sz) != 0) return -1;
   qwio_atomic out;
-  if (qwio_atomic_open(&out, fin, err, err_sz)) {
-    csv_free(&c);
-    free(sum);
+  if (check_columns(&t, p_ts, err, err_sz) || qwio_atomic_open(&out, fin, err, err_sz)) {
+    qwio_csv_free(&t);
     return -1;
   }
   FILE* f = out.f;
   page_head(f, "quadwind: replay");
   fputs("<main id=\"qw-app\" class=\"qw-run\"></main>\n"
         "<script type=\"application/json\" id=\"qw-series\">\n", f);
-  int rc = write_series(f, &c, p_ts, err, err_sz);
+  int rc = write_series(f, &t, p_ts, err, err_sz);
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-summary\">\n", f);
-  put_script_safe(f, sum ? sum : "null");
+  put_json_file(f, p_sum);
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-vehicle\">\n", f);
   write_vehicle(f, run_dir);
   fputs("\n</script>\n", f);
   page_scripts(f, qwp_asset_run_js, qwp_asset_run_js_len);
-  csv_free(&c);
-  free(sum);
+  qwio_csv_free(&t);
   if (rc != 0) {
     qwio_atomic_abort(&out);
     return -1;
@@ -332,33 +219,6 @@ int qwp_viewer_is_campaign(const char* dir) {
   return qwio_join(p, sizeof p, dir, "campaign.json") == 0 && qwio_file_nonempty(p);
 }
 
-// aggregate.csv as JSON columns: numbers where a field is one, else strings
-static void write_table_json(FILE* f, const csv* c) {
-  fputs("{\"cols\": [", f);
-  for (int k = 0; k < c->cols; k++) {
-    if (k) fputc(',', f);
-    put_json_str(f, c->head[k], strlen(c->head[k]));
-  }
-  fputs("],\n\"data\": [", f);
-  for (int k = 0; k < c->cols; k++) {
-    fputs(k ? ",\n[" : "[", f);
-    for (long i = 0; i < c->rows; i++) {
-      char field[256];
-      double v;
-      csv_field(c->line[i], k, field, sizeof field);
-      if (i) fputc(',', f);
-      if (parse_num(field, &v) == 0) {
-        if (isfinite(v)) fprintf(f, "%.9g", v + 0.0);
-        else fputs("null", f);
-      } else {
-        put_json_str(f, field, strlen(field));
-      }
-    }
-    fputc(']', f);
-  }
-  fputs("]}", f);
-}
-
 // the gnuplot figures of the campaign (quadwind plot DIR; plot/campaign_figs.c), if made
 static void campaign_figures_section(FILE* f, const char* dir) {
   char names[18][160];
@@ -392,37 +252,29 @@ int qwp_viewer_campaign_page(const char* dir, const char* version, char* err, si
     qwio_set_err(err, err_sz, "path too long: %s", dir);
     return -1;
   }
-  csv c;
-  if (csv_read(p_agg, &c, err, err_sz) != 0) {
-    csv_free(&c);
-    return -1;
-  }
-  char* man = read_all(p_man, err, err_sz);
-  if (!man) {
-    csv_free(&c);
-    return -1;
-  }
+  qwio_csv_table t;
+  if (qwio_csv_load(p_agg, QWIO_CSV_EXACT, &t, err, err_sz) != 0) return -1;
+  // aggregate.csv as JSON columns: numbers where a field is one, else strings
+  json_t* agg = table_json(json_object(), &t, 1, 1, p_agg, err, err_sz);
+  json_t* man = agg ? qwio_json_load(p_man, err, err_sz) : NULL;
+  qwio_csv_free(&t);
   qwio_atomic out;
-  if (qwio_atomic_open(&out, fin, err, err_sz)) {
-    csv_free(&c);
-    free(man);
+  if (!man || qwio_atomic_open(&out, fin, err, err_sz)) {
+    json_decref(agg);
+    json_decref(man);
     return -1;
   }
   FILE* f = out.f;
   page_head(f, "quadwind: campaign");
   fputs("<main id=\"qw-app\" class=\"qw-campaign\"></main>\n", f);
   campaign_figures_section(f, dir);
-  fputs(""
-        "<script type=\"application/json\" id=\"qw-aggregate\">\n", f);
-  write_table_json(f, &c);
+  fputs("<script type=\"application/json\" id=\"qw-aggregate\">\n", f);
+  put_json(f, agg, 9);
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-campaign\">\n", f);
-  put_script_safe(f, man);
+  put_json(f, man, 17);
   fputs("\n</script>\n<script type=\"application/json\" id=\"qw-version\">\n", f);
-  const char* v = version ? version : "?";
-  put_json_str(f, v, strlen(v));
+  put_json(f, qwio_json_text_of(version ? version : "?"), 1);
   fputs("\n</script>\n", f);
   page_scripts(f, qwp_asset_campaign_js, qwp_asset_campaign_js_len);
-  csv_free(&c);
-  free(man);
   return qwio_atomic_commit(&out, err, err_sz) == 0 ? 0 : -1;
 }

@@ -7,7 +7,7 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake pkg-config \
-  libconfig-dev libcmocka-dev libfftw3-dev zlib1g-dev \
+  libconfig-dev libjansson-dev libcmocka-dev libfftw3-dev zlib1g-dev \
   gnuplot-nox openmpi-bin libopenmpi-dev \
   libhdf5-dev python3-h5py \
   chromium python3 strace >/dev/null  # chromium, python3: the viewer test (tests/viewer); strace: the write-order check of tests/cli/cli_output_test.sh; libhdf5-dev: quadwind sweep --format hdf5, python3-h5py: its tests

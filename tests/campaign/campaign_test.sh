@@ -84,7 +84,7 @@ threads)
   m=$(awk -F, -v k="$k" 'NR > 1 && $2 == 2 { s += $k; n++ } END { printf "%.6g", s / n }' j1/runs.csv)
   a=$(awk -F, -v k="$(column position_std_x_m_mean j1/aggregate.csv)" 'NR == 4 { printf "%.6g", $k }' j1/aggregate.csv)
   [ "$m" = "$a" ] || fail "point 2 mean from runs.csv $m, aggregate.csv $a"
-  grep -q '"wind.shear.v_ref": 8, "aero.case": "both"' j1/aggregate.json || fail "aggregate.json parameters"
+  grep -q '"wind.shear.v_ref": 8.0, "aero.case": "both"' j1/aggregate.json || fail "aggregate.json parameters"
   # quiet when not on a terminal
   [ ! -s err.txt ] || fail "stderr not empty without a terminal: $(head -c 200 err.txt)"
   # a second sweep into the same folder needs --resume or --force
@@ -374,7 +374,7 @@ diverge)
   km=$(column position_std_x_m_mean d/aggregate.csv)
   awk -F, -v k="$km" 'NR == 4 && $k > 0 { ok = 1 } END { exit !ok }' d/aggregate.csv \
     || fail "point 2 has no statistics: $(sed -n 4p d/aggregate.csv | cut -c1-200)"
-  grep -q '"diverged_share": 1,' d/aggregate.json || fail "aggregate.json diverged share"
+  grep -q '"diverged_share": 1.0,' d/aggregate.json || fail "aggregate.json diverged share"
   ;;
 bad_input)
   # each: message FILE:LINE: KEY, exit 2, nothing created

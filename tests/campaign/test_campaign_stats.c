@@ -16,6 +16,7 @@
 #include "quadwind/quadwind.h"
 #include "quadwind/util.h"
 #include "campaign.h"
+#include "qwio_util.h"
 
 #define NEAR(a, b, tol)                                                                    \
   do {                                                                                     \
@@ -202,18 +203,33 @@ static void sweep_values(void** st) {
   for (int k = 0; k < QWC_NSTAT; k++) r.v[k] = k == 3 ? NAN : 1.0 / (k + 3.0) - 0.01 * k;
   size_t n = qwc_campaign_format_row(c, &r, buf, sizeof buf);
   assert_true(n > 0 && buf[n - 1] == '\n');
-  size_t pl = qwc_campaign_row_prefix(c, 21, want, sizeof want);
+  char* f[64];
+  int nf = qwio_csv_split(buf, f, 64);
   qwc_rec b;
-  memset(&b, 0, sizeof b);
-  assert_int_equal(qwc_campaign_parse_row_tail(c, buf + pl, &b), 0);
-  b.run = r.run;
+  assert_int_equal(qwc_campaign_parse_row(c, (const char* const*)f, nf, &b), 0);
+  assert_int_equal(b.run, r.run);
   assert_int_equal(b.diverged, r.diverged);
   assert_true(b.t_div == r.t_div);
   for (int k = 0; k < QWC_NSTAT; k++)
     assert_true(k == 3 ? isnan(b.v[k]) : bits(b.v[k]) == bits(r.v[k]));
-  // a damaged tail is refused
-  assert_int_equal(qwc_campaign_parse_row_tail(c, "0,tilt,,1\n", &b), -1);
-  assert_int_equal(qwc_campaign_parse_row_tail(c, "1,tilt,2.0,1,2\n", &b), -1);
+  // a damaged row, or one of another run or point, is refused
+  static const char* const bad[] = {
+      "21,5,1,%llu,0.3,\"[4,4,2]\",0,tilt,,1,1,1,1,1,1,1,1,1,1,1,1,1",
+      "21,5,1,%llu,0.3,\"[4,4,2]\",1,tilt,2.0,1,2",
+      "21,5,1,%llu,0.3,\"[4,4,3]\",0,,,1,1,1,1,1,1,1,1,1,1,1,1,1",
+      "21,4,1,%llu,0.3,\"[4,4,2]\",0,,,1,1,1,1,1,1,1,1,1,1,1,1,1",
+      "21,5,1,%llu,0.3,\"[4,4,2]\",0,,,1,1,1,1,1,1,1,1,1,1,1,1,x",
+      "21,5,1,%llu,0.3,\"[4,4,2]\",1,unknown,2.0,1,1,1,1,1,1,1,1,1,1,1,1,1"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    snprintf(buf, sizeof buf, bad[i], (unsigned long long)qwc_derive_seed(3, 21));
+    nf = qwio_csv_split(buf, f, 64);
+    if (qwc_campaign_parse_row(c, (const char* const*)f, nf, &b) != -1) fail_msg("accepted: %s", bad[i]);
+  }
+  // the good row again with its fields: a well-formed row is read
+  snprintf(buf, sizeof buf, "21,5,1,%llu,0.3,\"[4,4,2]\",0,,,1,1,1,1,1,1,1,1,1,1,1,1,1",
+           (unsigned long long)qwc_derive_seed(3, 21));
+  nf = qwio_csv_split(buf, f, 64);
+  assert_int_equal(qwc_campaign_parse_row(c, (const char* const*)f, nf, &b), 0);
   qwc_campaign_free(c);
 
   // zip: side by side

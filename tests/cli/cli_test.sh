@@ -44,7 +44,7 @@ run_files)
   grep -q '"scenario": "hover"' r/summary.json || fail "scenario name"
   grep -q '"case": "both"' r/summary.json || fail "case name"
   grep -q '"diverged": false' r/summary.json || fail "diverged flag"
-  grep -q '"window_s": \[10.5, 12\]' r/summary.json || fail "window: $(grep window r/summary.json)"
+  grep -q '"window_s": \[10.5, 12.0\]' r/summary.json || fail "window: $(grep window r/summary.json)"
   # the gust is zero before its start and 5 m/s after its peak (t >= 13 s)
   awk -F, 'NR > 1 && $1 < 9.99 && $29 != 0 { bad = 1 } END { exit bad }' r/timeseries.csv || fail "gust before onset"
   # the log rate is a parameter

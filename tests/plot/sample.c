@@ -33,29 +33,10 @@ int qwc_sample_run(const char* dir, const char* scenario, const char* aero_case,
 
 // ---------------------------------------------------------------- study
 
-// one number from a flat summary.json written above: "key": value (first match)
-static double json_num(const char* text, const char* key, const char* sub) {
-  char pat[96];
-  snprintf(pat, sizeof pat, "\"%s\"", key);
-  const char* p = strstr(text, pat);
-  if (!p) return NAN;
-  if (sub) {
-    snprintf(pat, sizeof pat, "\"%s\"", sub);
-    p = strstr(p, pat);
-    if (!p) return NAN;
-  }
-  p = strchr(p, ':');
-  return p ? strtod(p + 1, NULL) : NAN;
-}
-
-static int read_all(const char* path, char* buf, size_t sz) {
-  FILE* f = fopen(path, "r");
-  if (!f) return -1;
-  size_t n = fread(buf, 1, sz - 1, f);
-  buf[n] = '\0';
-  int bad = ferror(f) != 0;
-  fclose(f);
-  return bad ? -1 : 0;
+// one number of a summary.json, by dotted path; NaN if it has none
+static double json_num(const json_t* js, const char* path) {
+  double v;
+  return qwio_json_number(js, path, &v) == 0 ? v : NAN;
 }
 
 int qwc_sample_study(const char* dir, double duration, uint64_t seed, char* err, size_t err_sz) {
@@ -88,16 +69,16 @@ int qwc_sample_study(const char* dir, double duration, uint64_t seed, char* err,
         rc = -1;
         break;
       }
-      static char js[16384];
       snprintf(path, sizeof path, "%s/%s/%s/summary.json", dir, scn[s], cases[c]);
-      if (read_all(path, js, sizeof js) != 0) {
-        snprintf(err, err_sz, "cannot read %s", path);
+      json_t* js = qwio_json_load(path, err, err_sz);
+      if (!js) {
         rc = -1;
         break;
       }
-      double v[6] = {json_num(js, "position_std_m", "x"), json_num(js, "position_std_m", "y"),
-                     json_num(js, "position_std_m", "z"), json_num(js, "attitude_std_deg", "pitch"),
-                     json_num(js, "attitude_std_deg", "roll"), json_num(js, "max_position_error_m", NULL)};
+      double v[6] = {json_num(js, "position_std_m.x"), json_num(js, "position_std_m.y"),
+                     json_num(js, "position_std_m.z"), json_num(js, "attitude_std_deg.pitch"),
+                     json_num(js, "attitude_std_deg.roll"), json_num(js, "max_position_error_m")};
+      json_decref(js);
       int paper = s == 0 && c == 3;
       const char* pv = paper ? "0.0241,0.0508,0.0011,0.4842" : ",,,";
       fprintf(fc, "%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", scn[s], cases[c], v[0], v[1], v[2],

@@ -188,9 +188,9 @@ static void test_onset_from_summary(void** state) {
   snprintf(path, sizeof path, "%s/summary.json", dir);
   char* js = slurp(path);
   assert_non_null(js);
-  char* k = strstr(js, "\"wind_onset_s\": 10");
+  char* k = strstr(js, "\"wind_onset_s\": 10.0");
   assert_non_null(k);
-  memcpy(k, "\"wind_onset_s\": 7 ", 18);  // same length
+  memcpy(k, "\"wind_onset_s\": 7.00", 20);  // same length
   write_text(path, js);
   assert_int_equal(qwc_plot_run(dir, err, sizeof err), 0);
   snprintf(path, sizeof path, "%s/figures/attitude.gp", dir);
@@ -549,31 +549,6 @@ static void test_report_single_run(void** state) {
   assert_int_equal(qwc_report_write(dir, "0.1.0", err, sizeof err), -1);
 }
 
-static void test_json_lookup(void** state) {
-  (void)state;
-  const char* js = "{\"a\": 1, \"s\": \"x\\\"y\", \"o\": {\"x\": -2.5e-3, \"arr\": [1, {\"q\": 2}]},"
-                   " \"n\": null, \"w\": [20, 60], \"last\": true}";
-  double v;
-  char t[64];
-  assert_int_equal(qwio_json_number(js, "a", &v), 0);
-  assert_true(v == 1.0);
-  assert_int_equal(qwio_json_number(js, "o.x", &v), 0);
-  assert_true(v == -2.5e-3);
-  assert_int_equal(qwio_json_token(js, "o.x", t, sizeof t), 0);
-  assert_string_equal(t, "-2.5e-3");
-  assert_int_equal(qwio_json_string(js, "s", t, sizeof t), 0);
-  assert_string_equal(t, "x\"y");
-  assert_int_equal(qwio_json_token(js, "w", t, sizeof t), 0);
-  assert_string_equal(t, "[20, 60]");
-  assert_int_equal(qwio_json_token(js, "last", t, sizeof t), 0);
-  assert_string_equal(t, "true");
-  assert_int_equal(qwio_json_number(js, "n", &v), -1);
-  assert_int_equal(qwio_json_number(js, "missing", &v), -1);
-  assert_int_equal(qwio_json_number(js, "o.arr", &v), -1);
-  assert_int_equal(qwio_json_number("{\"a\": ", "a", &v), -1);
-}
-
-
 // ---------------------------------------------------------------- campaign folders
 
 // a campaign folder as quadwind sweep writes it (docs/campaigns.md): two sweeps,
@@ -694,7 +669,6 @@ static void test_none_min_span(void** state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_json_lookup),
       cmocka_unit_test(test_plot_hover_run),
       cmocka_unit_test(test_plot_track_run),
       cmocka_unit_test(test_scripts_stand_alone),

@@ -87,19 +87,19 @@ static void run_page_decimates(void** state) {
   char* page = slurp(QWP_VIEWER_PAGE);
   assert_non_null(page);
   // every 3rd row of 7001 and the last: 2334 + 1; the tag inside the JSON is escaped
-  assert_non_null(strstr(page, "{\"stride\": 3, \"rows\": 7001,"));
+  assert_non_null(strstr(page, "{\"stride\":3,\"rows\":7001,"));
   assert_null(strstr(page, "\"</script>\""));
   assert_non_null(strstr(page, "<\\/script>"));
   // the X quad's rotors at (+-d/sqrt 2, +-d/sqrt 2), body FRD, from the compiled scenario.cfg
   char veh[256];
   double a = 0.3 / sqrt(2.0);
-  snprintf(veh, sizeof veh, "{\"arm_m\": 0.3, \"rotors\": [[%.6g, %.6g, 1], [%.6g, %.6g, 1], "
-           "[%.6g, %.6g, -1], [%.6g, %.6g, -1]]}", a, a, -a, -a, a, -a, -a, a);
+  snprintf(veh, sizeof veh, "{\"arm_m\":0.3,\"rotors\":[[%.6g,%.6g,1.0],[%.6g,%.6g,1.0],"
+           "[%.6g,%.6g,-1.0],[%.6g,%.6g,-1.0]]}", a, a, -a, -a, a, -a, -a, a);
   assert_non_null(strstr(page, veh));
-  const char* t = strstr(page, "\"data\": [[");
+  const char* t = strstr(page, "\"data\":[[");
   assert_non_null(t);
   int commas = 0;
-  for (t += 10; *t != ']'; t++) commas += *t == ',';
+  for (t += 9; *t != ']'; t++) commas += *t == ',';
   assert_int_equal(commas + 1, 2334 + 1);
   free(page);
 }

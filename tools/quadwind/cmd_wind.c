@@ -49,22 +49,6 @@ static void path_free(path* p) {
   memset(p, 0, sizeof *p);
 }
 
-// split a CSV line in place; returns the field count
-static int split(char* line, char** f, int max) {
-  int n = 0;
-  char* s = line;
-  while (n < max) {
-    f[n++] = s;
-    char* c = strchr(s, ',');
-    if (!c) break;
-    *c = '\0';
-    s = c + 1;
-  }
-  char* e = f[n - 1] + strlen(f[n - 1]);
-  while (e > f[n - 1] && (e[-1] == '\n' || e[-1] == '\r')) *--e = '\0';
-  return n;
-}
-
 static const char* const path_cols[7] = {"t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"};
 
 // room for one more row; 0, or -1 (out of memory)
@@ -80,21 +64,20 @@ static int path_grow(path* p, int* cap_rows) {
   return t && pp && vv ? 0 : -1;
 }
 
-// one data row (fields fld[0..nf-1], columns col) onto p; 0, or -1 with a message
-static int path_row(path* p, char** fld, int nf, const int col[7], const char* file, int lineno,
+// one data row (io's CSV reader) onto p at columns col; 0, or -1 with a message
+static int path_row(path* p, const qwio_csv_row* row, const int col[7], const char* file,
                     char* err, size_t err_sz) {
   double val[7] = {0};
   for (int k = 0; k < 7; k++) {
     if (col[k] < 0) continue;
-    char* end = NULL;
-    if (col[k] >= nf || (val[k] = strtod(fld[col[k]], &end), end == fld[col[k]]) ||
+    if (col[k] >= row->n || !*row->f[col[k]] || qwio_csv_number(row->f[col[k]], &val[k]) ||
         !isfinite(val[k])) {
-      snprintf(err, err_sz, "%s:%d: column '%s': not a number", file, lineno, path_cols[k]);
+      snprintf(err, err_sz, "%s:%ld: column '%s': not a number", file, row->line, path_cols[k]);
       return -1;
     }
   }
   if (p->n > 0 && !(val[0] > p->t[p->n - 1])) {
-    snprintf(err, err_sz, "%s:%d: t_s must increase", file, lineno);
+    snprintf(err, err_sz, "%s:%ld: t_s must increase", file, row->line);
     return -1;
   }
   p->t[p->n] = val[0];
@@ -115,41 +98,31 @@ static void path_velocity(path* p) {
   }
 }
 
+// the path file (a CSV with t_s, x_m, y_m, z_m and optionally the velocity) into p
 static int path_load(const char* file, path* p, char* err, size_t err_sz) {
   memset(p, 0, sizeof *p);
-  FILE* f = fopen(file, "r");
-  if (!f) {
-    snprintf(err, err_sz, "%s: cannot read the file: %s", file, strerror(errno));
-    return -1;
-  }
+  qwio_csv_reader r;
+  if (qwio_csv_open(&r, file, err, err_sz)) return -1;
   int col[7] = {-1, -1, -1, -1, -1, -1, -1};
-  char* line = NULL;
-  size_t cap = 0;
-  char* fld[256];
-  int rc = -1, cap_rows = 0, lineno = 1;
-  if (getline(&line, &cap, f) < 0) {
-    snprintf(err, err_sz, "%s: empty file", file);
-    goto done;
-  }
-  int nf = split(line, fld, 256);
-  for (int i = 0; i < nf; i++)
+  int rc = -1, cap_rows = 0, got = qwio_csv_next(&r, err, err_sz);
+  if (got == 0) snprintf(err, err_sz, "%s: empty file", file);
+  if (got <= 0) goto done;
+  for (int i = 0; i < r.row.n; i++)
     for (int k = 0; k < 7; k++)
-      if (strcmp(fld[i], path_cols[k]) == 0) col[k] = i;
+      if (strcmp(r.row.f[i], path_cols[k]) == 0) col[k] = i;
   for (int k = 0; k < 4; k++)
     if (col[k] < 0) {
-      snprintf(err, err_sz, "%s:1: no column '%s' in the header", file, path_cols[k]);
+      snprintf(err, err_sz, "%s:%ld: no column '%s' in the header", file, r.row.line, path_cols[k]);
       goto done;
     }
-  while (getline(&line, &cap, f) >= 0) {
-    lineno++;
-    if (line[0] == '\n' || line[0] == '\0') continue;
-    nf = split(line, fld, 256);
+  while ((got = qwio_csv_next(&r, err, err_sz)) > 0) {
     if (path_grow(p, &cap_rows)) {
       snprintf(err, err_sz, "%s: out of memory", file);
       goto done;
     }
-    if (path_row(p, fld, nf, col, file, lineno, err, err_sz)) goto done;
+    if (path_row(p, &r.row, col, file, err, err_sz)) goto done;
   }
+  if (got < 0) goto done;
   if (p->n < 1) {
     snprintf(err, err_sz, "%s: no rows", file);
     goto done;
@@ -157,8 +130,7 @@ static int path_load(const char* file, path* p, char* err, size_t err_sz) {
   if (col[4] < 0 || col[5] < 0 || col[6] < 0) path_velocity(p);
   rc = 0;
 done:
-  free(line);
-  fclose(f);
+  qwio_csv_close(&r);
   if (rc) path_free(p);
   return rc;
 }

@@ -92,9 +92,44 @@ int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result*
 // by name, booleans as true/false (model.json, docs/output.md); 0 or -1
 int qwio_write_model_json(FILE* f, const qw_model* m);
 
-// timeseries.csv's columns for m (docs/output.md): their count, the name of column i
-// (into buf; NULL if i is out of range), and one row at d's state, unrounded, into v
-// (qwio_series_cols(m) values)
+// timeseries.csv's columns (docs/output.md), the one list: all but the rotor speeds, in
+// the file's order, as COL(id, name). The rotor speeds, QWIO_SERIES_ROTOR_FMT with 1 .. N
+// (omega1_radps ..), come before QWIO_COL_X_CMD.
+#define QWIO_SERIES_LIST(COL)                                                                 \
+  COL(T, "t_s") COL(X, "x_m") COL(Y, "y_m") COL(Z, "z_m") COL(H, "h_m")                       \
+  COL(VX, "vx_mps") COL(VY, "vy_mps") COL(VZ, "vz_mps")                                       \
+  COL(ROLL, "roll_deg") COL(PITCH, "pitch_deg") COL(YAW, "yaw_deg")                           \
+  COL(P, "p_dps") COL(Q, "q_dps") COL(R, "r_dps")                                             \
+  COL(X_CMD, "x_cmd_m") COL(Y_CMD, "y_cmd_m") COL(Z_CMD, "z_cmd_m")                           \
+  COL(ROLL_CMD, "roll_cmd_deg") COL(PITCH_CMD, "pitch_cmd_deg") COL(YAW_CMD, "yaw_cmd_deg")   \
+  COL(THRUST_CMD, "thrust_cmd_N")                                                             \
+  COL(SHEAR_X, "shear_x_mps") COL(SHEAR_Y, "shear_y_mps") COL(SHEAR_Z, "shear_z_mps")         \
+  COL(GUST_X, "gust_x_mps") COL(GUST_Y, "gust_y_mps") COL(GUST_Z, "gust_z_mps")               \
+  COL(TURB_X, "turb_x_mps") COL(TURB_Y, "turb_y_mps") COL(TURB_Z, "turb_z_mps")               \
+  COL(WIND_X, "wind_x_mps") COL(WIND_Y, "wind_y_mps") COL(WIND_Z, "wind_z_mps")               \
+  COL(AIRSPEED_X, "airspeed_x_mps") COL(AIRSPEED_Y, "airspeed_y_mps")                         \
+  COL(AIRSPEED_Z, "airspeed_z_mps")                                                           \
+  COL(FLAP_FX, "flap_fx_N") COL(FLAP_FY, "flap_fy_N") COL(FLAP_FZ, "flap_fz_N")               \
+  COL(FLAP_MX, "flap_mx_Nm") COL(FLAP_MY, "flap_my_Nm") COL(FLAP_MZ, "flap_mz_Nm")            \
+  COL(DRAG_FX, "drag_fx_N") COL(DRAG_FY, "drag_fy_N") COL(DRAG_FZ, "drag_fz_N")               \
+  COL(DRAG_MX, "drag_mx_Nm") COL(DRAG_MY, "drag_my_Nm") COL(DRAG_MZ, "drag_mz_Nm")
+
+// each column's id, QWIO_COL_T .. QWIO_COL_DRAG_MZ; QWIO_SERIES_FIXED of them
+#define QWIO_SERIES_ENUM_(id, name) QWIO_COL_##id,
+enum { QWIO_SERIES_LIST(QWIO_SERIES_ENUM_) QWIO_SERIES_FIXED };
+#undef QWIO_SERIES_ENUM_
+
+// the name of rotor speed i (1-based): printf format, and its sscanf reading
+#define QWIO_SERIES_ROTOR_FMT "omega%d_radps"
+
+// the name of column id (QWIO_COL_*), or NULL
+const char* qwio_series_col_name(int id);
+// the position of column id in m's timeseries.csv (0-based), or -1
+int qwio_series_index(const qw_model* m, int id);
+
+// timeseries.csv's columns for m: their count, the name of column i (into buf; NULL if
+// i is out of range), and one row at d's state, unrounded, into v (qwio_series_cols(m)
+// values)
 int qwio_series_cols(const qw_model* m);
 const char* qwio_series_name(const qw_model* m, int i, char* buf, size_t sz);
 void qwio_series_row(const qw_model* m, const qw_data* d, double* v);
@@ -139,6 +174,67 @@ int qwio_check_output(const qw_model* m, char* err, size_t err_sz);
 // a size in bytes: a number, optionally with k, M, G or T (powers of 1000);
 // "none" or 0: no limit (+inf). 0, or -1 if s is not one
 int qwio_parse_size(const char* s, double* bytes);
+
+// ---------------------------------------------------------------- summary.json (io/run.c)
+// A run's summary, field by field (docs/output.md): the one list of summary.json's
+// fields, in the file's order, as X(id, name, kind). What the file
+// writes and what a binding's summary is built from.
+
+#define QWIO_SUMMARY_LIST(X)                        \
+  X(VERSION, "quadwind_version", TEXT)              \
+  X(SCENARIO, "scenario", TEXT)                     \
+  X(CASE, "case", TEXT)                             \
+  X(SEED, "seed", COUNT)                            \
+  X(WINDOW, "window_s", PAIR)                       \
+  X(SAMPLES, "samples", COUNT)                      \
+  X(POS_STD, "position_std_m", XYZ)                 \
+  X(POS_MEAN, "position_mean_error_m", XYZ)         \
+  X(MAX_ERROR, "max_position_error_m", NUMBER)      \
+  X(ATT_MEAN, "attitude_mean_deg", RPY)             \
+  X(ATT_STD, "attitude_std_deg", RPY)               \
+  X(DIVERGED, "diverged", BOOL)                     \
+  X(DIVERGENCE, "divergence", DIVERGENCE)           \
+  X(ONSET, "wind_onset_s", NUMBER)                  \
+  X(CLAMPED, "commands_clamped", COUNT)             \
+  X(DURATION, "duration_s", NUMBER)                 \
+  X(STEPS, "steps", COUNT)                          \
+  X(WALL, "wall_time_s", NUMBER)
+
+// each field's index: QWIO_SUMMARY_SEED, QWIO_SUMMARY_POS_STD, ...
+#define QWIO_SUMMARY_ENUM_(id, name, kind) QWIO_SUMMARY_##id,
+enum { QWIO_SUMMARY_LIST(QWIO_SUMMARY_ENUM_) QWIO_SUMMARY_FIELDS };
+#undef QWIO_SUMMARY_ENUM_
+
+// what a field holds
+typedef enum qwio_summary_kind {
+  QWIO_SUM_TEXT,       // a string: text
+  QWIO_SUM_COUNT,      // a whole number: count
+  QWIO_SUM_NUMBER,     // a number: v[0], NaN where it is not defined (null in the file)
+  QWIO_SUM_BOOL,       // true or false: count (1 or 0)
+  QWIO_SUM_PAIR,       // a list of two numbers: v[0], v[1] (NaN: null)
+  QWIO_SUM_XYZ,        // an object of three numbers, "x", "y", "z" (sub): v[0..2] (NaN: null)
+  QWIO_SUM_RPY,        // the same named "roll", "pitch", "yaw"
+  QWIO_SUM_DIVERGENCE  // count 0: null; else the code (QW_DIV_*) with its time v[0] (s),
+                       // its description text and its name (qw_divergence_code_name)
+} qwio_summary_kind;
+
+typedef struct qwio_summary_field {
+  const char* name;        // "position_std_m"
+  qwio_summary_kind kind;
+  const char* const* sub;  // XYZ, RPY: the three members' names
+  const char* text;        // static strings
+  uint64_t count;
+  double v[3];
+} qwio_summary_field;
+
+// the summary of a run of m (compiled) from seed with result r, into
+// f[QWIO_SUMMARY_FIELDS] in summary.json's order; returns QWIO_SUMMARY_FIELDS. A
+// statistic without samples (a run that diverged before the window) is NaN, standard
+// deviations too.
+int qwio_summary(const qw_model* m, uint64_t seed, const qwio_result* r, qwio_summary_field* f);
+
+// summary.json's text of that summary to f; 0 or -1
+int qwio_write_summary_json(FILE* f, const qw_model* m, uint64_t seed, const qwio_result* r);
 
 // write dir/summary.json atomically (tmp + rename)
 int qwio_write_summary(const char* dir, const qw_model* m, uint64_t seed, const qwio_result* r,
