@@ -252,7 +252,8 @@ int qwio_csv_number(const char* s, double* v);
 // ---------------------------------------------------------------- libconfig
 
 // read a libconfig text: the file path, or text when path is NULL (name stands
-// for it in messages); 0, or -1 with "NAME: cannot read the file: reason" or
+// for it in messages); 0, or -1 with "NAME: cannot read the file: reason", "NAME: is a
+// directory, not a file", "NAME:LINE: @include "FILE": cannot open the file: reason" or
 // "NAME:LINE: syntax error[: ...]" (NAME: the @include'd file the error is in)
 struct config_t;
 int qwio_config_read(struct config_t* cfg, const char* path, const char* text, const char* name,

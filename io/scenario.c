@@ -81,6 +81,26 @@ static const char* scan_number(const char* p, const char* name, int line, int ne
   return NULL;
 }
 
+// 1 with "NAME:LINE: @include "FILE": why" if the included file path cannot be read
+// (libconfig says only "cannot open include file")
+static int unreadable(const char* path, const char* name, int line, int n, const char* as,
+                      char* err, size_t err_sz) {
+  FILE* f = qwio_is_dir(path) ? NULL : fopen(path, "r");
+  if (f) {
+    fclose(f);
+    return 0;
+  }
+  int dir = qwio_is_dir(path);
+  const char* why = dir ? "is a directory, not a file" : strerror(errno);
+  const char* f0 = dir ? "" : "cannot open the file: ";
+  if (strncmp(path, as, (size_t)n) == 0 && path[n] == '\0')
+    qwio_set_err(err, err_sz, "%s:%d: @include \"%.*s\": %s%s", name, line, n, as, f0, why);
+  else
+    qwio_set_err(err, err_sz, "%s:%d: @include \"%.*s\" (%s): %s%s", name, line, n, as, path, f0,
+                 why);
+  return 1;
+}
+
 // scan a libconfig text for integers libconfig would not read as written, and
 // the @include'd files likewise; 0, or -1 with "NAME:LINE: ..."
 static int scan_text(const char* t, const char* name, const char* inc_dir, int depth, char* err,
@@ -109,6 +129,7 @@ static int scan_text(const char* t, const char* name, const char* inc_dir, int d
       int rel = inc_dir && a[1] != '/';  // libconfig 1.5: relative to the include folder
       snprintf(inc, sizeof inc, "%s%s%.*s", rel ? inc_dir : "", rel ? "/" : "", (int)(b - a - 1),
                a + 1);
+      if (unreadable(inc, name, line, (int)(b - a - 1), a + 1, err, err_sz)) return -1;
       if (depth < 10 && scan_file(inc, inc, inc_dir, depth + 1, err, err_sz)) return -1;
       p = b + 1;
     } else if (isdigit((unsigned char)*p) && (p == t || !name_char(p[-1]))) {
@@ -137,6 +158,10 @@ static int scan_file(const char* path, const char* name, const char* inc_dir, in
 int qwio_config_read(config_t* cfg, const char* path, const char* text, const char* name,
                      char* err, size_t err_sz) {
   const char* inc_dir = config_get_include_dir(cfg);
+  if (path && qwio_is_dir(path)) {
+    qwio_set_err(err, err_sz, "%s: is a directory, not a file", name);
+    return -1;
+  }
   if (path ? scan_file(path, name, inc_dir, 0, err, err_sz)
            : scan_text(text, name, inc_dir, 0, err, err_sz))
     return -1;

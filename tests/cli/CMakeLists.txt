@@ -6,7 +6,7 @@ foreach(t ${QW_CLI_TESTS})
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t})
 endforeach()
-foreach(t blame include messages big_integers range_nan)
+foreach(t blame include not_a_file messages big_integers range_nan)
   add_test(NAME cli_input_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_input_test.sh ${t} $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_input_${t})
 endforeach()
 

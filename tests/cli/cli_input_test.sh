@@ -50,6 +50,31 @@ include)
   expect 2 "$QW" check outer3.cfg
   has "range_inner.cfg:3: wind.shear.z0"; lacks "outer3.cfg"
   ;;
+not_a_file)
+  # a folder given for a file: said so, by every command that reads one
+  mkdir -p adir
+  for c in run check params wind sweep; do
+    expect 2 "$QW" $c adir
+    has "adir: is a directory, not a file"; lacks "unreadable"
+  done
+  # an @include'd file that is missing, or a folder: its name and the line
+  printf 'scenario = { dt = 0.01; };\n\n@include "nothere.cfg"\n' > inc_missing.cfg
+  expect 2 "$QW" run inc_missing.cfg --out im
+  has 'inc_missing.cfg:3: @include "nothere.cfg": cannot open the file: No such file or directory'
+  [ -e im ] && fail "an output folder was left behind"
+  printf '@include "adir"\n' > inc_dir.cfg
+  expect 2 "$QW" check inc_dir.cfg
+  has 'inc_dir.cfg:1: @include "adir": is a directory, not a file'
+  # one level down: the file that holds the @include
+  printf 'vehicle = { mass = 1.2; };\n@include "gone.cfg"\n' > inner.cfg
+  printf '@include "inner.cfg"\n' > outer.cfg
+  expect 2 "$QW" check outer.cfg
+  has 'inner.cfg:2: @include "gone.cfg": cannot open the file'
+  # a campaign file's @include
+  printf 'name = "c";\nseeds = 2;\n@include "gone.cfg"\n' > camp.cfg
+  expect 2 "$QW" sweep camp.cfg --out co
+  has '@include "gone.cfg"'; has 'camp.cfg:3'
+  ;;
 messages)
   printf 'vehicle = { mass = 1.45 \n' > syn.cfg
   expect 2 "$QW" check syn.cfg
