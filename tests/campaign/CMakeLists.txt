@@ -25,7 +25,8 @@ get_property(QW_CAMPAIGN_HDF5 GLOBAL PROPERTY QW_HDF5)
 if(NOT QW_CAMPAIGN_HDF5)
   set(QW_CAMPAIGN_HDF5 OFF)
 endif()
-foreach(t threads mpi resume layouts resume_h5 full nohdf5 diverge bad_input progress examples)
+foreach(t threads mpi resume layouts resume_h5 full nohdf5 diverge div_codes bad_input progress
+          examples)
   add_test(NAME campaign_${t}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_test.sh ${t}
             $<TARGET_FILE:quadwind> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work_${t}

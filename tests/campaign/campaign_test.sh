@@ -376,6 +376,67 @@ diverge)
     || fail "point 2 has no statistics: $(sed -n 4p d/aggregate.csv | cut -c1-200)"
   grep -q '"diverged_share": 1.0,' d/aggregate.json || fail "aggregate.json diverged share"
   ;;
+div_codes)
+  # every divergence code of the core's list, through runs.csv, runs.h5, --resume and
+  # summary.json: a point for each (div_codes.cfg), none first
+  need_h5
+  codes=("" tilt position rate ground nonfinite command)
+  expect 0 "$QW" sweep "$C/div_codes.cfg" --jobs 2 --format both --out ref
+  grep -q "14 runs (7 points x 2 seeds), 12 diverged" out.txt || fail "campaign: $(cat out.txt)"
+  # runs.csv: each point's runs end on its code ("" for none), with a time for a divergence
+  got=$("$PY" - ref/runs.csv <<'EOF2'
+import csv, sys
+for r in csv.DictReader(open(sys.argv[1], newline="")):
+    print(r["point"], r["diverged"], r["divergence"] or "-", "t" if r["divergence_time_s"] else "-")
+EOF2
+)
+  want=""
+  for p in 0 1 2 3 4 5 6; do
+    c=${codes[$p]}
+    for s in 0 1; do
+      if [ -z "$c" ]; then want+="$p 0 - -"$'\n'; else want+="$p 1 $c t"$'\n'; fi
+    done
+  done
+  [ "$got"$'\n' = "$want" ] || fail "runs.csv divergence columns: $got"
+  grep -q unknown ref/runs.csv && fail "runs.csv names a code 'unknown'"
+  # runs.h5 holds the same codes, value by value
+  h5csv ref ref
+  # --resume reads every code back: runs.csv (and runs.h5) without a checkpoint or the
+  # aggregates, as a kill leaves a folder of an earlier build, finished as the uninterrupted one
+  for cut in 14 9; do
+    d=resumed_$cut
+    mkdir $d && cp ref/campaign.json ref/base.cfg ref/runs.h5 $d/
+    head -n $((cut + 1)) ref/runs.csv > $d/runs.csv
+    expect 0 "$QW" sweep "$C/div_codes.cfg" --jobs 2 --out $d --resume
+    grep -q "$cut from an earlier invocation" out.txt || fail "resume of $cut rows: $(cat out.txt)"
+    same ref $d
+    h5same ref $d
+  done
+  # summary.json of each diverged run, flown alone by quadwind run: the code runs.csv has
+  sets=(scenario.max_tilt scenario.max_pos_error scenario.max_rate scenario.ground_h
+        "scenario.init_vel[2]" "scenario.init_pos[2]" wind.gust.v_peak vehicle.inertia
+        controller.type controller.on_limit)
+  for p in 1 2 3 4 5 6; do
+    args=()
+    for k in "${!sets[@]}"; do
+      v=$("$PY" - ref/runs.csv "$p" "$k" <<'EOF2'
+import csv, sys
+rows = [r for r in csv.reader(open(sys.argv[1], newline=""))]
+print([r for r in rows[1:] if r[1] == sys.argv[2]][0][4 + int(sys.argv[3])])
+EOF2
+)
+      key=${sets[$k]}
+      case $key in
+        *"[2]") args+=(--set "${key%\[2\]}=0,0,$v") ;;  # x and y are 0 in div_codes.cfg
+        *) args+=(--set "$key=$v") ;;
+      esac
+    done
+    seed=$(awk -F, -v p=$p '$2 == p { print $4; exit }' ref/runs.csv)
+    expect 3 "$QW" run ref/base.cfg --seed "$seed" "${args[@]}" --out run_$p
+    code=$("$PY" -c 'import json, sys; print(json.load(open(sys.argv[1]))["divergence"]["code"])' run_$p/summary.json)
+    [ "$code" = "${codes[$p]}" ] || fail "point $p: summary.json's code '$code', runs.csv's '${codes[$p]}'"
+  done
+  ;;
 bad_input)
   # each: message FILE:LINE: KEY, exit 2, nothing created
   bad() {  # bad NAME EXPECTED_MESSAGE [options]: the campaign is on stdin
