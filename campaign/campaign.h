@@ -38,8 +38,13 @@ enum {
   QWC_NSTAT
 };
 
-// column name of statistic i (e.g. "position_std_x_m")
+// column name of statistic i (e.g. "position_std_x_m"): summary.json's field
+// (io's QWIO_SUMMARY_LIST) with the axis before the unit
 const char* qwc_stat_column(int i);
+// the statistics of the group name (position_std, position_mean_error,
+// max_position_error, attitude_mean, attitude_std: summary.json's field without its
+// unit): 0 and the first and how many, or -1
+int qwc_stat_group(const char* name, int* first, int* count);
 
 // one finished run
 typedef struct qwc_rec {

@@ -72,25 +72,15 @@ int qwc_campaign_model(const qwc_campaign* c, int64_t point, qw_model* m, char* 
 
 // ---------------------------------------------------------------- statistics selection
 
-static const struct {
-  const char* name;
-  int first, count;
-} stat_groups[] = {
-    {"position_std", QWC_ST_POS_STD_X, 3},       {"position_mean_error", QWC_ST_POS_MEAN_X, 3},
-    {"max_position_error", QWC_ST_MAX_POS_ERR, 1}, {"attitude_mean", QWC_ST_ATT_MEAN_R, 3},
-    {"attitude_std", QWC_ST_ATT_STD_R, 3},       {"all", 0, QWC_NSTAT}};
-
-// switch on the statistics named nm (a group or a column); 0, or -1 if unknown
+// switch on the statistics named nm (a group, all, or a column); 0, or -1 if unknown
 static int select_stat(const char* nm, int on[QWC_NSTAT]) {
-  int found = 0;
-  for (size_t g = 0; g < sizeof stat_groups / sizeof stat_groups[0]; g++)
-    if (!strcmp(nm, stat_groups[g].name)) {
-      for (int k = 0; k < stat_groups[g].count; k++) on[stat_groups[g].first + k] = 1;
-      found = 1;
-    }
-  for (int k = 0; k < QWC_NSTAT && !found; k++)
-    if (!strcmp(nm, qwc_stat_column(k))) on[k] = found = 1;
-  return found ? 0 : -1;
+  int first = 0, count = QWC_NSTAT;
+  if (strcmp(nm, "all") && qwc_stat_group(nm, &first, &count)) {
+    for (count = 1; first < QWC_NSTAT && strcmp(nm, qwc_stat_column(first)); first++) continue;
+    if (first == QWC_NSTAT) return -1;
+  }
+  for (int k = 0; k < count; k++) on[first + k] = 1;
+  return 0;
 }
 
 static int parse_stats(const config_setting_t* s, const char* file, qwc_campaign* c, char* err,

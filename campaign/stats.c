@@ -4,18 +4,67 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
+#include <pthread.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "internal.h"
 
-static const char* const stat_columns[QWC_NSTAT] = {
-    "position_std_x_m",        "position_std_y_m",        "position_std_z_m",
-    "position_mean_error_x_m", "position_mean_error_y_m", "position_mean_error_z_m",
-    "max_position_error_m",
-    "attitude_mean_roll_deg",  "attitude_mean_pitch_deg", "attitude_mean_yaw_deg",
-    "attitude_std_roll_deg",   "attitude_std_pitch_deg",  "attitude_std_yaw_deg"};
+// the per-run statistics are summary.json's (io's QWIO_SUMMARY_LIST), in its order: each
+// group's column names are the field's name with the axis before the unit
+// (position_std_m, x: position_std_x_m)
+static const int k_stat_fields[] = {QWIO_SUMMARY_POS_STD, QWIO_SUMMARY_POS_MEAN,
+                                    QWIO_SUMMARY_MAX_ERROR, QWIO_SUMMARY_ATT_MEAN,
+                                    QWIO_SUMMARY_ATT_STD};
+#define QWC_NGROUPS ((int)(sizeof k_stat_fields / sizeof k_stat_fields[0]))
+_Static_assert(QWC_ST_MAX_POS_ERR == 6 && QWC_ST_ATT_STD_Y == QWC_NSTAT - 1,
+               "the statistics follow summary.json's fields: 3 + 3 + 1 + 3 + 3");
 
-const char* qwc_stat_column(int i) { return i >= 0 && i < QWC_NSTAT ? stat_columns[i] : "?"; }
+static struct {
+  char column[QWC_NSTAT][64];
+  char group[QWC_NGROUPS][64];
+  int first[QWC_NGROUPS], count[QWC_NGROUPS];
+} g_stats;
+static pthread_once_t g_stats_once = PTHREAD_ONCE_INIT;
+
+static void stats_init(void) {
+  qw_model m = qw_model_default();
+  qwio_result r;
+  memset(&r, 0, sizeof r);
+  qwio_summary_field f[QWIO_SUMMARY_FIELDS];
+  qwio_summary(&m, 0, &r, f);  // the names and kinds only
+  int k = 0;
+  for (int g = 0; g < QWC_NGROUPS; g++) {
+    const qwio_summary_field* x = &f[k_stat_fields[g]];
+    const char* unit = strrchr(x->name, '_');
+    int stem = (int)(unit - x->name);
+    snprintf(g_stats.group[g], sizeof g_stats.group[g], "%.*s", stem, x->name);
+    g_stats.first[g] = k;
+    g_stats.count[g] = x->sub ? 3 : 1;
+    for (int i = 0; i < g_stats.count[g]; i++, k++)
+      if (x->sub)
+        snprintf(g_stats.column[k], sizeof g_stats.column[k], "%.*s_%s%s", stem, x->name,
+                 x->sub[i], unit);
+      else
+        snprintf(g_stats.column[k], sizeof g_stats.column[k], "%s", x->name);
+  }
+}
+
+const char* qwc_stat_column(int i) {
+  pthread_once(&g_stats_once, stats_init);
+  return i >= 0 && i < QWC_NSTAT ? g_stats.column[i] : "?";
+}
+
+int qwc_stat_group(const char* name, int* first, int* count) {
+  pthread_once(&g_stats_once, stats_init);
+  for (int g = 0; g < QWC_NGROUPS; g++)
+    if (!strcmp(name, g_stats.group[g])) {
+      *first = g_stats.first[g];
+      *count = g_stats.count[g];
+      return 0;
+    }
+  return -1;
+}
 
 // the divergence codes' names: the core's one list (QW_DIVERGENCE_LIST)
 const char* qwc_div_code(int code) {
@@ -36,20 +85,24 @@ uint64_t qwc_derive_seed(uint64_t s, uint64_t i) {
 // -0.0 and +0.0 print differently; keep one of them
 static double clean(double v) { return v + 0.0; }
 
-// a flight's record from its outcome and statistics
-static void rec_fill(qwc_rec* r, uint64_t steps, int rc, double time, const qw_stats* s) {
+// a flight's record from its outcome and statistics: the statistics of its summary
+// (qwio_summary, what summary.json writes)
+static void rec_fill(qwc_rec* r, const qw_model* m, uint64_t steps, int rc, double time,
+                     const qw_stats* s) {
   r->steps = steps;
   r->diverged = rc;
   r->pad_ = 0;
   r->t_div = rc ? clean(time) : NAN;
-  for (int i = 0; i < 3; i++) {
-    int has = s->pos_err[i].n > 0.0;
-    r->v[QWC_ST_POS_STD_X + i] = has ? clean(qw_stat_std(&s->pos_err[i])) : NAN;
-    r->v[QWC_ST_POS_MEAN_X + i] = has ? clean(s->pos_err[i].mean) : NAN;
-    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s->euler[i].mean * QWIO_DEG) : NAN;
-    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s->euler[i]) * QWIO_DEG) : NAN;
+  qwio_result res;
+  memset(&res, 0, sizeof res);
+  res.stats = *s;
+  qwio_summary_field f[QWIO_SUMMARY_FIELDS];
+  qwio_summary(m, 0, &res, f);
+  int k = 0;
+  for (int g = 0; g < QWC_NGROUPS; g++) {
+    const qwio_summary_field* x = &f[k_stat_fields[g]];
+    for (int i = 0; i < (x->sub ? 3 : 1); i++) r->v[k++] = clean(x->v[i]);
   }
-  r->v[QWC_ST_MAX_POS_ERR] = s->err_norm.n > 0.0 ? clean(s->err_norm.max) : NAN;
 }
 
 int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec* r) {
@@ -67,7 +120,7 @@ int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec
     if (rc) break;
     qw_stats_add(m, &d, &s);
   }
-  rec_fill(r, d.step, rc, d.time, &s);
+  rec_fill(r, m, d.step, rc, d.time, &s);
   return 0;
 }
 
@@ -83,7 +136,7 @@ int qwc_campaign_fly_batch(qw_batch* b, const uint64_t* seeds, atomic_int* stop,
   for (int j = 0; j < qw_batch_size(b); j++) {
     qw_batch_result res;
     qw_batch_result_of(b, j, &res);
-    rec_fill(&r[j], res.steps, res.diverged, res.time, &res.stats);
+    rec_fill(&r[j], m, res.steps, res.diverged, res.time, &res.stats);
   }
   return 0;
 }
