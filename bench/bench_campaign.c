@@ -7,7 +7,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
-#include "campaign.h"
+#include "quadwind/campaign.h"
 #include "qwio_util.h"
 
 int qw_bench_campaign(int runs, double duration_s, int max_jobs, FILE* out);

@@ -5,7 +5,8 @@
 # otherwise. HDF5 is linked here only: the core needs libm alone.
 add_library(quadwind_campaign STATIC
   parse.c parse_axis.c exec.c output.c fmt17.c stats.c results.c)
-target_include_directories(quadwind_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# the public header only (include/quadwind/campaign.h); the internal ones are this folder's
+target_include_directories(quadwind_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(quadwind_campaign PUBLIC quadwind_io Threads::Threads m)
 if(QUADWIND_MPI)
   target_sources(quadwind_campaign PRIVATE exec_mpi.c)

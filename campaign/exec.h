@@ -7,7 +7,7 @@
 #include <pthread.h>
 #include <stdatomic.h>
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 #define QWC_BLOCK 64   // consecutive positions of the pending runs a worker takes at once
                        // (their runs of one point fly as one batch)

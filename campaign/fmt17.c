@@ -11,7 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 #define QMIN (-292)  // 10^q for q in [QMIN, QMAX]: every finite double's 17 digits
 #define QMAX 341

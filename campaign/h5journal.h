@@ -6,7 +6,7 @@
 #include <hdf5.h>
 #include <stdint.h>
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 // a file access property list for h5path through the driver: bytes below
 // protect are saved in h5path.journal (generation gen) before being overwritten

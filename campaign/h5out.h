@@ -3,7 +3,7 @@
 #ifndef QUADWIND_CAMPAIGN_H5OUT_H
 #define QUADWIND_CAMPAIGN_H5OUT_H
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 typedef struct qwc_h5 qwc_h5;
 

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 // runs.csv: %.17g (reads back bit for bit on --resume); empty for NaN
 static int fmt17(char* buf, size_t sz, double v) {

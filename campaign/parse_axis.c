@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 int qwc_line_of(const config_setting_t* s) { return s ? (int)config_setting_source_line(s) : 0; }
 

@@ -21,7 +21,7 @@
 #include <unistd.h>
 
 #include "h5out.h"
-#include "internal.h"
+#include "campaign_internal.h"
 
 #define CKPT_RUNS 50000  // a checkpoint every this many runs
 #define CKPT_SECONDS 10.0  // or seconds, whichever comes first

@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "internal.h"
+#include "campaign_internal.h"
 
 // the per-run statistics are summary.json's (io's QWIO_SUMMARY_LIST), in its order: each
 // group's column names are the field's name with the axis before the unit

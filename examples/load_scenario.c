@@ -2,7 +2,7 @@
 // command-line tool's own loader, with its file:line: key: messages), compile,
 // fly it with the core library, print one line.
 //   load_scenario [FILE]      (default scenarios/paper_hover.cfg)
-// Link: -lquadwind_io -lquadwind -lconfig -lm.
+// Link: -lquadwind_io -lquadwind -lconfig -ljansson -lm.
 #include <stdio.h>
 #include <stdlib.h>
 

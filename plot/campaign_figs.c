@@ -12,15 +12,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "plot.h"
+#include "quadwind/plot.h"
 #include "plot_internal.h"
 #include "qwio_util.h"
 
 #define QWP_CAMP_GROUPS 8   // most lines per panel
 #define QWP_CAMP_BINS 20    // histogram bins
 #define QWP_CAMP_COLS 3     // panels per row
-#define QWP_CAMP_MAX_FIGS (QWC_SWEEP_AXES_MAX + 1)
-#define QWC_SWEEP_AXES_MAX 16
+#define QWP_CAMP_MAX_FIGS (QWP_SWEEP_AXES_MAX + 1)
+#define QWP_SWEEP_AXES_MAX 16
 
 // ---------------------------------------------------------------- the tables
 
@@ -81,8 +81,8 @@ static void gp_head(FILE* f, const char* name, const char* what, int w, int h, c
 typedef struct camp {
   qwio_csv_table agg, runs;
   int naxes;
-  int axis_col[QWC_SWEEP_AXES_MAX];    // in aggregate.csv
-  int axis_numeric[QWC_SWEEP_AXES_MAX];
+  int axis_col[QWP_SWEEP_AXES_MAX];    // in aggregate.csv
+  int axis_numeric[QWP_SWEEP_AXES_MAX];
   int nstat;
   const char* stat[64];                // statistic names (aggregate.csv: NAME_mean ...)
   int mean_col[64], lo_col[64], hi_col[64];
@@ -416,7 +416,7 @@ static int camp_load(const char* dir, camp* c, char* err, size_t err_sz) {
     qwio_set_err(err, err_sz, "%s/aggregate.csv: not a campaign's table", dir);
     return -1;
   }
-  for (int k = 1; k < runs_col && c->naxes < QWC_SWEEP_AXES_MAX; k++) {
+  for (int k = 1; k < runs_col && c->naxes < QWP_SWEEP_AXES_MAX; k++) {
     c->axis_col[c->naxes] = k;
     int numeric = 1;
     for (long r = 0; r < c->agg.rows; r++) {
@@ -477,7 +477,7 @@ int qwp_plot_campaign(const char* dir, char* err, size_t err_sz) {
     qwio_set_err(err, err_sz, "gnuplot not found on the PATH: campaign figures skipped (the "
                  "scripts are in %s). To get them: apt-get install gnuplot-nox, then run "
                  "`quadwind plot %s`", figdir, dir);
-    rc = QWC_PLOT_NO_GNUPLOT;
+    rc = QWP_PLOT_NO_GNUPLOT;
     goto done;
   }
   char file[QWP_CAMP_MAX_FIGS + 1][176];

@@ -1,9 +1,9 @@
 // Figures of a run folder and of the paper study: generated gnuplot scripts,
 // one gnuplot process per folder (docs/figures.md).
-#include "plot.h"
+#include "quadwind/plot.h"
 #include "plot_internal.h"
 #include "qwio_util.h"
-#include "viewer.h"
+#include "quadwind/viewer.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -18,14 +18,14 @@
 #include <time.h>
 #include <unistd.h>
 
-#define QWC_PATH QWIO_PATH
-#define QWC_MAX_POINTS 2000  // most samples drawn per curve (every step-th row): 2-3 per pixel
-#define QWC_MAX_JOBS 16
+#define QWP_PATH QWIO_PATH
+#define QWP_MAX_POINTS 2000  // most samples drawn per curve (every step-th row): 2-3 per pixel
+#define QWP_MAX_JOBS 16
 
-const char* const qwc_study_scenarios[2] = {"hover", "track"};
-const char* const qwc_study_cases[4] = {"none", "flapping", "drag", "both"};
+const char* const qwp_study_scenarios[2] = {"hover", "track"};
+const char* const qwp_study_cases[4] = {"none", "flapping", "drag", "both"};
 
-static const qwc_figure k_run_figures[] = {
+static const qwp_figure k_run_figures[] = {
     {"position", 1000, 900, "Position x, y, z against time with the command"},
     {"attitude", 1000, 900, "Attitude roll, pitch, yaw against time with the command"},
     {"wind", 1000, 1100, "Wind per axis (shear, gust, turbulence, total) and the airspeed"},
@@ -33,30 +33,30 @@ static const qwc_figure k_run_figures[] = {
     {"error", 1000, 700, "Position error (position - command) per axis and its magnitude"},
     {"path", 800, 800, "Plan view of the flown path against the command"},
 };
-#define QWC_N_RUN_FIGS ((int)(sizeof k_run_figures / sizeof k_run_figures[0]))
+#define QWP_N_RUN_FIGS ((int)(sizeof k_run_figures / sizeof k_run_figures[0]))
 
-static const qwc_figure k_study_figures[] = {
+static const qwp_figure k_study_figures[] = {
     {"hover_position", 1000, 900, "Hover: position deviation, the four aero cases"},
     {"hover_attitude", 1000, 900, "Hover: attitude, the four aero cases"},
     {"track_position", 1000, 900, "Tracking: tracking error, the four aero cases"},
     {"track_attitude", 1000, 900, "Tracking: attitude, the four aero cases"},
 };
-#define QWC_N_STUDY_FIGS ((int)(sizeof k_study_figures / sizeof k_study_figures[0]))
+#define QWP_N_STUDY_FIGS ((int)(sizeof k_study_figures / sizeof k_study_figures[0]))
 
-const qwc_figure* qwc_plot_run_figures(int* count) {
-  if (count) *count = QWC_N_RUN_FIGS;
+const qwp_figure* qwp_plot_run_figures(int* count) {
+  if (count) *count = QWP_N_RUN_FIGS;
   return k_run_figures;
 }
 
-const qwc_figure* qwc_plot_study_figures(int* count) {
-  if (count) *count = QWC_N_STUDY_FIGS;
+const qwp_figure* qwp_plot_study_figures(int* count) {
+  if (count) *count = QWP_N_STUDY_FIGS;
   return k_study_figures;
 }
 
 // most rotor speed columns (QW_ROTOR_MAX of quadwind/types.h)
-#define QWC_ROTOR_MAX 8
+#define QWP_ROTOR_MAX 8
 // rotor speeds every run figure has (the rotors figure draws at least four)
-#define QWC_ROTORS_NEEDED 4
+#define QWP_ROTORS_NEEDED 4
 
 // the timeseries.csv columns the scripts use, by io's ids (docs/output.md)
 static const int k_cols[] = {
@@ -66,10 +66,10 @@ static const int k_cols[] = {
     QWIO_COL_GUST_X, QWIO_COL_GUST_Y, QWIO_COL_GUST_Z, QWIO_COL_TURB_X, QWIO_COL_TURB_Y,
     QWIO_COL_TURB_Z, QWIO_COL_WIND_X, QWIO_COL_WIND_Y, QWIO_COL_WIND_Z, QWIO_COL_AIRSPEED_X,
     QWIO_COL_AIRSPEED_Y, QWIO_COL_AIRSPEED_Z};
-#define QWC_NCOLS ((int)(sizeof k_cols / sizeof k_cols[0]))
+#define QWP_NCOLS ((int)(sizeof k_cols / sizeof k_cols[0]))
 
 // what the scripts need to know about one run folder
-typedef struct qwc_run_info {
+typedef struct qwp_run_info {
   char scenario[32], acase[32], seed[32], version[32];
   int hover;              // hover: deviation from the set point
   double onset;           // wind onset, s
@@ -79,12 +79,12 @@ typedef struct qwc_run_info {
   double div_t;
   char div_reason[160];
   int n_rotor;            // rotor speed columns omega1_radps .. omegaN_radps
-  int rotor_col[QWC_ROTOR_MAX];  // their column numbers
+  int rotor_col[QWP_ROTOR_MAX];  // their column numbers
   long rows;              // data rows
   double dt_log;          // time between rows, s
   int step;               // draw every step-th row
-  int col[QWC_NCOLS];     // 1-based column numbers
-} qwc_run_info;
+  int col[QWP_NCOLS];     // 1-based column numbers
+} qwp_run_info;
 
 // ---------------------------------------------------------------- small helpers
 
@@ -119,35 +119,35 @@ static int find_gnuplot(char* out, size_t out_sz) {
 // ---------------------------------------------------------------- the run folder
 
 static int col_index(const char* name) {
-  for (int i = 0; i < QWC_NCOLS; i++)
+  for (int i = 0; i < QWP_NCOLS; i++)
     if (strcmp(qwio_series_col_name(k_cols[i]), name) == 0) return i;
   return -1;
 }
 
 // the header of timeseries.csv: the columns the scripts use, 1-based, and the rotors'
-static int header_columns(const qwio_csv_row* h, const char* path, qwc_run_info* ri, char* err,
+static int header_columns(const qwio_csv_row* h, const char* path, qwp_run_info* ri, char* err,
                           size_t err_sz) {
   for (int c = 0; c < h->n; c++) {
     int k = col_index(h->f[c]), r = 0;
     if (k >= 0 && ri->col[k] == 0) ri->col[k] = c + 1;
-    if (sscanf(h->f[c], QWIO_SERIES_ROTOR_FMT, &r) == 1 && r >= 1 && r <= QWC_ROTOR_MAX) {
+    if (sscanf(h->f[c], QWIO_SERIES_ROTOR_FMT, &r) == 1 && r >= 1 && r <= QWP_ROTOR_MAX) {
       ri->rotor_col[r - 1] = c + 1;
       if (r > ri->n_rotor) ri->n_rotor = r;
     }
   }
-  for (int i = 0; i < QWC_NCOLS + QWC_ROTORS_NEEDED; i++) {
-    if (i < QWC_NCOLS ? ri->col[i] : ri->rotor_col[i - QWC_NCOLS]) continue;
+  for (int i = 0; i < QWP_NCOLS + QWP_ROTORS_NEEDED; i++) {
+    if (i < QWP_NCOLS ? ri->col[i] : ri->rotor_col[i - QWP_NCOLS]) continue;
     char rotor[32];
-    snprintf(rotor, sizeof rotor, QWIO_SERIES_ROTOR_FMT, i - QWC_NCOLS + 1);
+    snprintf(rotor, sizeof rotor, QWIO_SERIES_ROTOR_FMT, i - QWP_NCOLS + 1);
     qwio_set_err(err, err_sz, "%s has no column %s (docs/output.md)", path,
-                 i < QWC_NCOLS ? qwio_series_col_name(k_cols[i]) : rotor);
+                 i < QWP_NCOLS ? qwio_series_col_name(k_cols[i]) : rotor);
     return -1;
   }
   return 0;
 }
 
 // header columns, row count and the log interval of timeseries.csv
-static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t err_sz) {
+static int read_csv_shape(const char* path, qwp_run_info* ri, char* err, size_t err_sz) {
   qwio_csv_reader r;
   if (qwio_csv_open(&r, path, err, err_sz)) return -1;
   int got = qwio_csv_next(&r, err, err_sz), rc = got > 0 ? 0 : -1;
@@ -172,7 +172,7 @@ static int read_csv_shape(const char* path, qwc_run_info* ri, char* err, size_t 
   if (rc == 0) {
     ri->rows = rows;
     ri->dt_log = t[1] - t[0] > 0.0 ? t[1] - t[0] : 0.01;
-    ri->step = rows > QWC_MAX_POINTS ? (int)((rows + QWC_MAX_POINTS - 1) / QWC_MAX_POINTS) : 1;
+    ri->step = rows > QWP_MAX_POINTS ? (int)((rows + QWP_MAX_POINTS - 1) / QWP_MAX_POINTS) : 1;
   }
   return rc;
 }
@@ -193,7 +193,7 @@ static void summary_text(const json_t* js, const char* key, const char* dflt, ch
 }
 
 // what the scripts take from summary.json
-static void summary_facts(const json_t* js, qwc_run_info* ri) {
+static void summary_facts(const json_t* js, qwp_run_info* ri) {
   char tmp[160];
   qwio_json_string(js, "scenario", tmp, sizeof tmp);
   copy_clean(ri->scenario, sizeof ri->scenario, tmp);
@@ -216,9 +216,9 @@ static void summary_facts(const json_t* js, qwc_run_info* ri) {
 }
 
 // summary.json and the timeseries.csv shape of run folder dir
-static int load_run(const char* dir, qwc_run_info* ri, char* err, size_t err_sz) {
+static int load_run(const char* dir, qwp_run_info* ri, char* err, size_t err_sz) {
   memset(ri, 0, sizeof *ri);
-  char path[QWC_PATH];
+  char path[QWP_PATH];
   if (qwio_join(path, sizeof path, dir, "summary.json") != 0) {
     qwio_set_err(err, err_sz, "path too long: %s", dir);
     return -1;
@@ -275,7 +275,7 @@ static int gp_close(FILE* f, const char* path, char* err, size_t err_sz) {
   return bad ? -1 : 0;
 }
 
-static const qwc_figure* fig_named(const qwc_figure* figs, int n, const char* name) {
+static const qwp_figure* fig_named(const qwp_figure* figs, int n, const char* name) {
   for (int i = 0; i < n; i++)
     if (strcmp(figs[i].name, name) == 0) return &figs[i];
   return NULL;
@@ -287,7 +287,7 @@ typedef struct gp_box {
   double l, r, b, t, gap, key_x;
 } gp_box;
 
-static gp_box gp_box_of(const qwc_figure* fig) {
+static gp_box gp_box_of(const qwp_figure* fig) {
   gp_box b;
   b.l = 108.0 / fig->width;  // tic labels like -0.0007 and the y label
   b.r = 1.0 - 225.0 / fig->width;
@@ -310,7 +310,7 @@ static void gp_setting(FILE* f, const char* comment, const char* fmt, ...) {
 
 // the top of every script: what it is, the settings to restyle, the terminal,
 // the columns, the wind onset line and the statistics window
-static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
+static void gp_preamble(FILE* f, const qwp_figure* fig, const qwp_run_info* ri,
                         const char* source, const char* title) {
   gp_box b = gp_box_of(fig);
   fprintf(f, "# quadwind figure %s.png: %s\n", fig->name, fig->caption);
@@ -348,9 +348,9 @@ static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
   fprintf(f, "set output '%s.png'\n", fig->name);
   fprintf(f, "set datafile separator comma columnheaders\n");
   fprintf(f, "# columns of timeseries.csv, numbered from its header\n");
-  for (int i = 0; i < QWC_NCOLS; i++)
+  for (int i = 0; i < QWP_NCOLS; i++)
     fprintf(f, "%s = %d%s", qwio_series_col_name(k_cols[i]), ri->col[i],
-            (i % 6 == 5 || i + 1 == QWC_NCOLS) ? "\n" : "; ");
+            (i % 6 == 5 || i + 1 == QWP_NCOLS) ? "\n" : "; ");
   for (int i = 0; i < ri->n_rotor; i++) {
     fprintf(f, QWIO_SERIES_ROTOR_FMT, i + 1);
     fprintf(f, " = %d%s", ri->rotor_col[i], i + 1 == ri->n_rotor || i % 6 == 5 ? "\n" : "; ");
@@ -366,7 +366,7 @@ static void gp_preamble(FILE* f, const qwc_figure* fig, const qwc_run_info* ri,
 }
 
 // legend entries for the onset line and the window (top panel)
-static void gp_marks(FILE* f, const qwc_run_info* ri) {
+static void gp_marks(FILE* f, const qwp_run_info* ri) {
   fprintf(f, ", \\\n     keyentry with lines lc rgb c_onset dt 2 lw 1.5 "
              "title sprintf('wind onset %%g s', onset)");
   if (ri->have_window)
@@ -439,7 +439,7 @@ static void gp_yspan(FILE* f, const char* block, const int* cols, int n) {
              "{ set yrange [(ylo + yhi - min_span) / 2 : (ylo + yhi + min_span) / 2] }\n");
 }
 
-static void gp_title(char* out, size_t sz, const qwc_run_info* ri, const char* what) {
+static void gp_title(char* out, size_t sz, const qwp_run_info* ri, const char* what) {
   int n = snprintf(out, sz, "quadwind %s, %s / %s, seed %s: %s", ri->version, ri->scenario,
                    ri->acase, ri->seed, what);
   if (ri->diverged && n > 0 && (size_t)n < sz)
@@ -451,7 +451,7 @@ static const char* const k_dir[3] = {"north", "east", "down"};
 static const char* const k_ang[3] = {"roll", "pitch", "yaw"};
 static const char* const k_sym[3] = {"γ", "θ", "ψ"};
 
-static void fig_position(FILE* f, const qwc_run_info* ri) {
+static void fig_position(FILE* f, const qwp_run_info* ri) {
   gp_pos_table(f);
   gp_tables_done(f);
   gp_min_span(f, 0.002, "m");
@@ -478,7 +478,7 @@ static void fig_position(FILE* f, const qwc_run_info* ri) {
   fprintf(f, "unset multiplot\n");
 }
 
-static void fig_attitude(FILE* f, const qwc_run_info* ri) {
+static void fig_attitude(FILE* f, const qwp_run_info* ri) {
   static const char* const col[3] = {"c_x", "c_y", "c_z"};
   gp_table(f, "$qw_att", "1 t, 2-4 roll pitch yaw, 5-7 their commands", "data",
            "t_s:roll_deg:pitch_deg:yaw_deg:roll_cmd_deg:pitch_cmd_deg:yaw_cmd_deg");
@@ -499,7 +499,7 @@ static void fig_attitude(FILE* f, const qwc_run_info* ri) {
   fprintf(f, "unset multiplot\n");
 }
 
-static void fig_wind(FILE* f, const qwc_run_info* ri) {
+static void fig_wind(FILE* f, const qwp_run_info* ri) {
   // (a using spec takes at most 14 columns)
   gp_table(f, "$qw_wind", "1 t, 2-4 shear x y z, 5-7 gust, 8-10 turbulence, 11-13 total", "data",
            "t_s:shear_x_mps:shear_y_mps:shear_z_mps:gust_x_mps:gust_y_mps:gust_z_mps:"
@@ -534,9 +534,9 @@ static void fig_wind(FILE* f, const qwc_run_info* ri) {
   fprintf(f, "unset multiplot\n");
 }
 
-static void fig_rotors(FILE* f, const qwc_run_info* ri) {
+static void fig_rotors(FILE* f, const qwp_run_info* ri) {
   int n = ri->n_rotor >= 4 ? ri->n_rotor : 4;
-  char cols[32 + 16 * QWC_ROTOR_MAX], what[48];
+  char cols[32 + 16 * QWP_ROTOR_MAX], what[48];
   int k = snprintf(cols, sizeof cols, "t_s");
   for (int i = 1; i <= n; i++) {
     char r[32];
@@ -547,9 +547,9 @@ static void fig_rotors(FILE* f, const qwc_run_info* ri) {
   gp_table(f, "$qw_rot", what, "data", cols);
   gp_tables_done(f);
   gp_min_span(f, 1.0, "rad/s");
-  int rc[QWC_ROTOR_MAX];
-  for (int i = 0; i < n && i < QWC_ROTOR_MAX; i++) rc[i] = i + 2;
-  gp_yspan(f, "$qw_rot", rc, n < QWC_ROTOR_MAX ? n : QWC_ROTOR_MAX);
+  int rc[QWP_ROTOR_MAX];
+  for (int i = 0; i < n && i < QWP_ROTOR_MAX; i++) rc[i] = i + 2;
+  gp_yspan(f, "$qw_rot", rc, n < QWP_ROTOR_MAX ? n : QWP_ROTOR_MAX);
   gp_single(f);
   fprintf(f, "set xlabel 'time [s]'\nset ylabel 'rotor speed ω [rad/s]'\n");
   fprintf(f, "plot ");
@@ -560,7 +560,7 @@ static void fig_rotors(FILE* f, const qwc_run_info* ri) {
   fprintf(f, "\n");
 }
 
-static void fig_error(FILE* f, const qwc_run_info* ri) {
+static void fig_error(FILE* f, const qwp_run_info* ri) {
   gp_pos_table(f);
   gp_tables_done(f);
   gp_min_span(f, 0.002, "m");
@@ -582,7 +582,7 @@ static void fig_error(FILE* f, const qwc_run_info* ri) {
   fprintf(f, "unset multiplot\n");
 }
 
-static void fig_path(FILE* f, const qwc_run_info* ri) {
+static void fig_path(FILE* f, const qwp_run_info* ri) {
   long onset_row = ri->dt_log > 0.0 ? lround(ri->onset / ri->dt_log) / ri->step : -1;
   gp_pos_table(f);
   gp_tables_done(f);
@@ -619,13 +619,13 @@ static void fig_path(FILE* f, const qwc_run_info* ri) {
 }
 
 // write every run figure script into figdir
-static int write_run_scripts(const char* figdir, const qwc_run_info* ri, char* err, size_t err_sz) {
+static int write_run_scripts(const char* figdir, const qwp_run_info* ri, char* err, size_t err_sz) {
   static const struct {
     const char* name;
     const char* what_hover;
     const char* what_track;
-    void (*body)(FILE*, const qwc_run_info*);
-  } figs[QWC_N_RUN_FIGS] = {
+    void (*body)(FILE*, const qwp_run_info*);
+  } figs[QWP_N_RUN_FIGS] = {
       {"position", "position deviation from the set point", "position and command", fig_position},
       {"attitude", "attitude", "attitude", fig_attitude},
       {"wind", "wind (air velocity, earth NED) and airspeed",
@@ -635,9 +635,9 @@ static int write_run_scripts(const char* figdir, const qwc_run_info* ri, char* e
        fig_error},
       {"path", "plan view", "plan view", fig_path},
   };
-  for (int i = 0; i < QWC_N_RUN_FIGS; i++) {
-    const qwc_figure* fig = fig_named(k_run_figures, QWC_N_RUN_FIGS, figs[i].name);
-    char path[QWC_PATH], title[512];
+  for (int i = 0; i < QWP_N_RUN_FIGS; i++) {
+    const qwp_figure* fig = fig_named(k_run_figures, QWP_N_RUN_FIGS, figs[i].name);
+    char path[QWP_PATH], title[512];
     FILE* f = gp_open(figdir, fig->name, path, sizeof path, err, err_sz);
     if (!f) return -1;
     gp_title(title, sizeof title, ri, ri->hover ? figs[i].what_hover : figs[i].what_track);
@@ -654,12 +654,12 @@ static int write_run_scripts(const char* figdir, const qwc_run_info* ri, char* e
 
 // the four-case overlays of one scenario; have[c]: case folder present
 static int write_overlay_scripts(const char* figdir, const char* scn, const int have[4],
-                                 const qwc_run_info* ri, char* err, size_t err_sz) {
+                                 const qwp_run_info* ri, char* err, size_t err_sz) {
   int hover = strcmp(scn, "hover") == 0;
   for (int k = 0; k < 2; k++) {
-    char name[64], path[QWC_PATH], title[512];
+    char name[64], path[QWP_PATH], title[512];
     snprintf(name, sizeof name, "%s_%s", scn, k == 0 ? "position" : "attitude");
-    const qwc_figure* fig = fig_named(k_study_figures, QWC_N_STUDY_FIGS, name);
+    const qwp_figure* fig = fig_named(k_study_figures, QWP_N_STUDY_FIGS, name);
     FILE* f = gp_open(figdir, name, path, sizeof path, err, err_sz);
     if (!f) return -1;
     snprintf(title, sizeof title, "quadwind %s, %s, seed %s, the four aero cases: %s", ri->version,
@@ -672,7 +672,7 @@ static int write_overlay_scripts(const char* figdir, const char* scn, const int 
     gp_preamble(f, fig, ri, source, title);
     for (int c = 0; c < 4; c++) {
       if (!have[c]) continue;
-      const char* cs = qwc_study_cases[c];
+      const char* cs = qwp_study_cases[c];
       char block[32], src[32];
       fprintf(f, "data_%s = '../%s/%s/timeseries.csv'\n", cs, scn, cs);
       snprintf(src, sizeof src, "data_%s", cs);
@@ -699,7 +699,7 @@ static int write_overlay_scripts(const char* figdir, const char* scn, const int 
       int first = 1;
       for (int c = 0; c < 4; c++) {
         if (!have[c]) continue;
-        const char* cs = qwc_study_cases[c];
+        const char* cs = qwp_study_cases[c];
         fprintf(f, "%s$%s_%s using 1:%d with lines lc rgb c_%s lw 1 title '%s'",
                 first ? "" : ", \\\n     ", k == 0 ? "pos" : "att", cs, i + 2, cs, cs);
         first = 0;
@@ -715,13 +715,13 @@ static int write_overlay_scripts(const char* figdir, const char* scn, const int 
 
 // ---------------------------------------------------------------- running gnuplot
 
-typedef struct qwc_job {
-  char dir[QWC_PATH];        // the figures folder gnuplot runs in
-  const qwc_figure* figs;    // the figures its scripts make
+typedef struct qwp_job {
+  char dir[QWP_PATH];        // the figures folder gnuplot runs in
+  const qwp_figure* figs;    // the figures its scripts make
   int n_figs;
   int first_fig;             // figs[first_fig .. first_fig + n_figs - 1]
   pid_t pid;
-} qwc_job;
+} qwp_job;
 
 // in a forked child: run gnuplot with argv in dir, its output to dir/gnuplot.log, no input
 static _Noreturn void exec_gnuplot(const char* dir, const char* gnuplot, const char** argv) {
@@ -741,12 +741,12 @@ static _Noreturn void exec_gnuplot(const char* dir, const char* gnuplot, const c
   _exit(127);
 }
 
-static pid_t job_start(const char* gnuplot, const qwc_job* j) {
-  const char* argv[QWC_N_RUN_FIGS + 2];
-  char names[QWC_N_RUN_FIGS][64];
+static pid_t job_start(const char* gnuplot, const qwp_job* j) {
+  const char* argv[QWP_N_RUN_FIGS + 2];
+  char names[QWP_N_RUN_FIGS][64];
   int n = 0;
   argv[n++] = "gnuplot";
-  for (int i = 0; i < j->n_figs && i < QWC_N_RUN_FIGS; i++) {
+  for (int i = 0; i < j->n_figs && i < QWP_N_RUN_FIGS; i++) {
     snprintf(names[i], sizeof names[i], "%s.gp", j->figs[j->first_fig + i].name);
     argv[n++] = names[i];
   }
@@ -757,8 +757,8 @@ static pid_t job_start(const char* gnuplot, const qwc_job* j) {
 }
 
 // after gnuplot exited: 0 if it succeeded and made every figure
-static int job_check(const qwc_job* j, int status, char* err, size_t err_sz) {
-  char log[QWC_PATH];
+static int job_check(const qwp_job* j, int status, char* err, size_t err_sz) {
+  char log[QWP_PATH];
   if (qwio_join(log, sizeof log, j->dir, "gnuplot.log") != 0) log[0] = '\0';
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     char* text = NULL;
@@ -775,14 +775,14 @@ static int job_check(const qwc_job* j, int status, char* err, size_t err_sz) {
       qwio_set_err(err, err_sz, "gnuplot was killed in %s (signal %d)", j->dir,
               WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     for (int i = 0; i < j->n_figs; i++) {  // drop the figure it was writing
-      char png[QWC_PATH], file[80];
+      char png[QWP_PATH], file[80];
       snprintf(file, sizeof file, "%s.png", j->figs[j->first_fig + i].name);
       if (qwio_join(png, sizeof png, j->dir, file) == 0 && !qwio_file_nonempty(png)) unlink(png);
     }
     return -1;
   }
   for (int i = 0; i < j->n_figs; i++) {
-    char png[QWC_PATH], file[80];
+    char png[QWP_PATH], file[80];
     snprintf(file, sizeof file, "%s.png", j->figs[j->first_fig + i].name);
     if (qwio_join(png, sizeof png, j->dir, file) != 0 || !qwio_file_nonempty(png)) {
       qwio_set_err(err, err_sz, "gnuplot did not write %s/%s", j->dir, file);
@@ -795,7 +795,7 @@ static int job_check(const qwc_job* j, int status, char* err, size_t err_sz) {
 
 // run the jobs, at most `parallel` at once; 0 if all succeeded, else -1 with
 // the first failure in err (the others still run to the end)
-static int run_jobs(const char* gnuplot, qwc_job* jobs, int n, int parallel, char* err,
+static int run_jobs(const char* gnuplot, qwp_job* jobs, int n, int parallel, char* err,
                     size_t err_sz) {
   int next = 0, running = 0, rc = 0;
   for (int i = 0; i < n; i++) jobs[i].pid = 0;
@@ -840,9 +840,9 @@ static int n_parallel(void) {
   return n < 1 ? 1 : n > 8 ? 8 : (int)n;
 }
 
-static void remove_pngs(const char* figdir, const qwc_figure* figs, int n) {
+static void remove_pngs(const char* figdir, const qwp_figure* figs, int n) {
   for (int i = 0; i < n; i++) {
-    char png[QWC_PATH], file[80];
+    char png[QWP_PATH], file[80];
     snprintf(file, sizeof file, "%s.png", figs[i].name);
     if (qwio_join(png, sizeof png, figdir, file) == 0) unlink(png);
   }
@@ -856,53 +856,53 @@ static void no_gnuplot_msg(char* err, size_t err_sz, const char* dir) {
 }
 
 // scripts of one run folder, and its job; 0 on success
-static int prepare_run(const char* run_dir, qwc_job* job, qwc_run_info* ri, char* err,
+static int prepare_run(const char* run_dir, qwp_job* job, qwp_run_info* ri, char* err,
                        size_t err_sz) {
   if (load_run(run_dir, ri, err, err_sz) != 0) return -1;
-  char figdir[QWC_PATH];
+  char figdir[QWP_PATH];
   if (qwio_join(figdir, sizeof figdir, run_dir, "figures") != 0) {
     qwio_set_err(err, err_sz, "path too long: %s", run_dir);
     return -1;
   }
   if (make_dir(figdir, err, err_sz) != 0) return -1;
-  remove_pngs(figdir, k_run_figures, QWC_N_RUN_FIGS);
+  remove_pngs(figdir, k_run_figures, QWP_N_RUN_FIGS);
   if (write_run_scripts(figdir, ri, err, err_sz) != 0) return -1;
   snprintf(job->dir, sizeof job->dir, "%s", figdir);
   job->figs = k_run_figures;
   job->first_fig = 0;
-  job->n_figs = QWC_N_RUN_FIGS;
+  job->n_figs = QWP_N_RUN_FIGS;
   return 0;
 }
 
-int qwc_plot_run(const char* run_dir, char* err, size_t err_sz) {
-  qwc_job job;
-  qwc_run_info ri;
+int qwp_plot_run(const char* run_dir, char* err, size_t err_sz) {
+  qwp_job job;
+  qwp_run_info ri;
   if (prepare_run(run_dir, &job, &ri, err, err_sz) != 0) return -1;
-  char gp[QWC_PATH];
+  char gp[QWP_PATH];
   if (find_gnuplot(gp, sizeof gp) != 0) {
     no_gnuplot_msg(err, err_sz, run_dir);
-    return QWC_PLOT_NO_GNUPLOT;
+    return QWP_PLOT_NO_GNUPLOT;
   }
   return run_jobs(gp, &job, 1, 1, err, err_sz);
 }
 
-int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
-  qwc_job jobs[QWC_MAX_JOBS];
+int qwp_plot_study(const char* study_dir, char* err, size_t err_sz) {
+  qwp_job jobs[QWP_MAX_JOBS];
   int n = 0, rc = 0;
   char missing[512] = "";
-  char figdir[QWC_PATH];
+  char figdir[QWP_PATH];
   if (qwio_join(figdir, sizeof figdir, study_dir, "figures") != 0) {
     qwio_set_err(err, err_sz, "path too long: %s", study_dir);
     return -1;
   }
   for (int s = 0; s < 2 && rc == 0; s++) {
     int have[4] = {0, 0, 0, 0}, any = 0;
-    qwc_run_info first;
+    qwp_run_info first;
     memset(&first, 0, sizeof first);
     for (int c = 0; c < 4; c++) {
-      char run[QWC_PATH], probe[QWC_PATH];
-      if (snprintf(run, sizeof run, "%s/%s/%s", study_dir, qwc_study_scenarios[s],
-                   qwc_study_cases[c]) >= (int)sizeof run ||
+      char run[QWP_PATH], probe[QWP_PATH];
+      if (snprintf(run, sizeof run, "%s/%s/%s", study_dir, qwp_study_scenarios[s],
+                   qwp_study_cases[c]) >= (int)sizeof run ||
           qwio_join(probe, sizeof probe, run, "timeseries.csv") != 0) {
         qwio_set_err(err, err_sz, "path too long: %s", study_dir);
         return -1;
@@ -910,10 +910,10 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
       if (!qwio_file_nonempty(probe)) {
         size_t len = strlen(missing);
         snprintf(missing + len, sizeof missing - len, "%s%s/%s", len ? ", " : "",
-                 qwc_study_scenarios[s], qwc_study_cases[c]);
+                 qwp_study_scenarios[s], qwp_study_cases[c]);
         continue;
       }
-      qwc_run_info ri;
+      qwp_run_info ri;
       if (prepare_run(run, &jobs[n], &ri, err, err_sz) != 0) {
         rc = -1;
         break;
@@ -932,7 +932,7 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
     if (rc == 0 && any) {
       if (make_dir(figdir, err, err_sz) != 0) return -1;
       remove_pngs(figdir, k_study_figures + 2 * s, 2);
-      if (write_overlay_scripts(figdir, qwc_study_scenarios[s], have, &first, err, err_sz) != 0)
+      if (write_overlay_scripts(figdir, qwp_study_scenarios[s], have, &first, err, err_sz) != 0)
         return -1;
       snprintf(jobs[n].dir, sizeof jobs[n].dir, "%s", figdir);
       jobs[n].figs = k_study_figures;
@@ -946,7 +946,7 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
     qwio_set_err(err, err_sz, "%s has no run folders (hover/none ... track/both)", study_dir);
     return -1;
   }
-  char gp[QWC_PATH];
+  char gp[QWP_PATH];
   if (find_gnuplot(gp, sizeof gp) != 0) {
     if (missing[0]) {
       qwio_set_err(err, err_sz, "%s: missing run folders: %s; and gnuplot is not on the PATH", study_dir,
@@ -954,7 +954,7 @@ int qwc_plot_study(const char* study_dir, char* err, size_t err_sz) {
       return -1;
     }
     no_gnuplot_msg(err, err_sz, study_dir);
-    return QWC_PLOT_NO_GNUPLOT;
+    return QWP_PLOT_NO_GNUPLOT;
   }
   if (run_jobs(gp, jobs, n, n_parallel(), err, err_sz) != 0) return -1;
   if (missing[0]) {
@@ -986,7 +986,7 @@ int qwp_run_gnuplot(const char* gnuplot, const char* dir, const char* const* scr
       return -1;
     }
   }
-  qwc_job j;
+  qwp_job j;
   memset(&j, 0, sizeof j);
   snprintf(j.dir, sizeof j.dir, "%s", dir);
   j.figs = NULL;
@@ -994,11 +994,11 @@ int qwp_run_gnuplot(const char* gnuplot, const char* dir, const char* const* scr
   return job_check(&j, status, err, err_sz);
 }
 
-int qwc_plot_dir(const char* dir, char* err, size_t err_sz) {
-  char p[QWC_PATH];
+int qwp_plot_dir(const char* dir, char* err, size_t err_sz) {
+  char p[QWP_PATH];
   int study = (qwio_join(p, sizeof p, dir, "paper_table.csv") == 0 && qwio_file_nonempty(p)) ||
               (qwio_join(p, sizeof p, dir, "hover") == 0 && qwio_is_dir(p)) ||
               (qwio_join(p, sizeof p, dir, "track") == 0 && qwio_is_dir(p));
   if (!study && qwp_viewer_is_campaign(dir)) return qwp_plot_campaign(dir, err, err_sz);
-  return study ? qwc_plot_study(dir, err, err_sz) : qwc_plot_run(dir, err, err_sz);
+  return study ? qwp_plot_study(dir, err, err_sz) : qwp_plot_run(dir, err, err_sz);
 }

@@ -15,7 +15,7 @@ int qwp_run_gnuplot(const char* gnuplot, const char* dir, const char* const* scr
 
 // the figures of a campaign folder into dir/figures/ (campaign_figs.c): each
 // statistic against each swept parameter with its 95 % interval, and the
-// histograms over the seeds. 0; QWC_PLOT_NO_GNUPLOT (scripts written) or -1
+// histograms over the seeds. 0; QWP_PLOT_NO_GNUPLOT (scripts written) or -1
 // with a message
 int qwp_plot_campaign(const char* dir, char* err, size_t err_sz);
 

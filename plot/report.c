@@ -8,21 +8,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "plot.h"
+#include "quadwind/plot.h"
 #include "qwio_util.h"
-#include "viewer.h"
+#include "quadwind/viewer.h"
 
-#define QWC_PATH QWIO_PATH
+#define QWP_PATH QWIO_PATH
 
 static const char* const k_paper_title =
     "Analysis of Motion Characteristics of Quadcopters in Complex Wind Field Environments";
 
 // both outputs, written side by side
-typedef struct qwc_rep {
+typedef struct qwp_rep {
   FILE* h;           // report.html
   FILE* m;           // report.md
   const char* base;  // the folder the report is in; links are relative to it
-} qwc_rep;
+} qwp_rep;
 
 // ---------------------------------------------------------------- escaping
 
@@ -65,7 +65,7 @@ static void esc_vprintf(FILE* f, void (*esc)(FILE*, const char*), const char* fm
 }
 
 // the HTML side (%s escaped for HTML)
-static void h_out(const qwc_rep* r, const char* fmt, ...) {
+static void h_out(const qwp_rep* r, const char* fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   esc_vprintf(r->h, h_esc, fmt, ap);
@@ -73,7 +73,7 @@ static void h_out(const qwc_rep* r, const char* fmt, ...) {
 }
 
 // the markdown side (%s escaped for markdown)
-static void m_out(const qwc_rep* r, const char* fmt, ...) {
+static void m_out(const qwp_rep* r, const char* fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   esc_vprintf(r->m, m_esc, fmt, ap);
@@ -84,14 +84,14 @@ static void m_out(const qwc_rep* r, const char* fmt, ...) {
 
 // below this (absolute; every number the report shows is in m, deg or s) a
 // value is rounding noise, shown as 0 (docs/figures.md, "The report")
-#define QWC_REPORT_FLOOR 1e-9
+#define QWP_REPORT_FLOOR 1e-9
 
 // v as shown: "0" for a number below the floor (6.79642e-18, -4.08549e-31),
 // else v itself
 static const char* shown(const char* v, char* buf, size_t sz) {
   char* end = NULL;
   double x = strtod(v, &end);
-  if (end == v || *end || !isfinite(x) || x == 0.0 || fabs(x) >= QWC_REPORT_FLOOR) return v;
+  if (end == v || *end || !isfinite(x) || x == 0.0 || fabs(x) >= QWP_REPORT_FLOOR) return v;
   snprintf(buf, sz, "0");
   return buf;
 }
@@ -105,22 +105,22 @@ static void rel_path(char* out, size_t sz, const char* prefix, const char* name)
 }
 
 // 1 if base/rel is a non-empty file
-static int rel_exists(const qwc_rep* r, const char* rel) {
-  char p[QWC_PATH];
+static int rel_exists(const qwp_rep* r, const char* rel) {
+  char p[QWP_PATH];
   if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return 0;
   return qwio_file_nonempty(p);
 }
 
 // base/rel as JSON, NULL if absent or not JSON (caller json_decref's)
-static json_t* rel_json(const qwc_rep* r, const char* rel) {
-  char p[QWC_PATH];
+static json_t* rel_json(const qwp_rep* r, const char* rel) {
+  char p[QWP_PATH];
   if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return NULL;
   return qwio_file_nonempty(p) ? qwio_json_load(p, NULL, 0) : NULL;
 }
 
 // read base/rel, NULL if absent (caller frees)
-static char* rel_read(const qwc_rep* r, const char* rel) {
-  char p[QWC_PATH];
+static char* rel_read(const qwp_rep* r, const char* rel) {
+  char p[QWP_PATH];
   char* text = NULL;
   if (snprintf(p, sizeof p, "%s/%s", r->base, rel) >= (int)sizeof p) return NULL;
   if (!qwio_file_nonempty(p) || qwio_read_text(p, &text, NULL, NULL, 0) != 0) return NULL;
@@ -128,10 +128,10 @@ static char* rel_read(const qwc_rep* r, const char* rel) {
 }
 
 // links to the files of a list that exist: "a · b · c"
-static void file_links(const qwc_rep* r, const char* prefix, const char* const* names, int n) {
+static void file_links(const qwp_rep* r, const char* prefix, const char* const* names, int n) {
   int first = 1;
   for (int i = 0; i < n; i++) {
-    char rel[QWC_PATH];
+    char rel[QWP_PATH];
     rel_path(rel, sizeof rel, prefix, names[i]);
     if (!rel_exists(r, rel)) continue;
     h_out(r, "%S<a href=\"%s\"><code>%s</code></a>", first ? "<p class=\"files\">files: " : " · ",
@@ -148,12 +148,12 @@ static void file_links(const qwc_rep* r, const char* prefix, const char* const* 
 // ---------------------------------------------------------------- the table
 
 // paper_table.csv, read by io's CSV reader
-typedef qwio_csv_table qwc_table;
+typedef qwio_csv_table qwp_table;
 
-static int table_col(const qwc_table* t, const char* name) { return qwio_csv_col(t, name); }
+static int table_col(const qwp_table* t, const char* name) { return qwio_csv_col(t, name); }
 
 // the study table: ours beside the paper's
-static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* err, size_t err_sz) {
+static int write_table(qwp_rep* r, const qwp_table* t, const char* path, char* err, size_t err_sz) {
   enum { SCN, CASE, SX, SY, SZ, SP, SR, MAXE, PX, PY, PZ, PP, NCOL };
   static const char* const names[NCOL] = {
       "scenario", "case", "pos_std_x_m", "pos_std_y_m", "pos_std_z_m", "pitch_std_deg",
@@ -200,7 +200,7 @@ static int write_table(qwc_rep* r, const qwc_table* t, const char* path, char* e
 // ---------------------------------------------------------------- one run
 
 // the summary.json numbers, as written there
-static void write_summary(qwc_rep* r, const json_t* js) {
+static void write_summary(qwp_rep* r, const json_t* js) {
   static const struct {
     const char* label;
     const char* key;
@@ -262,12 +262,12 @@ static void write_summary(qwc_rep* r, const json_t* js) {
 }
 
 // the figures of a list that exist under prefix/figures; returns how many
-static int write_figures(qwc_rep* r, const char* prefix, const qwc_figure* figs, int n) {
-  char figdir[QWC_PATH];
+static int write_figures(qwp_rep* r, const char* prefix, const qwp_figure* figs, int n) {
+  char figdir[QWP_PATH];
   rel_path(figdir, sizeof figdir, prefix, "figures");
   int shown = 0;
   for (int i = 0; i < n; i++) {
-    char png[QWC_PATH], gp[QWC_PATH], file[80];
+    char png[QWP_PATH], gp[QWP_PATH], file[80];
     snprintf(file, sizeof file, "%s.png", figs[i].name);
     rel_path(png, sizeof png, figdir, file);
     if (!rel_exists(r, png)) continue;
@@ -287,7 +287,7 @@ static int write_figures(qwc_rep* r, const char* prefix, const qwc_figure* figs,
   return shown;
 }
 
-static void no_figures_note(qwc_rep* r, const char* dir) {
+static void no_figures_note(qwp_rep* r, const char* dir) {
   h_out(r, "<p class=\"note\">No figures here: they were skipped or not made yet. Install "
         "gnuplot (<code>apt-get install gnuplot-nox</code>) and run <code>quadwind plot %s</code>, "
         "then write the report again.</p>\n", dir);
@@ -297,8 +297,8 @@ static void no_figures_note(qwc_rep* r, const char* dir) {
 }
 
 // scenario.cfg, shown in full
-static void write_cfg(qwc_rep* r, const char* prefix, const char* label) {
-  char rel[QWC_PATH];
+static void write_cfg(qwp_rep* r, const char* prefix, const char* label) {
+  char rel[QWP_PATH];
   rel_path(rel, sizeof rel, prefix, "scenario.cfg");
   char* cfg = rel_read(r, rel);
   if (!cfg) {
@@ -316,9 +316,9 @@ static void write_cfg(qwc_rep* r, const char* prefix, const char* label) {
 }
 
 // one run folder's section: summary, files, figures; returns figures shown
-static int write_run(qwc_rep* r, const char* prefix, const char* heading, const char* id,
+static int write_run(qwp_rep* r, const char* prefix, const char* heading, const char* id,
                      int level) {
-  char rel[QWC_PATH];
+  char rel[QWP_PATH];
   h_out(r, "<section id=\"%S\">\n<h%d>%s</h%d>\n", id, level, heading, level);
   m_out(r, "%S %s\n\n", &"######"[6 - level], heading);
   rel_path(rel, sizeof rel, prefix, "summary.json");
@@ -334,7 +334,7 @@ static int write_run(qwc_rep* r, const char* prefix, const char* heading, const 
   file_links(r, prefix, files, 3);
   qwp_viewer_run_section(r->h, r->m, r->base, prefix);  // the 3D replay (plot/viewer.c)
   int n;
-  const qwc_figure* figs = qwc_plot_run_figures(&n);
+  const qwp_figure* figs = qwp_plot_run_figures(&n);
   int shown = write_figures(r, prefix, figs, n);
   if (shown == 0) no_figures_note(r, prefix[0] ? prefix : ".");
   fprintf(r->h, "</section>\n");
@@ -355,7 +355,7 @@ static const char* const k_css =
     ".note{color:#8a4b00}.meta{color:#555}.files code{font-size:.9em}"
     "details{margin:.4em 0}summary{cursor:pointer}nav a{margin-right:1em}";
 
-static void page_start(qwc_rep* r, const char* title) {
+static void page_start(qwp_rep* r, const char* title) {
   h_out(r, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
         "<title>%s</title>\n<style>%S</style>\n</head>\n<body>\n<h1>%s</h1>\n", title, k_css,
@@ -363,16 +363,16 @@ static void page_start(qwc_rep* r, const char* title) {
   m_out(r, "# %s\n\n", title);
 }
 
-static void page_end(qwc_rep* r) { fprintf(r->h, "</body>\n</html>\n"); }
+static void page_end(qwp_rep* r) { fprintf(r->h, "</body>\n</html>\n"); }
 
 // one value of every run's summary.json: "1" if all agree, else "varies"
-static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz) {
+static void common_token(const qwp_rep* r, const char* key, char* out, size_t sz) {
   int any = 0, same = 1;
   out[0] = '\0';
   for (int s = 0; s < 2; s++)
     for (int c = 0; c < 4; c++) {
       char rel[256], v[128];
-      snprintf(rel, sizeof rel, "%s/%s/summary.json", qwc_study_scenarios[s], qwc_study_cases[c]);
+      snprintf(rel, sizeof rel, "%s/%s/summary.json", qwp_study_scenarios[s], qwp_study_cases[c]);
       json_t* js = rel_json(r, rel);
       if (!js) continue;
       if (qwio_json_text(js, key, v, sizeof v) == 0) {
@@ -386,7 +386,7 @@ static void common_token(const qwc_rep* r, const char* key, char* out, size_t sz
   else if (!same) snprintf(out, sz, "varies by run (see each run)");
 }
 
-static void write_meta(qwc_rep* r, const char* version, const char* seed, const char* window,
+static void write_meta(qwp_rep* r, const char* version, const char* seed, const char* window,
                        const char* run_version) {
   h_out(r, "<p class=\"meta\">quadwind <b>%s</b> · seed <b>%s</b> · statistics window "
         "<b>%s</b> s", version, seed, window);
@@ -400,7 +400,7 @@ static void write_meta(qwc_rep* r, const char* version, const char* seed, const 
 }
 
 // hover, both effects: ours against the paper's, and why Y and Z differ
-static void write_comparison(qwc_rep* r, const qwc_table* t) {
+static void write_comparison(qwp_rep* r, const qwp_table* t) {
   const char* note =
       "Standard deviations over the statistics window, at every control step. Values below "
       "1e-9 (rounding noise: in hover, case none, without aerodynamic forces the wind does "
@@ -447,10 +447,10 @@ static void write_comparison(qwc_rep* r, const qwc_table* t) {
   m_out(r, "%S\n\n%S\n\n%S\n\n", ratios, why, link);
 }
 
-static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz) {
-  char path[QWC_PATH];
+static int write_study(qwp_rep* r, const char* version, char* err, size_t err_sz) {
+  char path[QWP_PATH];
   snprintf(path, sizeof path, "%s/paper_table.csv", r->base);
-  qwc_table table, *t = &table;
+  qwp_table table, *t = &table;
   if (qwio_csv_load(path, 0, t, err, err_sz) != 0) return -1;
   char seed[128], window[128], run_version[128];
   common_token(r, "seed", seed, sizeof seed);
@@ -474,7 +474,7 @@ static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz
   fprintf(r->h, "<h2 id=\"overlays\">The four aero cases</h2>\n");
   fprintf(r->m, "## The four aero cases\n\n");
   int n;
-  const qwc_figure* sf = qwc_plot_study_figures(&n);
+  const qwp_figure* sf = qwp_plot_study_figures(&n);
   if (write_figures(r, "", sf, n) == 0) no_figures_note(r, ".");
 
   fprintf(r->h, "<h2 id=\"runs\">Runs</h2>\n");
@@ -482,10 +482,10 @@ static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz
   for (int s = 0; s < 2; s++)
     for (int c = 0; c < 4; c++) {
       char prefix[64], heading[96], id[64];
-      snprintf(prefix, sizeof prefix, "%s/%s", qwc_study_scenarios[s], qwc_study_cases[c]);
-      snprintf(heading, sizeof heading, "%s, aero case %s", qwc_study_scenarios[s],
-               qwc_study_cases[c]);
-      snprintf(id, sizeof id, "run-%s-%s", qwc_study_scenarios[s], qwc_study_cases[c]);
+      snprintf(prefix, sizeof prefix, "%s/%s", qwp_study_scenarios[s], qwp_study_cases[c]);
+      snprintf(heading, sizeof heading, "%s, aero case %s", qwp_study_scenarios[s],
+               qwp_study_cases[c]);
+      snprintf(id, sizeof id, "run-%s-%s", qwp_study_scenarios[s], qwp_study_cases[c]);
       write_run(r, prefix, heading, id, 3);
     }
 
@@ -496,14 +496,14 @@ static int write_study(qwc_rep* r, const char* version, char* err, size_t err_sz
   for (int s = 0; s < 2; s++)
     for (int c = 0; c < 4; c++) {
       char prefix[64];
-      snprintf(prefix, sizeof prefix, "%s/%s", qwc_study_scenarios[s], qwc_study_cases[c]);
+      snprintf(prefix, sizeof prefix, "%s/%s", qwp_study_scenarios[s], qwp_study_cases[c]);
       write_cfg(r, prefix, prefix);
     }
   page_end(r);
   return 0;
 }
 
-static int write_single(qwc_rep* r, const char* version) {
+static int write_single(qwp_rep* r, const char* version) {
   json_t* js = rel_json(r, "summary.json");
   char scn[64] = "run", acase[64] = "", seed[64] = "unknown", window[64] = "unknown",
        run_version[64] = "";
@@ -543,8 +543,8 @@ static int start(qwio_atomic* a, const char* path, char* err, size_t err_sz) {
   return -1;
 }
 
-int qwc_report_write(const char* study_dir, const char* version, char* err, size_t err_sz) {
-  char p[QWC_PATH], h_fin[QWC_PATH], m_fin[QWC_PATH];
+int qwp_report_write(const char* study_dir, const char* version, char* err, size_t err_sz) {
+  char p[QWP_PATH], h_fin[QWP_PATH], m_fin[QWP_PATH];
   if (qwio_join(h_fin, sizeof h_fin - 4, study_dir, "report.html") ||
       qwio_join(m_fin, sizeof m_fin - 4, study_dir, "report.md") ||
       qwio_join(p, sizeof p, study_dir, "paper_table.csv")) {
@@ -566,7 +566,7 @@ int qwc_report_write(const char* study_dir, const char* version, char* err, size
     qwio_atomic_abort(&h);
     return -1;
   }
-  qwc_rep r = {h.f, m.f, study_dir};
+  qwp_rep r = {h.f, m.f, study_dir};
   int rc = study ? write_study(&r, version ? version : "?", err, err_sz)
                  : write_single(&r, version ? version : "?");
   if (rc != 0) {

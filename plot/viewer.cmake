@@ -23,4 +23,4 @@ add_custom_command(
   COMMENT "Embedding the viewer's scripts and styles"
   VERBATIM)
 target_sources(quadwind_plot PRIVATE ${CMAKE_CURRENT_LIST_DIR}/viewer.c ${QWP_GEN}/viewer_assets.c)
-target_include_directories(quadwind_plot PUBLIC ${CMAKE_CURRENT_LIST_DIR} PRIVATE ${QWP_GEN})
+target_include_directories(quadwind_plot PRIVATE ${QWP_GEN})

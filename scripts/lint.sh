@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 srcs=(src io campaign plot tools examples bench)
 cppcheck --enable=warning,performance,portability --std=c11 --inline-suppr --quiet \
   --error-exitcode=1 --suppressions-list=.cppcheck-suppressions -D__GNUC__ \
-  -Iinclude -Isrc -Iio/include -Iio -Icampaign -Iplot -Itools/quadwind "${srcs[@]}"
+  -Iinclude -Isrc -Iio -Icampaign/include -Icampaign -Iplot/include -Iplot -Itools/quadwind "${srcs[@]}"
 echo "cppcheck: no findings"
 B=${BUILD_LINT:-build-lint}
 # MPI on when OpenMPI is installed, so that campaign/exec_mpi.c is checked too

@@ -10,7 +10,7 @@
 //
 // Errors go into the caller's buffer as "file:line: key: message" (the shape of
 // MuJoCo's mj_loadXML(file, vfs, error, error_sz)); every function returns 0 on
-// success and -1 on failure. Link: -lquadwind_io -lquadwind -lconfig -lm.
+// success and -1 on failure. Link: -lquadwind_io -lquadwind -lconfig -ljansson -lm.
 // File formats: docs/output.md (run folders), the README (scenario files).
 #ifndef QUADWIND_IO_H
 #define QUADWIND_IO_H

@@ -15,7 +15,7 @@
 
 #include "quadwind/quadwind.h"
 #include "quadwind/util.h"
-#include "campaign.h"
+#include "quadwind/campaign.h"
 #include "qwio_util.h"
 
 #define NEAR(a, b, tol)                                                                    \

@@ -3,35 +3,35 @@
 # add_subdirectory(tests/plot); paths are relative to this folder.
 
 # sample run folders, flown and written by the io library
-add_library(qwc_sample STATIC sample.c)
-target_link_libraries(qwc_sample PUBLIC quadwind_io)
+add_library(qwp_sample STATIC sample.c)
+target_link_libraries(qwp_sample PUBLIC quadwind_io)
 
-# qwc_mkrun: sample folders and the plot/report calls by hand
-add_executable(qwc_mkrun mkrun.c)
-target_link_libraries(qwc_mkrun PRIVATE qwc_sample quadwind_plot)
+# qwp_mkrun: sample folders and the plot/report calls by hand
+add_executable(qwp_mkrun mkrun.c)
+target_link_libraries(qwp_mkrun PRIVATE qwp_sample quadwind_plot)
 
 # tests (cmocka; zlib to decode the PNGs; gnuplot on the PATH)
-find_path(QWC_CMOCKA_INCLUDE_DIR NAMES cmocka.h)
-find_library(QWC_CMOCKA_LIBRARY NAMES cmocka)
+find_path(QWP_CMOCKA_INCLUDE_DIR NAMES cmocka.h)
+find_library(QWP_CMOCKA_LIBRARY NAMES cmocka)
 find_package(ZLIB)
-if(NOT QWC_CMOCKA_INCLUDE_DIR OR NOT QWC_CMOCKA_LIBRARY OR NOT ZLIB_FOUND)
+if(NOT QWP_CMOCKA_INCLUDE_DIR OR NOT QWP_CMOCKA_LIBRARY OR NOT ZLIB_FOUND)
   message(WARNING "tests/plot: cmocka or zlib missing (apt-get install libcmocka-dev zlib1g-dev); "
                   "plot tests not built")
   return()
 endif()
-find_program(QWC_GNUPLOT gnuplot)
-if(NOT QWC_GNUPLOT)
+find_program(QWP_GNUPLOT gnuplot)
+if(NOT QWP_GNUPLOT)
   message(WARNING "tests/plot: gnuplot not found (apt-get install gnuplot-nox); the plot tests will fail")
 endif()
 
-add_library(qwc_png_check STATIC png_check.c)
-target_link_libraries(qwc_png_check PUBLIC ZLIB::ZLIB)
+add_library(qwp_png_check STATIC png_check.c)
+target_link_libraries(qwp_png_check PUBLIC ZLIB::ZLIB)
 
 foreach(name plot plot_speed)
   add_executable(test_${name} test_${name}.c)
-  target_include_directories(test_${name} PRIVATE ${QWC_CMOCKA_INCLUDE_DIR})
-  target_link_libraries(test_${name} PRIVATE quadwind_plot qwc_sample qwc_png_check
-                        ${QWC_CMOCKA_LIBRARY} m)
+  target_include_directories(test_${name} PRIVATE ${QWP_CMOCKA_INCLUDE_DIR})
+  target_link_libraries(test_${name} PRIVATE quadwind_plot qwp_sample qwp_png_check
+                        ${QWP_CMOCKA_LIBRARY} m)
 endforeach()
 add_test(NAME plot_figures_report COMMAND test_plot)
 set_tests_properties(plot_figures_report PROPERTIES TIMEOUT ${QW_T180} LABELS plot)

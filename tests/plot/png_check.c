@@ -17,7 +17,7 @@ static int paeth(int a, int b, int c) {
   return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
 }
 
-int qwc_png_check(const char* path, qwc_png_info* info, char* why, size_t why_sz) {
+int qwp_png_check(const char* path, qwp_png_info* info, char* why, size_t why_sz) {
   memset(info, 0, sizeof *info);
   FILE* f = fopen(path, "rb");
   if (!f) {

@@ -11,7 +11,7 @@
 #include "quadwind/io.h"
 #include "qwio_util.h"
 
-int qwc_sample_run(const char* dir, const char* scenario, const char* aero_case,
+int qwp_sample_run(const char* dir, const char* scenario, const char* aero_case,
                    double duration, uint64_t seed, char* err, size_t err_sz) {
   qw_model m = qw_model_default();
   if (strcmp(scenario, "track") == 0) qw_scenario_set_track(&m);
@@ -39,7 +39,7 @@ static double json_num(const json_t* js, const char* path) {
   return qwio_json_number(js, path, &v) == 0 ? v : NAN;
 }
 
-int qwc_sample_study(const char* dir, double duration, uint64_t seed, char* err, size_t err_sz) {
+int qwp_sample_study(const char* dir, double duration, uint64_t seed, char* err, size_t err_sz) {
   static const char* const scn[2] = {"hover", "track"};
   static const char* const cases[4] = {"none", "flapping", "drag", "both"};
   if (qwio_mkdir_p(dir, NULL, 0) != 0) {
@@ -65,7 +65,7 @@ int qwc_sample_study(const char* dir, double duration, uint64_t seed, char* err,
   for (int s = 0; s < 2 && rc == 0; s++)
     for (int c = 0; c < 4 && rc == 0; c++) {
       snprintf(path, sizeof path, "%s/%s/%s", dir, scn[s], cases[c]);
-      if (qwc_sample_run(path, scn[s], cases[c], duration, seed, err, err_sz) != 0) {
+      if (qwp_sample_run(path, scn[s], cases[c], duration, seed, err, err_sz) != 0) {
         rc = -1;
         break;
       }

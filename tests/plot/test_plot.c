@@ -1,6 +1,6 @@
 // Tests of the figures and the report (plot/figures.c, plot/report.c) on sample
 // run folders simulated with the library (sample.c). Needs gnuplot on the PATH
-// except where a test takes it away. QWC_KEEP_TEST_DIR=1 keeps the folders.
+// except where a test takes it away. QWP_KEEP_TEST_DIR=1 keeps the folders.
 #define _XOPEN_SOURCE 700  // nftw
 #include <stdarg.h>
 #include <stddef.h>
@@ -16,7 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "plot.h"
+#include "quadwind/plot.h"
 #include "qwio_util.h"
 #include "png_check.h"
 #include "sample.h"
@@ -95,8 +95,8 @@ static void expect_figure_c(const char* dir, const char* name, int w, int h, int
   char png[1024], gp[1024], why[512];
   snprintf(png, sizeof png, "%s/figures/%s.png", dir, name);
   snprintf(gp, sizeof gp, "%s/figures/%s.gp", dir, name);
-  qwc_png_info info;
-  if (qwc_png_check(png, &info, why, sizeof why) != 0) fail_msg("%s", why);
+  qwp_png_info info;
+  if (qwp_png_check(png, &info, why, sizeof why) != 0) fail_msg("%s", why);
   if (info.width != w || info.height != h)
     fail_msg("%s is %dx%d, expected %dx%d", png, info.width, info.height, w, h);
   // curves are drawn in colour; axes, grid, text and the window shading are grey
@@ -120,7 +120,7 @@ static void expect_run_figures(const char* dir) { expect_run_figures_c(dir, 1); 
 static int setup(void** state) {
   (void)state;
   const char* tmp = getenv("TMPDIR");
-  snprintf(g_root, sizeof g_root, "%s/qwc_plot_XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+  snprintf(g_root, sizeof g_root, "%s/qwp_plot_XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
   if (!mkdtemp(g_root)) return -1;
   snprintf(g_hover, sizeof g_hover, "%s/hover_run", g_root);
   snprintf(g_track, sizeof g_track, "%s/track_run", g_root);
@@ -128,9 +128,9 @@ static int setup(void** state) {
   const char* p = getenv("PATH");
   snprintf(g_path0, sizeof g_path0, "%s", p ? p : "/usr/bin:/bin");
   char err[512];
-  if (qwc_sample_run(g_hover, "hover", "both", DUR, 1, err, sizeof err) != 0 ||
-      qwc_sample_run(g_track, "track", "both", DUR, 1, err, sizeof err) != 0 ||
-      qwc_sample_study(g_study, DUR, 7, err, sizeof err) != 0) {
+  if (qwp_sample_run(g_hover, "hover", "both", DUR, 1, err, sizeof err) != 0 ||
+      qwp_sample_run(g_track, "track", "both", DUR, 1, err, sizeof err) != 0 ||
+      qwp_sample_study(g_study, DUR, 7, err, sizeof err) != 0) {
     fprintf(stderr, "sample folders: %s\n", err);
     return -1;
   }
@@ -140,7 +140,7 @@ static int setup(void** state) {
 static int teardown(void** state) {
   (void)state;
   setenv("PATH", g_path0, 1);
-  if (getenv("QWC_KEEP_TEST_DIR")) fprintf(stderr, "kept %s\n", g_root);
+  if (getenv("QWP_KEEP_TEST_DIR")) fprintf(stderr, "kept %s\n", g_root);
   else rm_tree(g_root);
   return 0;
 }
@@ -150,16 +150,16 @@ static int teardown(void** state) {
 static void test_plot_hover_run(void** state) {
   (void)state;
   char err[1024] = "";
-  int rc = qwc_plot_run(g_hover, err, sizeof err);
-  if (rc != 0) fail_msg("qwc_plot_run: %d %s", rc, err);
+  int rc = qwp_plot_run(g_hover, err, sizeof err);
+  if (rc != 0) fail_msg("qwp_plot_run: %d %s", rc, err);
   expect_run_figures(g_hover);
 }
 
 static void test_plot_track_run(void** state) {
   (void)state;
   char err[1024] = "";
-  int rc = qwc_plot_run(g_track, err, sizeof err);
-  if (rc != 0) fail_msg("qwc_plot_run: %d %s", rc, err);
+  int rc = qwp_plot_run(g_track, err, sizeof err);
+  if (rc != 0) fail_msg("qwp_plot_run: %d %s", rc, err);
   expect_run_figures(g_track);
 }
 
@@ -167,7 +167,7 @@ static void test_plot_track_run(void** state) {
 static void test_scripts_stand_alone(void** state) {
   (void)state;
   char err[1024] = "";
-  assert_int_equal(qwc_plot_run(g_track, err, sizeof err), 0);
+  assert_int_equal(qwp_plot_run(g_track, err, sizeof err), 0);
   for (size_t i = 0; i < sizeof k_run / sizeof k_run[0]; i++) {
     char png[1024], cmd[2048];
     snprintf(png, sizeof png, "%s/figures/%s.png", g_track, k_run[i].name);
@@ -184,7 +184,7 @@ static void test_onset_from_summary(void** state) {
   (void)state;
   char dir[700], path[800], err[1024] = "";
   snprintf(dir, sizeof dir, "%s/onset_run", g_root);
-  assert_int_equal(qwc_sample_run(dir, "hover", "drag", DUR, 3, err, sizeof err), 0);
+  assert_int_equal(qwp_sample_run(dir, "hover", "drag", DUR, 3, err, sizeof err), 0);
   snprintf(path, sizeof path, "%s/summary.json", dir);
   char* js = slurp(path);
   assert_non_null(js);
@@ -192,7 +192,7 @@ static void test_onset_from_summary(void** state) {
   assert_non_null(k);
   memcpy(k, "\"wind_onset_s\": 7.00", 20);  // same length
   write_text(path, js);
-  assert_int_equal(qwc_plot_run(dir, err, sizeof err), 0);
+  assert_int_equal(qwp_plot_run(dir, err, sizeof err), 0);
   snprintf(path, sizeof path, "%s/figures/attitude.gp", dir);
   char* gp = slurp(path);
   assert_non_null(gp);
@@ -204,7 +204,7 @@ static void test_onset_from_summary(void** state) {
   snprintf(path, sizeof path, "%s/summary.json", dir);
   write_text(path, js);
   free(js);
-  assert_int_equal(qwc_plot_run(dir, err, sizeof err), 0);
+  assert_int_equal(qwp_plot_run(dir, err, sizeof err), 0);
   snprintf(path, sizeof path, "%s/figures/attitude.gp", dir);
   gp = slurp(path);
   assert_non_null(gp);
@@ -218,14 +218,14 @@ static void test_no_gnuplot(void** state) {
   snprintf(empty, sizeof empty, "%s/empty_bin", g_root);
   assert_int_equal(mkdir(empty, 0777), 0);
   setenv("PATH", empty, 1);
-  int rc = qwc_plot_run(g_hover, err, sizeof err);
-  int rs = qwc_plot_study(g_study, err + 512, sizeof err - 512);
+  int rc = qwp_plot_run(g_hover, err, sizeof err);
+  int rs = qwp_plot_study(g_study, err + 512, sizeof err - 512);
   setenv("PATH", g_path0, 1);
-  assert_int_equal(rc, QWC_PLOT_NO_GNUPLOT);
+  assert_int_equal(rc, QWP_PLOT_NO_GNUPLOT);
   assert_non_null(strstr(err, "gnuplot"));
   assert_non_null(strstr(err, "skipped"));
   assert_non_null(strstr(err, "apt-get install gnuplot-nox"));
-  assert_int_equal(rs, QWC_PLOT_NO_GNUPLOT);
+  assert_int_equal(rs, QWP_PLOT_NO_GNUPLOT);
   assert_non_null(strstr(err + 512, "apt-get install gnuplot-nox"));
   // the scripts are there to run later; no stale figures
   char p[800];
@@ -245,7 +245,7 @@ static void test_gnuplot_fails(void** state) {
   write_text(fake, "#!/bin/sh\necho 'line 3: fake gnuplot error' >&2\nexit 1\n");
   assert_int_equal(chmod(fake, 0755), 0);
   setenv("PATH", bin, 1);
-  int rc = qwc_plot_run(g_hover, err, sizeof err);
+  int rc = qwp_plot_run(g_hover, err, sizeof err);
   setenv("PATH", g_path0, 1);
   assert_int_equal(rc, -1);
   assert_non_null(strstr(err, "fake gnuplot error"));
@@ -257,7 +257,7 @@ static void test_bad_run_folders(void** state) {
   // no such folder
   snprintf(dir, sizeof dir, "%s/nothing_here", g_root);
   err[0] = '\0';
-  assert_int_equal(qwc_plot_run(dir, err, sizeof err), -1);
+  assert_int_equal(qwp_plot_run(dir, err, sizeof err), -1);
   assert_non_null(strstr(err, "summary.json"));
   // a column missing
   snprintf(dir, sizeof dir, "%s/bad_cols", g_root);
@@ -268,7 +268,7 @@ static void test_bad_run_folders(void** state) {
   snprintf(q, sizeof q, "%s/timeseries.csv", dir);
   write_text(q, "t_s,x_m\n0,0\n0.01,0\n");
   err[0] = '\0';
-  assert_int_equal(qwc_plot_run(dir, err, sizeof err), -1);
+  assert_int_equal(qwp_plot_run(dir, err, sizeof err), -1);
   assert_non_null(strstr(err, "no column y_m"));
   // the header only
   snprintf(p, sizeof p, "%s/timeseries.csv", g_hover);
@@ -278,15 +278,15 @@ static void test_bad_run_folders(void** state) {
   write_text(q, csv);
   free(csv);
   err[0] = '\0';
-  assert_int_equal(qwc_plot_run(dir, err, sizeof err), -1);
+  assert_int_equal(qwp_plot_run(dir, err, sizeof err), -1);
   assert_non_null(strstr(err, "nothing to plot"));
 }
 
 static void test_plot_study(void** state) {
   (void)state;
   char err[1024] = "";
-  int rc = qwc_plot_study(g_study, err, sizeof err);
-  if (rc != 0) fail_msg("qwc_plot_study: %d %s", rc, err);
+  int rc = qwp_plot_study(g_study, err, sizeof err);
+  if (rc != 0) fail_msg("qwp_plot_study: %d %s", rc, err);
   for (int s = 0; s < 2; s++)
     for (int c = 0; c < 4; c++) {
       char dir[800];
@@ -348,12 +348,12 @@ static int count(const char* text, const char* what) {
 static void test_report_links(void** state) {
   (void)state;
   char err[1024] = "", p[800];
-  assert_int_equal(qwc_plot_study(g_study, err, sizeof err), 0);
+  assert_int_equal(qwp_plot_study(g_study, err, sizeof err), 0);
   // take one figure away: the report must not show it
   snprintf(p, sizeof p, "%s/track/drag/figures/wind.png", g_study);
   assert_int_equal(remove(p), 0);
-  int rc = qwc_report_write(g_study, "0.1.0-test", err, sizeof err);
-  if (rc != 0) fail_msg("qwc_report_write: %s", err);
+  int rc = qwp_report_write(g_study, "0.1.0-test", err, sizeof err);
+  if (rc != 0) fail_msg("qwp_report_write: %s", err);
   snprintf(p, sizeof p, "%s/report.html", g_study);
   char* html = slurp(p);
   snprintf(p, sizeof p, "%s/report.md", g_study);
@@ -414,7 +414,7 @@ static void expect_close(double table, double summary, const char* what) {
 static void test_report_numbers(void** state) {
   (void)state;
   char err[1024] = "", p[800];
-  assert_int_equal(qwc_report_write(g_study, "9.8.7", err, sizeof err), 0);
+  assert_int_equal(qwp_report_write(g_study, "9.8.7", err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.html", g_study);
   char* html = slurp(p);
   snprintf(p, sizeof p, "%s/report.md", g_study);
@@ -518,8 +518,8 @@ static void test_report_without_figures(void** state) {
   (void)state;
   char dir[700], err[1024] = "", p[800];
   snprintf(dir, sizeof dir, "%s/study_nofig", g_root);
-  assert_int_equal(qwc_sample_study(dir, 11.0, 2, err, sizeof err), 0);
-  assert_int_equal(qwc_report_write(dir, "0.1.0", err, sizeof err), 0);
+  assert_int_equal(qwp_sample_study(dir, 11.0, 2, err, sizeof err), 0);
+  assert_int_equal(qwp_report_write(dir, "0.1.0", err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.html", dir);
   char* html = slurp(p);
   assert_non_null(html);
@@ -532,8 +532,8 @@ static void test_report_without_figures(void** state) {
 static void test_report_single_run(void** state) {
   (void)state;
   char err[1024] = "", p[800];
-  assert_int_equal(qwc_plot_run(g_hover, err, sizeof err), 0);
-  int rc = qwc_report_write(g_hover, "0.1.0", err, sizeof err);
+  assert_int_equal(qwp_plot_run(g_hover, err, sizeof err), 0);
+  int rc = qwp_report_write(g_hover, "0.1.0", err, sizeof err);
   if (rc != 0) fail_msg("%s", err);
   snprintf(p, sizeof p, "%s/report.html", g_hover);
   char* html = slurp(p);
@@ -546,7 +546,7 @@ static void test_report_single_run(void** state) {
   char dir[700];
   snprintf(dir, sizeof dir, "%s/empty_bin_r", g_root);
   assert_int_equal(mkdir(dir, 0777), 0);
-  assert_int_equal(qwc_report_write(dir, "0.1.0", err, sizeof err), -1);
+  assert_int_equal(qwp_report_write(dir, "0.1.0", err, sizeof err), -1);
 }
 
 // ---------------------------------------------------------------- campaign folders
@@ -599,7 +599,7 @@ static void test_plot_campaign(void** state) {
   char dir[700], err[1024] = "", p[1024];
   snprintf(dir, sizeof dir, "%s/campaign", g_root);
   make_campaign(dir);
-  if (qwc_plot_dir(dir, err, sizeof err) != 0) fail_msg("plot campaign: %s", err);
+  if (qwp_plot_dir(dir, err, sizeof err) != 0) fail_msg("plot campaign: %s", err);
   // each statistic (and the diverged share) against each swept parameter, and the histograms
   expect_figure(dir, "campaign_vs_wind_shear_v_ref", 1200, 310);
   expect_figure(dir, "campaign_vs_aero_case", 1200, 310);
@@ -631,7 +631,7 @@ static void test_plot_campaign(void** state) {
   assert_int_equal(total, 2);
   free(dat);
   // the campaign page shows them
-  if (qwc_report_write(dir, "9.8.7", err, sizeof err) != 0) fail_msg("report: %s", err);
+  if (qwp_report_write(dir, "9.8.7", err, sizeof err) != 0) fail_msg("report: %s", err);
   snprintf(p, sizeof p, "%s/report.html", dir);
   char* html = slurp(p);
   assert_non_null(html);
@@ -643,9 +643,9 @@ static void test_plot_campaign(void** state) {
   setenv("PATH", "/nonexistent", 1);
   snprintf(dir, sizeof dir, "%s/campaign_nognuplot", g_root);
   make_campaign(dir);
-  int rc = qwc_plot_dir(dir, err, sizeof err);
+  int rc = qwp_plot_dir(dir, err, sizeof err);
   setenv("PATH", g_path0, 1);
-  assert_int_equal(rc, QWC_PLOT_NO_GNUPLOT);
+  assert_int_equal(rc, QWP_PLOT_NO_GNUPLOT);
   assert_non_null(strstr(err, "gnuplot not found"));
   snprintf(p, sizeof p, "%s/figures/campaign_histograms.gp", dir);
   assert_true(exists(p));
@@ -656,8 +656,8 @@ static void test_none_min_span(void** state) {
   (void)state;
   char dir[700], err[1024] = "", p[1024];
   snprintf(dir, sizeof dir, "%s/none_run", g_root);
-  assert_int_equal(qwc_sample_run(dir, "hover", "none", DUR, 1, err, sizeof err), 0);
-  if (qwc_plot_run(dir, err, sizeof err) != 0) fail_msg("plot: %s", err);
+  assert_int_equal(qwp_sample_run(dir, "hover", "none", DUR, 1, err, sizeof err), 0);
+  if (qwp_plot_run(dir, err, sizeof err) != 0) fail_msg("plot: %s", err);
   expect_run_figures_c(dir, 0);
   snprintf(p, sizeof p, "%s/figures/position.gp", dir);
   char* gp = slurp(p);

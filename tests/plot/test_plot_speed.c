@@ -2,7 +2,7 @@
 // overlays) must take under 5 s (issue 5). Passes if the wall time is under
 // the budget, or, on a machine busy with other work, if the gnuplot CPU time
 // spread over the processors used is under 80 % of it (printed either way).
-// QWC_PLOT_BUDGET_S changes the budget.
+// QWP_PLOT_BUDGET_S changes the budget.
 #define _XOPEN_SOURCE 700  // nftw
 #include <stdarg.h>
 #include <stddef.h>
@@ -17,7 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "plot.h"
+#include "quadwind/plot.h"
 #include "png_check.h"
 #include "sample.h"
 
@@ -46,12 +46,12 @@ static void test_study_speed(void** state) {
   (void)state;
   char study[600], err[1024] = "";
   snprintf(study, sizeof study, "%s/study", g_root);
-  assert_int_equal(qwc_sample_study(study, 60.0, 1, err, sizeof err), 0);
+  assert_int_equal(qwp_sample_study(study, 60.0, 1, err, sizeof err), 0);
   double c0 = child_cpu(), t0 = now();
-  int rc = qwc_plot_study(study, err, sizeof err);
+  int rc = qwp_plot_study(study, err, sizeof err);
   double dt = now() - t0, cpu = child_cpu() - c0;
-  if (rc != 0) fail_msg("qwc_plot_study: %s", err);
-  const char* b = getenv("QWC_PLOT_BUDGET_S");
+  if (rc != 0) fail_msg("qwp_plot_study: %s", err);
+  const char* b = getenv("QWP_PLOT_BUDGET_S");
   double budget = b ? atof(b) : 5.0;
   long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
   double par = ncpu < 1 ? 1.0 : ncpu > 8 ? 8.0 : (double)ncpu;  // as plot.c runs them
@@ -63,18 +63,18 @@ static void test_study_speed(void** state) {
   if (dt >= budget) fprintf(stderr, "wall time over budget: the machine is busy\n");
   // and it drew them: one full-length figure checked
   char png[700], why[512];
-  qwc_png_info info;
+  qwp_png_info info;
   snprintf(png, sizeof png, "%s/hover/both/figures/attitude.png", study);
-  if (qwc_png_check(png, &info, why, sizeof why) != 0) fail_msg("%s", why);
+  if (qwp_png_check(png, &info, why, sizeof why) != 0) fail_msg("%s", why);
   assert_true(info.colourful > 400);
 }
 
 int main(void) {
   const char* tmp = getenv("TMPDIR");
-  snprintf(g_root, sizeof g_root, "%s/qwc_speed_XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+  snprintf(g_root, sizeof g_root, "%s/qwp_speed_XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
   if (!mkdtemp(g_root)) return 1;
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_study_speed)};
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
-  if (!getenv("QWC_KEEP_TEST_DIR")) nftw(g_root, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+  if (!getenv("QWP_KEEP_TEST_DIR")) nftw(g_root, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
   return rc;
 }

@@ -13,7 +13,7 @@
 
 #include <cmocka.h>
 
-#include "viewer.h"
+#include "quadwind/viewer.h"
 
 static const char* const k_cols =
     "t_s,x_m,y_m,z_m,x_cmd_m,y_cmd_m,z_cmd_m,roll_deg,pitch_deg,yaw_deg,roll_cmd_deg,"

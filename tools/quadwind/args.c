@@ -10,9 +10,9 @@
 #include "cmd.h"
 #include "qwio_util.h"
 
-int qwc_is_help(const char* a) { return !strcmp(a, "--help") || !strcmp(a, "-h"); }
+int qwt_is_help(const char* a) { return !strcmp(a, "--help") || !strcmp(a, "-h"); }
 
-int qwc_parse_seed(const char* s, uint64_t* out) {
+int qwt_parse_seed(const char* s, uint64_t* out) {
   char* end = NULL;
   errno = 0;
   if (!s || !*s || *s == '-') return -1;
@@ -24,7 +24,7 @@ int qwc_parse_seed(const char* s, uint64_t* out) {
 
 static int quiet;  // no messages (the MPI ranks other than 0)
 
-void qwc_args_quiet(int q) { quiet = q; }
+void qwt_args_quiet(int q) { quiet = q; }
 
 #define SAY(...) (quiet ? (void)0 : (void)fprintf(stderr, __VA_ARGS__))
 
@@ -104,11 +104,11 @@ static int parse_vec3(const char* s, double v[3]) {
 }
 
 // the value of option o; 0, or -1 if it is not valid
-static int take(qwc_args* a, int o, const char* val) {
+static int take(qwt_args* a, int o, const char* val) {
   double x;
   switch (k_opts[o].kind) {
     case V_SEED:
-      if (qwc_parse_seed(val, &a->seed)) return -1;
+      if (qwt_parse_seed(val, &a->seed)) return -1;
       a->has_seed = 1;
       return 0;
     case V_JOBS: {
@@ -141,7 +141,7 @@ static int take(qwc_args* a, int o, const char* val) {
   }
   switch (o) {
     case O_SET:
-      if (a->n_sets >= QWC_MAX_SETS) return -1;
+      if (a->n_sets >= QWT_MAX_SETS) return -1;
       a->sets[a->n_sets++] = val;
       return 0;
     case O_OUT: a->out = val; return *val ? 0 : -1;
@@ -155,7 +155,7 @@ static int take(qwc_args* a, int o, const char* val) {
   }
 }
 
-static void flag(qwc_args* a, int o) {
+static void flag(qwt_args* a, int o) {
   switch (o) {
     case O_NO_PLOTS: a->no_plots = 1; break;
     case O_RESUME: a->resume = 1; break;
@@ -185,10 +185,10 @@ static void unknown_option(const char* cmd, const char* allowed, const char* nam
 }
 
 // returns 0, 1 for --help, -1 after a message
-static int parse(int argc, char** argv, const char* cmd, const char* allowed, qwc_args* a) {
+static int parse(int argc, char** argv, const char* cmd, const char* allowed, qwt_args* a) {
   for (int i = 2; i < argc; i++) {
     const char* s = argv[i];
-    if (qwc_is_help(s)) return 1;
+    if (qwt_is_help(s)) return 1;
     if (s[0] != '-' || !strcmp(s, "-")) {
       // the positional argument: FILE (or DIR)
       if (a->file || !(allows(allowed, "FILE") || allows(allowed, "DIR"))) {
@@ -230,7 +230,7 @@ static int parse(int argc, char** argv, const char* cmd, const char* allowed, qw
     }
     if (take(a, o, val)) {
       if (o == O_SET)
-        SAY("quadwind %s: more than %d --set options\n", cmd, QWC_MAX_SETS);
+        SAY("quadwind %s: more than %d --set options\n", cmd, QWT_MAX_SETS);
       else if (o == O_SEED)
         SAY("quadwind %s: --seed '%s' is not a non-negative integer\n", cmd, val);
       else
@@ -241,8 +241,8 @@ static int parse(int argc, char** argv, const char* cmd, const char* allowed, qw
   return 0;
 }
 
-int qwc_args_get(int argc, char** argv, const char* cmd, const char* allowed, const char* usage,
-                 const char* out, qwc_args* a) {
+int qwt_args_get(int argc, char** argv, const char* cmd, const char* allowed, const char* usage,
+                 const char* out, qwt_args* a) {
   memset(a, 0, sizeof *a);
   a->seed = 1;
   a->out = out;
@@ -258,7 +258,7 @@ int qwc_args_get(int argc, char** argv, const char* cmd, const char* allowed, co
 
 // ---------------------------------------------------------------- the model
 
-int qwc_model_begin(const qwc_args* a, const char* cmd, qw_model* m, qwio_origin* o) {
+int qwt_model_begin(const qwt_args* a, const char* cmd, qw_model* m, qwio_origin* o) {
   char err[1024];
   *m = qw_model_default();
   if (a->preset) {
@@ -286,11 +286,11 @@ int qwc_model_begin(const qwc_args* a, const char* cmd, qw_model* m, qwio_origin
   return 0;
 }
 
-int qwc_model_build(const qwc_args* a, const char* cmd, qw_model* m) {
+int qwt_model_build(const qwt_args* a, const char* cmd, qw_model* m) {
   char err[1024];
   qwio_origin* o = calloc(1, sizeof *o);
   if (!o) return -1;
-  int rc = qwc_model_begin(a, cmd, m, o);
+  int rc = qwt_model_begin(a, cmd, m, o);
   if (rc == 0 && qwio_compile(m, o, err, sizeof err)) {
     fprintf(stderr, "quadwind %s: %s\n", cmd, err);
     rc = -1;
@@ -301,14 +301,14 @@ int qwc_model_build(const qwc_args* a, const char* cmd, qw_model* m) {
 
 // ---------------------------------------------------------------- the output size
 
-int qwc_output_check(const qw_model* m, const char* cmd, int say) {
+int qwt_output_check(const qw_model* m, const char* cmd, int say) {
   char err[1024];
   if (qwio_check_output(m, err, sizeof err)) {
     fprintf(stderr, "quadwind %s: %s\n", cmd, err);
     return -1;
   }
   double b = qwio_series_bytes(m);
-  if (say && b > QWC_NOTICE_BYTES)
+  if (say && b > QWT_NOTICE_BYTES)
     fprintf(stderr, "quadwind %s: timeseries.csv will take up to %.3g GB (scenario.log_rate = "
             "%g Hz over scenario.duration = %g s)\n", cmd, b / 1e9, m->scenario.log_rate,
             m->scenario.duration);

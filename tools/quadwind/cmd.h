@@ -1,6 +1,6 @@
 // quadwind, the command-line tool: one file per command (cmd_*.c), each a thin
 // layer over the libraries (io, campaign, plot); main.c dispatches. To add a
-// command: write cmd_NAME.c with its usage text and int qwc_cmd_NAME(int argc,
+// command: write cmd_NAME.c with its usage text and int qwt_cmd_NAME(int argc,
 // char** argv), declare it here, add a line to main.c's table and the file to
 // tools/quadwind/CMakeLists.txt (docs/architecture.md).
 #ifndef QUADWIND_TOOL_CMD_H
@@ -12,32 +12,32 @@
 
 // every command: argv[1] is its name; returns the process exit code
 // (0 success, 2 bad input or usage, 3 the simulation diverged; sweep: see its help)
-int qwc_cmd_run(int argc, char** argv);
-int qwc_cmd_paper(int argc, char** argv);
-int qwc_cmd_plot(int argc, char** argv);
-int qwc_cmd_check(int argc, char** argv);
-int qwc_cmd_sweep(int argc, char** argv);
-int qwc_cmd_wind(int argc, char** argv);
-int qwc_cmd_params(int argc, char** argv);
+int qwt_cmd_run(int argc, char** argv);
+int qwt_cmd_paper(int argc, char** argv);
+int qwt_cmd_plot(int argc, char** argv);
+int qwt_cmd_check(int argc, char** argv);
+int qwt_cmd_sweep(int argc, char** argv);
+int qwt_cmd_wind(int argc, char** argv);
+int qwt_cmd_params(int argc, char** argv);
 
 // ---------------------------------------------------------------- shared options (args.c)
 
-#define QWC_MAX_SETS 256
+#define QWT_MAX_SETS 256
 
 // above this, run and paper say on stderr how large timeseries.csv will be
 // before writing it (docs/cli.md; the limit that refuses is QWIO_MAX_OUTPUT_DEFAULT)
-#define QWC_NOTICE_BYTES 1e8
+#define QWT_NOTICE_BYTES 1e8
 
 // the options of run, and of check, which validates what run would fly
-#define QWC_RUN_OPTS "FILE --set --seed --out --preset --case --max-output"
+#define QWT_RUN_OPTS "FILE --set --seed --out --preset --case --max-output"
 
 // every command's options (args.c, docs/cli.md); each command takes some of them
-typedef struct qwc_args {
+typedef struct qwt_args {
   const char* file;        // FILE (DIR for plot)
   const char* out;         // --out DIR
   const char* preset;      // --preset hover|track
   const char* aero_case;   // --case
-  const char* sets[QWC_MAX_SETS];  // --set KEY=VALUE, in order
+  const char* sets[QWT_MAX_SETS];  // --set KEY=VALUE, in order
   int n_sets;
   uint64_t seed;           // --seed (1 by default)
   int has_seed;
@@ -51,13 +51,13 @@ typedef struct qwc_args {
   double duration, dt, rate;  // wind --duration, --dt, --rate (-1: not given)
   double at[3], vel[3];    // wind --at, --vel
   int has_at, has_vel;
-} qwc_args;
+} qwt_args;
 
 // 1 for --help or -h
-int qwc_is_help(const char* a);
+int qwt_is_help(const char* a);
 
 // a non-negative decimal integer; 0, or -1
-int qwc_parse_seed(const char* s, uint64_t* out);
+int qwt_parse_seed(const char* s, uint64_t* out);
 
 // the options of command cmd from argv[2...]: those named in allowed (e.g.
 // "FILE --set --seed"; FILE or DIR: one positional argument), seed 1 and out by
@@ -65,22 +65,22 @@ int qwc_parse_seed(const char* s, uint64_t* out);
 // a second positional argument is an error (with "did you mean" for a
 // misspelt option). Returns -1 to go on, else the exit code (0 after printing
 // usage for --help, 2 after a message).
-int qwc_args_get(int argc, char** argv, const char* cmd, const char* allowed, const char* usage,
-                 const char* out, qwc_args* a);
+int qwt_args_get(int argc, char** argv, const char* cmd, const char* allowed, const char* usage,
+                 const char* out, qwt_args* a);
 
-// non-zero: qwc_args_get prints nothing (the MPI ranks other than 0)
-void qwc_args_quiet(int q);
+// non-zero: qwt_args_get prints nothing (the MPI ranks other than 0)
+void qwt_args_quiet(int q);
 
 // the model of the options, not compiled: defaults, preset, file, case, --set
 // (o records where each key was set). 0, or -1 after a message on stderr.
-int qwc_model_begin(const qwc_args* a, const char* cmd, qw_model* m, qwio_origin* o);
+int qwt_model_begin(const qwt_args* a, const char* cmd, qw_model* m, qwio_origin* o);
 
-// qwc_model_begin and qwio_compile; 0, or -1 after a message on stderr
-int qwc_model_build(const qwc_args* a, const char* cmd, qw_model* m);
+// qwt_model_begin and qwio_compile; 0, or -1 after a message on stderr
+int qwt_model_build(const qwt_args* a, const char* cmd, qw_model* m);
 
 // the time series of m within the output limit (--max-output, QUADWIND_MAX_OUTPUT,
-// 1 GB): 0, with a note on stderr above QWC_NOTICE_BYTES if say; or -1 after a message
-int qwc_output_check(const qw_model* m, const char* cmd, int say);
+// 1 GB): 0, with a note on stderr above QWT_NOTICE_BYTES if say; or -1 after a message
+int qwt_output_check(const qw_model* m, const char* cmd, int say);
 
 
 #endif

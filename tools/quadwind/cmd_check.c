@@ -14,12 +14,12 @@ static const char* const usage_check =
     "the time series against the output limit. Prints 'ok' or the first problem\n"
     "(file:line: key: message) and exits 2. Writes nothing.\n";
 
-int qwc_cmd_check(int argc, char** argv) {
-  qwc_args a;
-  int rc = qwc_args_get(argc, argv, "check", QWC_RUN_OPTS, usage_check, "results/run", &a);
+int qwt_cmd_check(int argc, char** argv) {
+  qwt_args a;
+  int rc = qwt_args_get(argc, argv, "check", QWT_RUN_OPTS, usage_check, "results/run", &a);
   if (rc >= 0) return rc;
   qw_model m;
-  if (qwc_model_build(&a, "check", &m) || qwc_output_check(&m, "check", 0)) return 2;
+  if (qwt_model_build(&a, "check", &m) || qwt_output_check(&m, "check", 0)) return 2;
   printf("ok\n");
   return 0;
 }

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "cmd.h"
-#include "plot.h"
+#include "quadwind/plot.h"
 #include "qwio_util.h"
 
 static const char* const usage_paper =
@@ -26,8 +26,8 @@ static const char* const usage_paper =
     "  --max-output SIZE refuse runs whose time series is larger (as quadwind run)\n";
 
 // the study's folders, in the order of the plot library's figures
-static const char* const* const cases = qwc_study_cases;
-static const char* const* const scenarios = qwc_study_scenarios;
+static const char* const* const cases = qwp_study_cases;
+static const char* const* const scenarios = qwp_study_scenarios;
 
 // the paper's figures: hover, flapping and drag together
 static const double paper_std[3] = {0.0241, 0.0508, 0.0011};
@@ -114,7 +114,7 @@ static int fly_case(const study* st, int s, int k, row* w, char* err, size_t err
   // the case is what this run is about: --set cannot change it
   qw_aero_set_case(&m.aero, cases[k]);
   if (qwio_compile(&m, &orig, err, err_sz)) return -1;
-  if (s == 0 && k == 0 && qwc_output_check(&m, "paper", 1)) return -2;  // said already
+  if (s == 0 && k == 0 && qwt_output_check(&m, "paper", 1)) return -2;  // said already
   char dir[1100];
   snprintf(dir, sizeof dir, "%s/%s/%s", st->out_dir, scenarios[s], cases[k]);
   qwio_result r;
@@ -134,24 +134,24 @@ static int fly_case(const study* st, int s, int k, row* w, char* err, size_t err
 static int figures_and_report(const char* dir, int plots) {
   char err[1024];
   if (plots) {
-    int pr = qwc_plot_study(dir, err, sizeof err);
-    if (pr == QWC_PLOT_NO_GNUPLOT)
+    int pr = qwp_plot_study(dir, err, sizeof err);
+    if (pr == QWP_PLOT_NO_GNUPLOT)
       fprintf(stderr, "quadwind paper: %s\n", err);
     else if (pr != 0) {
       fprintf(stderr, "quadwind paper: figures: %s\n", err);
       return 2;
     }
   }
-  if (qwc_report_write(dir, QW_VERSION_STRING, err, sizeof err)) {
+  if (qwp_report_write(dir, QW_VERSION_STRING, err, sizeof err)) {
     fprintf(stderr, "quadwind paper: report: %s\n", err);
     return 2;
   }
   return 0;
 }
 
-int qwc_cmd_paper(int argc, char** argv) {
-  qwc_args a;
-  int rc = qwc_args_get(argc, argv, "paper", "--set --seed --out --no-plots --max-output", usage_paper,
+int qwt_cmd_paper(int argc, char** argv) {
+  qwt_args a;
+  int rc = qwt_args_get(argc, argv, "paper", "--set --seed --out --no-plots --max-output", usage_paper,
                         "results/paper", &a);
   if (rc >= 0) return rc;
   study st = {a.out, a.seed, a.sets, a.n_sets};

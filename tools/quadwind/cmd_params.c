@@ -15,13 +15,13 @@ static const char* const usage_params =
     "defaults, or the model FILE and the options give (as quadwind run would fly it).\n"
     "  --json   the same as JSON, as a run's model.json (docs/output.md)\n";
 
-int qwc_cmd_params(int argc, char** argv) {
-  qwc_args a;
-  int rc = qwc_args_get(argc, argv, "params", "FILE --set --preset --case --json", usage_params,
+int qwt_cmd_params(int argc, char** argv) {
+  qwt_args a;
+  int rc = qwt_args_get(argc, argv, "params", "FILE --set --preset --case --json", usage_params,
                         NULL, &a);
   if (rc >= 0) return rc;
   qw_model m;
-  if (qwc_model_build(&a, "params", &m)) return 2;
+  if (qwt_model_build(&a, "params", &m)) return 2;
   if (a.json) return qwio_write_model_json(stdout, &m) ? 2 : 0;
   int n;
   const qw_param* t = qw_params(&n);

@@ -2,7 +2,7 @@
 #include <stdio.h>
 
 #include "cmd.h"
-#include "plot.h"
+#include "quadwind/plot.h"
 
 static const char* const usage_plot =
     "usage: quadwind plot DIR\n"
@@ -12,9 +12,9 @@ static const char* const usage_plot =
     "figure beside it, and writes DIR/report.html and DIR/report.md. Needs gnuplot\n"
     "(apt-get install gnuplot-nox). docs/figures.md describes the figures.\n";
 
-int qwc_cmd_plot(int argc, char** argv) {
-  qwc_args a;
-  int rc = qwc_args_get(argc, argv, "plot", "DIR", usage_plot, NULL, &a);
+int qwt_cmd_plot(int argc, char** argv) {
+  qwt_args a;
+  int rc = qwt_args_get(argc, argv, "plot", "DIR", usage_plot, NULL, &a);
   if (rc >= 0) return rc;
   if (!a.file) {
     fprintf(stderr, "quadwind plot: one run, study or campaign folder is needed (see quadwind help plot)\n");
@@ -22,12 +22,12 @@ int qwc_cmd_plot(int argc, char** argv) {
   }
   const char* dir = a.file;
   char err[1024];
-  rc = qwc_plot_dir(dir, err, sizeof err);
+  rc = qwp_plot_dir(dir, err, sizeof err);
   if (rc != 0) {
     fprintf(stderr, "quadwind plot: %s\n", err);
     return 2;
   }
-  if (qwc_report_write(dir, QW_VERSION_STRING, err, sizeof err)) {
+  if (qwp_report_write(dir, QW_VERSION_STRING, err, sizeof err)) {
     fprintf(stderr, "quadwind plot: report: %s\n", err);
     return 2;
   }

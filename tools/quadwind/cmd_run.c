@@ -20,13 +20,13 @@ static const char* const usage_run =
     "                    limit; default 1G, or QUADWIND_MAX_OUTPUT)\n"
     "Every option also as --opt=value; docs/cli.md describes them all.\n";
 
-int qwc_cmd_run(int argc, char** argv) {
-  qwc_args a;
-  int rc = qwc_args_get(argc, argv, "run", QWC_RUN_OPTS, usage_run,
+int qwt_cmd_run(int argc, char** argv) {
+  qwt_args a;
+  int rc = qwt_args_get(argc, argv, "run", QWT_RUN_OPTS, usage_run,
                         "results/run", &a);
   if (rc >= 0) return rc;
   qw_model m;
-  if (qwc_model_build(&a, "run", &m) || qwc_output_check(&m, "run", 1)) return 2;
+  if (qwt_model_build(&a, "run", &m) || qwt_output_check(&m, "run", 1)) return 2;
   char err[1024];
   qwio_result r;
   if (qwio_run(&m, a.seed, a.out, &r, err, sizeof err)) {

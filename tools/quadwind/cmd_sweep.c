@@ -12,7 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "campaign.h"
+#include "quadwind/campaign.h"
 #include "cmd.h"
 #include "qwio_util.h"
 
@@ -48,11 +48,11 @@ static atomic_int g_stop;
 static void on_signal(int sig) { atomic_store(&g_stop, sig); }
 
 // the options (args.c), FILE required
-static int parse_opts(int argc, char** argv, qwc_args* o, int say) {
-  qwc_args_quiet(!say);
-  int rc = qwc_args_get(argc, argv, "sweep", "FILE --set --jobs --out --resume --force --dry-run --format",
+static int parse_opts(int argc, char** argv, qwt_args* o, int say) {
+  qwt_args_quiet(!say);
+  int rc = qwt_args_get(argc, argv, "sweep", "FILE --set --jobs --out --resume --force --dry-run --format",
                         usage_sweep, NULL, o);
-  qwc_args_quiet(0);
+  qwt_args_quiet(0);
   if (rc >= 0) return rc == 0 ? 1 : -1;
   if (!o->file) {
     if (say) fprintf(stderr, "quadwind sweep: a campaign FILE is needed (see quadwind help sweep)\n");
@@ -161,7 +161,7 @@ static int fly(ui* u, int jobs, int* sig, double* wall, char* err, size_t err_sz
 }
 
 // rank 0 after the flights: the files and the closing message; the exit code
-static int finish(ui* u, const qwc_args* o, const qwc_mpi* mp, int jobs, int rc, int sig, double wall,
+static int finish(ui* u, const qwt_args* o, const qwc_mpi* mp, int jobs, int rc, int sig, double wall,
                   char* err, size_t err_sz) {
   qwc_results* k = &u->res;
   const qwc_campaign* c = k->c;
@@ -230,7 +230,7 @@ static int mpi_missing(const qwc_mpi* mp) {
 
 static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   int root = mp->rank == 0;
-  qwc_args o;
+  qwt_args o;
   int pr = parse_opts(argc, argv, &o, root);
   if (pr) return pr > 0 ? 0 : 2;
   if (mpi_missing(mp)) return 2;
@@ -299,7 +299,7 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   return code;
 }
 
-int qwc_cmd_sweep(int argc, char** argv) {
+int qwt_cmd_sweep(int argc, char** argv) {
   qwc_mpi mp;
   qwc_mpi_begin(&argc, &argv, &mp);
   int rc = sweep_main(argc, argv, &mp);

@@ -158,11 +158,11 @@ static qwio_wind_path as_wind_path(const path* p) {
 // ---------------------------------------------------------------- options
 
 // the options (args.c); o->path_file, duration, dt, rate, at, vel as given
-typedef qwc_args wind_opts;
+typedef qwt_args wind_opts;
 
 // 0 to go on, or 1 with *rc the exit code (usage printed, or a message)
 static int parse_opts(int argc, char** argv, wind_opts* o, int* rc) {
-  *rc = qwc_args_get(argc, argv, "wind",
+  *rc = qwt_args_get(argc, argv, "wind",
                      "FILE --set --seed --duration --dt --rate --at --vel --path --preset --out",
                      usage, "results", o);
   if (*rc >= 0) return 1;
@@ -210,7 +210,7 @@ static int build(const wind_opts* o, qw_model* m, path* p) {
   qwio_origin* org = calloc(1, sizeof *org);
   if (!org) return -1;
   int rc = -1;
-  if (qwc_model_begin(o, "wind", m, org)) goto done;
+  if (qwt_model_begin(o, "wind", m, org)) goto done;
   if (o->path_file && path_load(o->path_file, p, err, sizeof err)) {
     fprintf(stderr, "quadwind wind: %s\n", err);
     goto done;
@@ -294,7 +294,7 @@ static int close_out(FILE* f, const char* out) {
   return -1;
 }
 
-int qwc_cmd_wind(int argc, char** argv) {
+int qwt_cmd_wind(int argc, char** argv) {
   wind_opts o;
   int rc;
   if (parse_opts(argc, argv, &o, &rc)) return rc;

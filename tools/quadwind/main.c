@@ -33,9 +33,9 @@ static const struct {
   const char* name;
   int (*run)(int argc, char** argv);
 } k_commands[] = {
-    {"run", qwc_cmd_run},     {"paper", qwc_cmd_paper}, {"check", qwc_cmd_check},
-    {"plot", qwc_cmd_plot},   {"sweep", qwc_cmd_sweep}, {"wind", qwc_cmd_wind},
-    {"params", qwc_cmd_params},
+    {"run", qwt_cmd_run},     {"paper", qwt_cmd_paper}, {"check", qwt_cmd_check},
+    {"plot", qwt_cmd_plot},   {"sweep", qwt_cmd_sweep}, {"wind", qwt_cmd_wind},
+    {"params", qwt_cmd_params},
 };
 
 // a closed standard stream gets /dev/null opened read-only in its place: no
@@ -68,7 +68,7 @@ static int unknown_command(const char* c) {
 }
 
 static int dispatch(int argc, char** argv) {
-  if (argc < 2 || qwc_is_help(argv[1])) {
+  if (argc < 2 || qwt_is_help(argv[1])) {
     printf(usage_main, QW_VERSION_STRING);
     return argc < 2 ? 2 : 0;
   }

@@ -2,7 +2,7 @@
 #ifndef QUADWIND_CAMPAIGN_INTERNAL_H
 #define QUADWIND_CAMPAIGN_INTERNAL_H
 
-#include "campaign.h"
+#include "quadwind/campaign.h"
 #include "qwio_util.h"
 
 // one value of a sweep
