@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Static analysis: cppcheck and clang-tidy with the checked-in configuration
-# (.cppcheck-suppressions, .clang-tidy); any finding fails.
+# (.cppcheck-suppressions, .clang-tidy), and the length of functions
+# (scripts/long_functions.py); any finding fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 srcs=(src io campaign plot tools examples bench)
@@ -8,6 +9,10 @@ cppcheck --enable=warning,performance,portability --std=c11 --inline-suppr --qui
   --error-exitcode=1 --suppressions-list=.cppcheck-suppressions -D__GNUC__ \
   -Iinclude -Isrc -Iio -Icampaign/include -Icampaign -Iplot/include -Iplot -Itools/quadwind "${srcs[@]}"
 echo "cppcheck: no findings"
+# no function over 80 lines in io, campaign, plot and the tool (campaign/exec*.c not yet:
+# its worker is 109 lines)
+python3 scripts/long_functions.py 80 $(find io campaign plot tools -name '*.[ch]' | sort | grep -v '^campaign/exec')
+echo "long functions: none over 80 lines"
 B=${BUILD_LINT:-build-lint}
 # MPI on when OpenMPI is installed, so that campaign/exec_mpi.c is checked too
 mpi=OFF; command -v mpicc >/dev/null && mpi=ON
