@@ -228,8 +228,11 @@ int qwio_json_text(const json_t* root, const char* path, char* out, size_t out_s
   const json_t* x = qwio_json_at(root, path);
   if (!x || out_sz == 0) return -1;
   if (json_is_string(x)) return qwio_json_string(root, path, out, out_sz);
-  // the files' numbers have at most 9 digits but the seeds (integers)
-  char* s = json_dumps(x, JSON_ENCODE_ANY | JSON_REAL_PRECISION(9));
+  // the files' reals have 9 digits; an integer past jansson's (a seed above 2^63 - 1,
+  // read as a real) at 17, not to be taken for a rounded 9-digit number
+  double v = json_is_real(x) ? fabs(json_real_value(x)) : 0.0;
+  int digits = v >= 9007199254740992.0 && v == floor(v) ? 17 : 9;
+  char* s = json_dumps(x, JSON_ENCODE_ANY | JSON_REAL_PRECISION(digits));
   if (!s) return -1;
   snprintf(out, out_sz, "%s", s);
   free(s);

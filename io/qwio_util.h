@@ -176,7 +176,8 @@ int qwio_json_number(const json_t* root, const char* path, double* v);
 // 0 and the string; else -1
 int qwio_json_string(const json_t* root, const char* path, char* out, size_t out_sz);
 // 0 and the value as text: a string without its quotes, else jansson's text (a
-// real at 9 digits, as the files write them: 20.0, [20.0, 60.0], true, null); else -1
+// real at 9 digits, as the files write them: 20.0, [20.0, 60.0], true, null; an
+// integer above 2^63 - 1, read as a real, at 17: 1.8446744073709552e19); else -1
 int qwio_json_text(const json_t* root, const char* path, char* out, size_t out_sz);
 
 // ---------------------------------------------------------------- CSV (io/csv.c)

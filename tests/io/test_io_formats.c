@@ -219,6 +219,8 @@ static void test_reader(void** state) {
   assert_true(v == 2.5);
   assert_int_equal(qwio_json_number(js, "seed", &v), 0);
   assert_true(v == 18446744073709551616.0);
+  assert_int_equal(qwio_json_text(js, "seed", t, sizeof t), 0);
+  assert_string_equal(t, "1.8446744073709552e19");  // a real's text, not a 9-digit one
   json_decref(js);
 }
 
