@@ -399,6 +399,17 @@ EOF2
   done
   [ "$got"$'\n' = "$want" ] || fail "runs.csv divergence columns: $got"
   grep -q unknown ref/runs.csv && fail "runs.csv names a code 'unknown'"
+  # runs that end before the statistics window (0.5 s; all but none's and nonfinite's):
+  # every statistic empty, standard deviations too, never 0
+  "$PY" - ref/runs.csv <<'EOF2' || fail "statistics of runs without samples: not empty"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1], newline="")))
+stats = [k for k in rows[0] if k.startswith(("position_", "max_", "attitude_"))]
+bad = [(r["run"], k, r[k]) for r in rows if r["point"] in "12346" for k in stats if r[k] != ""]
+bad += [(r["run"], k, r[k]) for r in rows if r["point"] == "0" for k in stats if r[k] == ""]
+print(bad[:5])
+sys.exit(1 if bad or len(stats) != 13 else 0)
+EOF2
   # runs.h5 holds the same codes, value by value
   h5csv ref ref
   # --resume reads every code back: runs.csv (and runs.h5) without a checkpoint or the
