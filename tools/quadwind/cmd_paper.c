@@ -119,10 +119,12 @@ static int fly_case(const study* st, int s, int k, row* w, char* err, size_t err
   snprintf(dir, sizeof dir, "%s/%s/%s", st->out_dir, scenarios[s], cases[k]);
   qwio_result r;
   if (qwio_run(&m, st->seed, dir, &r, err, err_sz)) return -1;
-  for (int i = 0; i < 3; i++) w->std[i] = qw_stat_std(&r.stats.pos_err[i]);
-  w->roll_std = qw_stat_std(&r.stats.euler[0]) * QWIO_DEG;
-  w->pitch_std = qw_stat_std(&r.stats.euler[1]) * QWIO_DEG;
-  w->max_err = r.stats.err_norm.n > 0 ? r.stats.err_norm.max : NAN;
+  qwio_summary_field f[QWIO_SUMMARY_FIELDS];  // summary.json's numbers
+  qwio_summary(&m, st->seed, &r, f);
+  for (int i = 0; i < 3; i++) w->std[i] = f[QWIO_SUMMARY_POS_STD].v[i];
+  w->roll_std = f[QWIO_SUMMARY_ATT_STD].v[0];
+  w->pitch_std = f[QWIO_SUMMARY_ATT_STD].v[1];
+  w->max_err = f[QWIO_SUMMARY_MAX_ERROR].v[0];
   w->diverged = r.diverged != 0;
   if (r.diverged)
     fprintf(stderr, "quadwind paper: %s/%s diverged at t = %.3f s: %s; %s\n", scenarios[s],

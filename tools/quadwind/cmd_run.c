@@ -44,11 +44,13 @@ int qwt_cmd_run(int argc, char** argv) {
       fprintf(stderr, "quadwind run: the time series up to then is in %s/timeseries.csv\n", a.out);
     return 3;
   }
+  qwio_summary_field f[QWIO_SUMMARY_FIELDS];  // summary.json's numbers
+  qwio_summary(&m, a.seed, &r, f);
+  const double* std = f[QWIO_SUMMARY_POS_STD].v;
   printf("%s, case %s, seed %llu: %.0f s in %.3f s; position std x %.4f y %.4f z %.5f m, "
          "pitch std %.4f deg\nresults in %s/\n",
          qwio_scenario_name(&m), qw_aero_case_name(&m.aero), (unsigned long long)a.seed,
-         m.scenario.duration, r.wall_s, qw_stat_std(&r.stats.pos_err[0]),
-         qw_stat_std(&r.stats.pos_err[1]), qw_stat_std(&r.stats.pos_err[2]),
-         qw_stat_std(&r.stats.euler[1]) * QWIO_DEG, a.out);
+         m.scenario.duration, r.wall_s, std[0], std[1], std[2], f[QWIO_SUMMARY_ATT_STD].v[1],
+         a.out);
   return 0;
 }
