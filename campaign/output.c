@@ -152,9 +152,10 @@ int qwc_campaign_parse_row(const qwc_campaign* c, const char* const* f, int n, q
   memset(r, 0, sizeof *r);
   // run,point,seed_index,seed,values...,diverged,divergence,divergence_time_s,stats...
   const int tail = 4 + c->naxes;
+  if (n != tail + 3 + c->nsel) return -1;
   char* end = NULL;
-  long long run = n > 0 ? strtoll(f[0], &end, 10) : -1;
-  if (n != tail + 3 + c->nsel || end == f[0] || *end || run < 0 || run >= c->runs) return -1;
+  long long run = strtoll(f[0], &end, 10);
+  if (end == f[0] || *end || run < 0 || run >= c->runs) return -1;
   int64_t point = run / c->seeds;
   if (!is_count(f[0], (uint64_t)run) || !is_count(f[1], (uint64_t)point) ||
       !is_count(f[2], (uint64_t)(run % c->seeds)) || !is_count(f[3], qwc_campaign_seed_of(c, run)))

@@ -17,7 +17,8 @@
 json_t* qwio_json_real(double v) { return isfinite(v) ? json_real(v + 0.0) : json_null(); }
 
 json_t* qwio_json_text_of(const char* s) {
-  json_t* j = json_string(s ? s : "");
+  if (!s) s = "";
+  json_t* j = json_string(s);
   if (j) return j;
   // not UTF-8: every byte past ASCII as '?'
   char* t = strdup(s);
