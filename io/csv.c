@@ -82,7 +82,7 @@ int qwio_csv_open(qwio_csv_reader* r, const char* path, char* err, size_t err_sz
   memset(r, 0, sizeof *r);
   r->path = path;
   if (qwio_is_dir(path)) {
-    qwio_set_err(err, err_sz, "%s: is a folder, not a CSV file", path);
+    qwio_set_err(err, err_sz, "%s: is a directory, not a file", path);
     return -1;
   }
   r->f = fopen(path, "r");
@@ -195,7 +195,7 @@ int qwio_csv_load(const char* path, int flags, qwio_csv_table* t, char* err, siz
   memset(t, 0, sizeof *t);
   size_t len = 0;
   if (qwio_is_dir(path)) {
-    qwio_set_err(err, err_sz, "%s: is a folder, not a CSV file", path);
+    qwio_set_err(err, err_sz, "%s: is a directory, not a file", path);
     return -1;
   }
   if (qwio_read_text(path, &t->text, &len, err, err_sz) == 0 &&

@@ -46,24 +46,9 @@ static int shortest_digits(double v) {
   return p;
 }
 
-// digits for the reals of v: the most any of them needs to read back
+// digits for a real v: the fewest that read back (other values have none to choose)
 static int digits_of(const json_t* v) {
-  int d = 1;
-  if (json_is_real(v)) return shortest_digits(json_real_value(v));
-  if (json_is_array(v)) {
-    for (size_t i = 0; i < json_array_size(v); i++) {
-      int e = digits_of(json_array_get(v, i));
-      if (e > d) d = e;
-    }
-  } else if (json_is_object(v)) {
-    const char* k;
-    const json_t* e;
-    json_object_foreach((json_t*)v, k, e) {
-      int x = digits_of(e);
-      if (x > d) d = x;
-    }
-  }
-  return d;
+  return json_is_real(v) ? shortest_digits(json_real_value(v)) : 1;
 }
 
 // ---------------------------------------------------------------- writing
@@ -142,6 +127,20 @@ void qwio_json_close(qwio_json_out* o) {
 }
 
 void qwio_json_put(qwio_json_out* o, const char* key, json_t* v, int digits) {
+  if (digits == 0 && (json_is_array(v) || json_is_object(v))) {
+    // each number of a list or an object the fewest digits it needs, on one line
+    qwio_json_open(o, key, json_is_array(v) ? '[' : '{', 0);
+    size_t i;
+    const char* k;
+    json_t* e;
+    if (json_is_array(v))
+      json_array_foreach(v, i, e) qwio_json_put(o, NULL, json_incref(e), 0);
+    else
+      json_object_foreach(v, k, e) qwio_json_put(o, k, json_incref(e), 0);
+    qwio_json_close(o);
+    json_decref(v);
+    return;
+  }
   member_start(o, key);
   dump(o, v, digits);
 }

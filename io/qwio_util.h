@@ -209,7 +209,7 @@ typedef struct qwio_csv_reader {
 } qwio_csv_reader;
 
 // open path; 0, or -1 with "path: cannot read the file: reason" (a folder: "path: is a
-// folder, not a CSV file")
+// directory, not a file")
 int qwio_csv_open(qwio_csv_reader* r, const char* path, char* err, size_t err_sz);
 // the next row into r->row: 1, 0 at the end, -1 with a message
 int qwio_csv_next(qwio_csv_reader* r, char* err, size_t err_sz);

@@ -58,6 +58,7 @@ static void nested(qwio_json_out* o) {
   qwio_json_num(o, "seventh", 1.0 / 7.0, 0);
   qwio_json_u64(o, "seed", UINT64_MAX);
   qwio_json_u64(o, "small", 42);
+  qwio_json_put(o, "mixed", json_pack("[f,f,{s:f}]", 0.1, 1.0 / 3.0, "q", 2.5), 0);
   qwio_json_open(o, "xyz", '{', 0);
   qwio_json_num(o, "x", 1.5, 9);
   qwio_json_open(o, "inner", '[', 1);  // inside a one-line object: stays on the line
@@ -90,6 +91,7 @@ static void test_writer_layout(void** state) {
       "  \"seventh\": 0.14285714285714285,\n"
       "  \"seed\": 18446744073709551615,\n"
       "  \"small\": 42,\n"
+      "  \"mixed\": [0.1, 0.3333333333333333, {\"q\": 2.5}],\n"
       "  \"xyz\": {\"x\": 1.5, \"inner\": [1, false]},\n"
       "  \"list\": [\n"
       "    \"? not UTF-8\"\n"
@@ -259,7 +261,7 @@ static void test_csv_table(void** state) {
   assert_int_equal(qwio_csv_load(p, 0, &t, err, sizeof err), -1);
   assert_non_null(strstr(err, "empty"));
   assert_int_equal(qwio_csv_load(g_dir, 0, &t, err, sizeof err), -1);
-  assert_non_null(strstr(err, "is a folder"));
+  assert_non_null(strstr(err, "is a directory, not a file"));
 }
 
 static void test_csv_rows(void** state) {
