@@ -130,13 +130,10 @@ void qwio_json_put(qwio_json_out* o, const char* key, json_t* v, int digits) {
   if (digits == 0 && (json_is_array(v) || json_is_object(v))) {
     // each number of a list or an object the fewest digits it needs, on one line
     qwio_json_open(o, key, json_is_array(v) ? '[' : '{', 0);
-    size_t i;
-    const char* k;
-    json_t* e;
-    if (json_is_array(v))
-      json_array_foreach(v, i, e) qwio_json_put(o, NULL, json_incref(e), 0);
-    else
-      json_object_foreach(v, k, e) qwio_json_put(o, k, json_incref(e), 0);
+    for (size_t i = 0; i < json_array_size(v); i++)
+      qwio_json_put(o, NULL, json_incref(json_array_get(v, i)), 0);
+    for (void* it = json_object_iter(v); it; it = json_object_iter_next(v, it))
+      qwio_json_put(o, json_object_iter_key(it), json_incref(json_object_iter_value(it)), 0);
     qwio_json_close(o);
     json_decref(v);
     return;
