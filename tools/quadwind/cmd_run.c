@@ -20,13 +20,13 @@ static const char* const usage_run =
     "                    limit; default 1G, or QUADWIND_MAX_OUTPUT)\n"
     "Every option also as --opt=value; docs/cli.md describes them all.\n";
 
-int qwc_cmd_run(int argc, char** argv) {
-  qwc_args a;
-  int rc = qwc_args_get(argc, argv, "run", QWC_RUN_OPTS, usage_run,
+int qwt_cmd_run(int argc, char** argv) {
+  qwt_args a;
+  int rc = qwt_args_get(argc, argv, "run", QWT_RUN_OPTS, usage_run,
                         "results/run", &a);
   if (rc >= 0) return rc;
   qw_model m;
-  if (qwc_model_build(&a, "run", &m) || qwc_output_check(&m, "run", 1)) return 2;
+  if (qwt_model_build(&a, "run", &m) || qwt_output_check(&m, "run", 1)) return 2;
   char err[1024];
   qwio_result r;
   if (qwio_run(&m, a.seed, a.out, &r, err, sizeof err)) {
@@ -44,11 +44,13 @@ int qwc_cmd_run(int argc, char** argv) {
       fprintf(stderr, "quadwind run: the time series up to then is in %s/timeseries.csv\n", a.out);
     return 3;
   }
+  qwio_summary_field f[QWIO_SUMMARY_FIELDS];  // summary.json's numbers
+  qwio_summary(&m, a.seed, &r, f);
+  const double* std = f[QWIO_SUMMARY_POS_STD].v;
   printf("%s, case %s, seed %llu: %.0f s in %.3f s; position std x %.4f y %.4f z %.5f m, "
          "pitch std %.4f deg\nresults in %s/\n",
          qwio_scenario_name(&m), qw_aero_case_name(&m.aero), (unsigned long long)a.seed,
-         m.scenario.duration, r.wall_s, qw_stat_std(&r.stats.pos_err[0]),
-         qw_stat_std(&r.stats.pos_err[1]), qw_stat_std(&r.stats.pos_err[2]),
-         qw_stat_std(&r.stats.euler[1]) * QWIO_DEG, a.out);
+         m.scenario.duration, r.wall_s, std[0], std[1], std[2], f[QWIO_SUMMARY_ATT_STD].v[1],
+         a.out);
   return 0;
 }

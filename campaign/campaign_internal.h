@@ -2,13 +2,13 @@
 #ifndef QUADWIND_CAMPAIGN_INTERNAL_H
 #define QUADWIND_CAMPAIGN_INTERNAL_H
 
-#include "campaign.h"
+#include "quadwind/campaign.h"
 #include "qwio_util.h"
 
 // one value of a sweep
 typedef struct qwc_value {
   char* text;     // as applied (the value part of --set KEY=VALUE)
-  char* json;     // as written in aggregate.json
+  json_t* json;   // as written in aggregate.json and campaign.json (jansson)
   char* csv;      // as written in the CSV files (quoted if needed)
   int is_string;
   int line;       // where it was written
