@@ -38,15 +38,13 @@ static qs_loops loops_of(qw_data* d) {
   return L;
 }
 
-// the loops a command closed from `level` down to `to` ran now hold a sample
+// the loops a command closed from `level` down to `to` ran now hold a sample (each PID its flag)
 static void primed(const qw_model* m, qw_data* d, qw_cmd_level level, qw_cmd_level to) {
-  if (level >= QW_CMD_VELOCITY && to < QW_CMD_VELOCITY)
-    for (int i = 0; i < 3; i++) d->vel_pid[i].primed = 1;
-  if (level >= QW_CMD_RATES && to < QW_CMD_RATES) {
-    if (m->controller.type == QW_CTRL_INDI)
-      d->indi.primed = 1;
-    else
-      for (int i = 0; i < 3; i++) d->rate_pid[i].primed = 1;
+  int vel = d->vel_pid[0].primed, rate = d->rate_pid[0].primed;
+  qs_primed(m, level, to, &vel, &rate, &d->indi.primed);
+  for (int i = 0; i < 3; i++) {
+    d->vel_pid[i].primed = vel;
+    d->rate_pid[i].primed = rate;
   }
 }
 

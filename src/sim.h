@@ -7,6 +7,9 @@
 #include "rotation.h"
 #include "stage.h"
 
+// t is in the statistics' window (src/stats.c)
+int qw_stats_due(const qw_model* m, double t);
+
 // the rotors over a step from om (the speeds at its start, updated to its end) toward the
 // commanded om_cmd: with a lag, the exact first-order response, the step flown on its mean
 // (into fly); without, om_cmd itself. Returns the speeds the step is flown on.

@@ -28,9 +28,14 @@ void qw_stats_init(qw_stats* s) {
   s->t0 = s->t1 = 0.0;
 }
 
+int qw_stats_due(const qw_model* m, double t) {
+  const double t0 = m->scenario.stats_t0, t1 = m->scenario.stats_t1;
+  return !(t < t0 - 1e-9 || (t1 > 0.0 && t > t1 + 1e-9));
+}
+
 void qw_stats_add(const qw_model* m, const qw_data* d, qw_stats* s) {
-  double t = d->time, t0 = m->scenario.stats_t0, t1 = m->scenario.stats_t1;
-  if (t < t0 - 1e-9 || (t1 > 0.0 && t > t1 + 1e-9)) return;
+  const double t = d->time;
+  if (!qw_stats_due(m, t)) return;
   if (s->err_norm.n == 0.0) s->t0 = t;
   s->t1 = t;
   // the command at time t (the controller's ref_pos is one step old)

@@ -95,12 +95,12 @@ double qw_batch_time(const qw_batch* b);
 uint64_t qw_batch_steps(const qw_batch* b);
 
 // the state of vehicle i as a qw_data: its state now, or where it diverged. The fields the
-// step keeps (body, rotors, controller memory, wind state, outputs euler and wind) are
-// filled; d->sensed is the true state, or with sensors.enabled the vehicle's own readings
-// at the last step's start (as qw_step's); d->cmd is the last command of the model's own
-// controller as qw_step keeps it (after qw_batch_step_cmd, the last one the caller gave is
-// not kept: d->cmd is then as it was). A vehicle so taken flies on with qw_step exactly as
-// it would have alone. QW_OK, or -1 for an i out of range.
+// step keeps (body, rotors, controller memory, wind state, outputs euler, wind and airspeed)
+// are filled; d->sensed is what the controller saw at the last step's start, as qw_step's
+// (the true state and its specific force, or with sensors.enabled the vehicle's own
+// readings); d->cmd is the last instant's command as qw_step keeps it (the model's own, or
+// the one given to qw_batch_step_cmd, as checked). A vehicle so taken flies on with qw_step
+// exactly as it would have alone. QW_OK, or -1 for an i out of range.
 int qw_batch_get(const qw_batch* b, int i, qw_data* d);
 
 // what one vehicle's flight gave so far

@@ -82,6 +82,7 @@ static const qb_map qb_maps[] = {
     {QB_VPID, 3, QB_D(vel_pid[0])}, {QB_VPID + 3, 3, QB_D(vel_pid[1])}, {QB_VPID + 6, 3, QB_D(vel_pid[2])},
     {QB_RPID, 3, QB_D(rate_pid[0])}, {QB_RPID + 3, 3, QB_D(rate_pid[1])}, {QB_RPID + 6, 3, QB_D(rate_pid[2])},
     {QB_TRACE, 13, QB_D(trace)},
+    {QB_CMD, QW_CMD_MAX, QB_D(cmd.v)},
     {QB_INDI, 6, QB_D(indi.rate_f)}, {QB_INDI + 6, 6, QB_D(indi.moment_f)},
     {QB_SHEAR, 3, QB_D(wind.shear)},
     {QB_GUST, 3, QB_D(wind.gust)},
@@ -92,6 +93,7 @@ static const qb_map qb_maps[] = {
     {QB_GDIST, QW_GUST_MAX, QB_D(wind_state.gust_dist)},
     {QB_TURB, 3, QB_D(wind_state.turb.uvw)},
     {QB_TEARTH, 3, QB_D(wind_state.turb.earth)},
+    {QB_VPREV, 3, QB_D(sensor.vel_prev)},
 };
 _Static_assert(offsetof(qw_pid_state, integ) == 0 && offsetof(qw_pid_state, d_filt) == 8 &&
                    offsetof(qw_pid_state, prev) == 16,
@@ -108,10 +110,8 @@ static void scatter(qw_batch* b, int j, const qw_data* d) {
   qb_rng_put(b, j, &d->rng);
 }
 
-static void sensed_truth(qw_data* d);
-static void builtin_cmd(const qw_batch* b, int j, qw_data* d);
-
-static void gather(const qw_batch* b, int j, qw_data* d) {
+// (the state after `steps` steps: the batch's, or where a vehicle diverged)
+static void gather(const qw_batch* b, int j, uint64_t steps, qw_data* d) {
   for (size_t e = 0; e < sizeof qb_maps / sizeof qb_maps[0]; e++) {
     double* x = (double*)((char*)d + qb_maps[e].offset);
     for (int k = 0; k < qb_maps[e].count; k++) x[k] = qb_row(b, qb_maps[e].row + k)[j];
@@ -130,59 +130,20 @@ static void gather(const qw_batch* b, int j, qw_data* d) {
   d->delay_head = b->delay_head;
   d->wind_state.held_live = b->held_live;
   d->wind_state.turb.started = b->turb_started;
-  d->step = b->step;
-  d->time = b->time;
+  d->step = steps;
+  d->time = (double)steps * b->m.scenario.dt;
   d->ctrl_count = b->ctrl_count;
   d->ctrl_due = b->ctrl_due;
-  // the outputs the batch does not keep, as update_outputs forms them
-  const int tu = d->wind_state.turb.started;
-  for (int i = 0; i < 3; i++) {
-    d->wind.turb[i] = tu ? d->wind_state.turb.earth[i] : 0.0;
-    d->wind.turb_uvw[i] = tu ? d->wind_state.turb.uvw[i] : 0.0;
-    d->wind.total[i] = d->wind.shear[i] + d->wind.gust[i] + d->wind.turb[i];
-    d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
-  }
-  if (!b->lane_sense) sensed_truth(d);  // with sensors, d's own (lane_sense)
-  if (b->cmd_kind == 1) builtin_cmd(b, j, d);
-}
-
-// the model's own controller's command at the last instant, as qw_step keeps it in d->cmd
-// (src/control.c, qw_control_run; checked and clamped, for SE(3)'s wrench)
-static void builtin_cmd(const qw_batch* b, int j, qw_data* d) {
+  d->cmd.level = b->cmd_level;
+  // the outputs the batch does not keep, as qw_step forms them
   const qw_model* m = qb_model_of(b, j);
-  qw_command* c = &d->cmd;
-  memset(c, 0, sizeof *c);
-  if (m->scenario.kind == QW_SCN_OPEN_LOOP) {  // checked: as the rotors were given them
-    c->level = QW_CMD_ROTOR;
-    for (int i = 0; i < m->derived.n_rotor; i++) c->v[i] = qb_row(b, QB_OMEGA_CTRL + i)[j];
-  } else if (m->controller.type == QW_CTRL_SE3) {
-    c->level = QW_CMD_WRENCH;
-    for (int i = 0; i < 4; i++) c->v[i] = qb_row(b, QB_TRACE + 9 + i)[j];
-  } else {
-    c->level = QW_CMD_POSITION;
-    for (int i = 0; i < 3; i++) {
-      c->v[i] = b->cmd_ref_pos[i];
-      c->v[4 + i] = m->controller.ff_velocity * b->cmd_ref_vel[i];
-    }
-    c->v[3] = m->scenario.yaw_cmd;
-  }
-}
-
-// what the controller sees with the sensors off (src/sensors.c, qw_sensors_truth, but for the
-// specific force, which no built-in controller reads)
-static void sensed_truth(qw_data* d) {
-  d->sensed.body = d->body;
-  for (int i = 0; i < 3; i++) d->sensed.euler[i] = d->euler[i];
-  for (int i = 0; i < QW_ROTOR_MAX; i++) d->sensed.omega[i] = d->omega[i];
+  qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
+  for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
+  if (!b->lane_sense) qw_sensors_truth(m, d);  // with sensors, d's own (lane_sense)
 }
 
 static void stats_rows_init(qw_batch* b, int j) {
-  for (int k = 0; k < 7; k++) {
-    qb_row(b, QB_ST + 4 * k)[j] = 0.0;
-    qb_row(b, QB_ST + 4 * k + 1)[j] = 0.0;
-    qb_row(b, QB_ST + 4 * k + 2)[j] = HUGE_VAL;
-    qb_row(b, QB_ST + 4 * k + 3)[j] = -HUGE_VAL;
-  }
+  for (int k = 0; k < 28; k++) qb_row(b, QB_ST + k)[j] = k % 4 == 2 ? HUGE_VAL : k % 4 == 3 ? -HUGE_VAL : 0.0;
 }
 
 // vehicle j's statistics from its rows and the shared sample count
@@ -190,11 +151,9 @@ static void stats_of(const qw_batch* b, int j, qw_stats* s) {
   qw_stat* st[7] = {&s->pos_err[0], &s->pos_err[1], &s->pos_err[2], &s->euler[0],
                     &s->euler[1],   &s->euler[2],   &s->err_norm};
   for (int k = 0; k < 7; k++) {
-    st[k]->n = b->stats_n;
-    st[k]->mean = qb_row(b, QB_ST + 4 * k)[j];
-    st[k]->m2 = qb_row(b, QB_ST + 4 * k + 1)[j];
-    st[k]->min = qb_row(b, QB_ST + 4 * k + 2)[j];
-    st[k]->max = qb_row(b, QB_ST + 4 * k + 3)[j];
+    const double* r = qb_row(b, QB_ST + 4 * k) + j;
+    const size_t np = (size_t)b->np;
+    *st[k] = (qw_stat){b->stats_n, r[0], r[np], r[2 * np], r[3 * np]};
   }
   s->t0 = b->stats_t0;
   s->t1 = b->stats_t1;
@@ -237,22 +196,9 @@ void qb_lane_benign(const qw_batch* b, int j, qw_cmd_level level, qw_command* q)
   const qw_model* m = qb_model_of(b, j);
   memset(q, 0, sizeof *q);
   q->level = level;
-  switch (level) {
-    case QW_CMD_ROTOR:
-      for (int i = 0; i < m->derived.n_rotor; i++) q->v[i] = m->derived.omega_hover[i];
-      break;
-    case QW_CMD_POSITION:
-      for (int i = 0; i < 3; i++) q->v[i] = b->ref_pos[i];
-      break;
-    case QW_CMD_VELOCITY:
-      break;
-    case QW_CMD_WRENCH:
-    case QW_CMD_RATES:
-    case QW_CMD_ATTITUDE:
-    case QW_CMD_LEVELS:
-      q->v[0] = m->vehicle.mass * m->env.gravity;
-      break;
-  }
+  for (int i = 0; i < 3 && level == QW_CMD_POSITION; i++) q->v[i] = b->ref_pos[i];
+  for (int i = 0; i < m->derived.n_rotor && level == QW_CMD_ROTOR; i++) q->v[i] = m->derived.omega_hover[i];
+  if (level >= QW_CMD_WRENCH && level <= QW_CMD_ATTITUDE) q->v[0] = m->vehicle.mass * m->env.gravity;
 }
 
 // the sensors at the step's start (src/sim.c, qw_step1, and qw_step2's vel_prev), into the
@@ -271,9 +217,7 @@ static void lane_sense(qw_batch* b, int j) {
 
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps) {
   qw_data* d = &b->lane[j];
-  gather(b, j, d);
-  d->step = steps;
-  d->time = (double)steps * b->m.scenario.dt;
+  gather(b, j, steps, d);
   d->diverged = code;
   qw_batch_result* r = &b->res[j];
   r->diverged = code;
@@ -295,16 +239,6 @@ static const qw_model* model_arg(const qw_model* one, const qw_model* const* ms,
   return ms ? ms[j] : one;
 }
 
-typedef struct vp {
-  const qw_model* m;
-  int j;
-} vp;
-static int vp_cmp(const void* a, const void* b) {
-  const vp *x = a, *y = b;
-  if (x->m != y->m) return (uintptr_t)x->m < (uintptr_t)y->m ? -1 : 1;
-  return x->j < y->j ? -1 : x->j > y->j;
-}
-
 // the models of the batch: compiled, and every one compatible with vehicle 0's; a message
 // naming the first that is not
 static int check_models(const qw_model* one, const qw_model* const* ms, int n, char* err,
@@ -324,31 +258,24 @@ static int check_models(const qw_model* one, const qw_model* const* ms, int n, c
 
 // the distinct models (by address), vehicle 0's first, into b->models and b->mi
 static int distinct_models(qw_batch* b, const qw_model* one, const qw_model* const* ms) {
-  const int n = b->n;
-  vp* order = calloc((size_t)n, sizeof *order);
-  if (!order) return -1;
-  for (int j = 0; j < n; j++) order[j] = (vp){model_arg(one, ms, j), j};
-  qsort(order, (size_t)n, sizeof *order, vp_cmp);
-  int nm = 1;
-  for (int j = 1; j < n; j++) nm += order[j].m != order[j - 1].m;
-  b->models = calloc((size_t)nm, sizeof *b->models);
-  b->inits = calloc((size_t)nm, sizeof *b->inits);
-  if (!b->models || !b->inits) return free(order), -1;
-  b->models[0] = b->m;
-  b->nmodels = 1;
-  for (int a = 0; a < n;) {
-    int e = a + 1, mine = 0;
-    while (e < n && order[e].m == order[a].m) e++;
-    if (order[a].m != model_arg(one, ms, 0)) {
-      mine = b->nmodels++;
-      b->models[mine] = *order[a].m;
-    }
-    for (int i = a; i < e; i++) b->mi[order[i].j] = mine;
-    a = e;
+  const qw_model** seen = calloc((size_t)b->n, sizeof *seen);
+  if (!seen) return -1;
+  b->nmodels = 0;
+  for (int j = 0, k = 0; j < b->n; j++) {
+    const qw_model* mj = model_arg(one, ms, j);
+    if (j == 0 || mj != seen[k])  // runs of one model: the last one first
+      for (k = 0; k < b->nmodels && seen[k] != mj; k++) continue;
+    if (k == b->nmodels) seen[b->nmodels++] = mj;
+    b->mi[j] = k;
   }
-  free(order);
-  for (int k = 0; k < b->nmodels; k++) qw_reset(&b->models[k], &b->inits[k], 0);
-  return 0;
+  b->models = calloc((size_t)b->nmodels, sizeof *b->models);
+  b->inits = calloc((size_t)b->nmodels, sizeof *b->inits);
+  for (int k = 0; b->models && b->inits && k < b->nmodels; k++) {
+    b->models[k] = *seen[k];
+    qw_reset(&b->models[k], &b->inits[k], 0);
+  }
+  free(seen);
+  return b->models && b->inits ? 0 : -1;
 }
 
 // the lanes' values: one block for every chunk (one model), or one block a chunk
@@ -470,7 +397,7 @@ int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   b->ctrl_count = 0;
   b->ctrl_due = 0;
   b->vpid_primed = b->rpid_primed = b->indi_primed = 0;
-  b->cmd_kind = 0;
+  b->cmd_level = QW_CMD_ROTOR;
   b->turb_started = d0->wind_state.turb.started;
   b->held_live = d0->wind_state.held_live;
   b->delay_head = 0;
@@ -494,10 +421,8 @@ static void step_shared(qw_batch* b) {
   const double t1 = (double)(b->step + 1) * s->dt;
   for (int i = 0; i < 3; i++) b->gust_end[i] = 0.0;
   qw_time_gusts(m, t1, b->gust_end);
-  const qw_turbulence* tb = &m->wind.turb;
-  b->turb_live_end = tb->enabled && (b->turb_started || t1 >= tb->t_start - 1e-12);
-  const double w0 = s->stats_t0, w1 = s->stats_t1;
-  b->stats_due = !(t1 < w0 - 1e-9 || (w1 > 0.0 && t1 > w1 + 1e-9));
+  b->turb_live_end = b->turb_started || qs_turb_due(m, t1);
+  b->stats_due = qw_stats_due(m, t1);
   if (b->stats_due) {
     qw_reference(s, t1, b->stats_ref, NULL);
     b->stats_n_next = b->stats_n + 1.0;
@@ -505,24 +430,11 @@ static void step_shared(qw_batch* b) {
 }
 
 // the shared state after the kernel
-static void step_after(qw_batch* b, const qb_cmd* c) {
+static void step_after(qw_batch* b) {
   const qw_model* m = &b->m;
   const qw_derived* der = &m->derived;
-  if (b->ctrl_due) {
-    b->cmd_kind = c->v ? 2 : 1;
-    for (int i = 0; i < 3; i++) {
-      b->cmd_ref_pos[i] = b->ref_pos[i];
-      b->cmd_ref_vel[i] = b->ref_vel[i];
-    }
-    const qw_cmd_level level = c->v                                   ? c->level
-                               : m->scenario.kind == QW_SCN_OPEN_LOOP ? QW_CMD_ROTOR
-                               : m->controller.type == QW_CTRL_SE3    ? QW_CMD_WRENCH
-                                                                      : QW_CMD_POSITION;
-    if (level >= QW_CMD_VELOCITY) b->vpid_primed = 1;
-    if (level >= QW_CMD_RATES) {
-      if (m->controller.type == QW_CTRL_INDI) b->indi_primed = 1;
-      else b->rpid_primed = 1;
-    }
+  if (b->ctrl_due) {  // b->cmd_level: the kernel's
+    qs_primed(m, b->cmd_level, QW_CMD_ROTOR, &b->vpid_primed, &b->rpid_primed, &b->indi_primed);
     b->ctrl_count = der->ctrl_every;
   }
   b->ctrl_count--;
@@ -531,12 +443,7 @@ static void step_after(qw_batch* b, const qb_cmd* c) {
   b->step++;
   b->time = (double)b->step * m->scenario.dt;
   b->turb_started = b->turb_live_end;
-  if (b->turb_started || der->n_gust_dist > 0) {
-    int live = b->turb_started;
-    for (int g = 0; g < der->n_gust_dist; g++)
-      if (b->time >= der->gust_dist[g].t_start) live = 1;
-    b->held_live = live;
-  }
+  if (b->turb_started || der->n_gust_dist > 0) b->held_live = b->turb_started || qs_dist_begun(der, b->time);
   if (b->stats_due) {
     if (b->stats_n == 0.0) b->stats_t0 = b->time;
     b->stats_t1 = b->time;
@@ -553,7 +460,7 @@ static int step(qw_batch* b, const qb_cmd* c) {
       if (a[j] != 0.0) lane_sense(b, j);
   }
   kernel(b, c);
-  step_after(b, c);
+  step_after(b);
   return b->alive;  // counted down by qb_lane_diverged
 }
 
@@ -573,7 +480,7 @@ int qw_batch_get(const qw_batch* b, int i, qw_data* d) {
   if (i < 0 || i >= b->n) return -1;
   *d = b->lane[i];
   if (b->res[i].diverged) return QW_OK;  // where it diverged
-  gather(b, i, d);
+  gather(b, i, b->step, d);
   return QW_OK;
 }
 

@@ -23,6 +23,8 @@
   X(TRACE, 13)              /* qs_trace: the loops' commands */                              \
   X(INDI, 12)               /* qs_indi: INDI filters */                                      \
   X(SENSE, 16)              /* sensors on: what the controller sees, qs_sensed's first 16 */ \
+  X(CMD, QW_CMD_MAX)        /* the last instant's command as checked (qw_data.cmd.v) */     \
+  X(VPREV, 3)               /* the velocity at the last step's start (the accelerometer's) */ \
   X(SHEAR, 3)               /* outputs of the last step: shear, earth NED, m/s */            \
   X(GUST, 3)                /* gusts, earth NED, m/s */                                      \
   X(HELD, 3)                /* the wind held over a step, earth NED, m/s */                  \
@@ -72,9 +74,7 @@ struct qw_batch {
   int delay_head;
   int alive;              // vehicles still flying
   double ref_pos[3], ref_vel[3], ref_acc[3];  // the reference at the step's start, earth NED
-  double cmd_ref_pos[3], cmd_ref_vel[3];      // the reference at the last controller instant
-  int cmd_kind;           // the last instant's command: 0 none yet, 1 the model's own
-                          // controller's, 2 given (qw_batch_step_cmd)
+  qw_cmd_level cmd_level;  // the last instant's command's (its values: QB_CMD)
   qs_wplan plan;          // the mean wind at the step's stage times (qw_wind_plan)
   double gust_end[3];     // the time-domain gusts at the step's end, earth NED, m/s
   // statistics: the window's samples so far (the same for every vehicle flying)

@@ -33,20 +33,12 @@ static inline void stn(const chunk* k, int f, const void* x, int n) {
   vstore_rows(rowp(k, f), (size_t)k->b->np, (const vd*)x, n);
 }
 static inline vi flying(const chunk* k) { return ld(k, QB_ALIVE) != v1(0.0); }
-// three PIDs' memory (qs_pid: at width 1 qw_pid_state, whose flag the batch shares)
+// three PIDs' memory, 3 rows each (qs_pid: at width 1 qw_pid_state, whose flag is shared)
 static inline void ld_pids(const chunk* k, int f, qs_pid s[3]) {
-  for (int i = 0; i < 3; i++) {
-    s[i].integ = ld(k, f + 3 * i);
-    s[i].d_filt = ld(k, f + 3 * i + 1);
-    s[i].prev = ld(k, f + 3 * i + 2);
-  }
+  for (int i = 0; i < 3; i++) ldn(k, f + 3 * i, &s[i].integ, 3);
 }
 static inline void st_pids(const chunk* k, int f, const qs_pid s[3]) {
-  for (int i = 0; i < 3; i++) {
-    st(k, f + 3 * i, s[i].integ);
-    st(k, f + 3 * i + 1, s[i].d_filt);
-    st(k, f + 3 * i + 2, s[i].prev);
-  }
+  for (int i = 0; i < 3; i++) stn(k, f + 3 * i, &s[i].integ, 3);
 }
 
 // ---------------------------------------------------------------- the controller
@@ -60,10 +52,7 @@ static inline void sensed(const chunk* k, qs_sensed* y) {
   if (k->c.m->controller.type == QW_CTRL_INDI) ldn(k, QB_OMEGA, y->omega, QW_ROTOR_MAX);
 }
 
-// lane l's values into a qw_command, and back
-static inline void lane_get(const vd* v, int l, qw_command* q) {
-  for (int i = 0; i < QW_CMD_MAX; i++) q->v[i] = QW_LANE(v[i], l);
-}
+// lane l's values of a command, and back
 static inline void lane_put(vd* v, int l, const qw_command* q) {
   for (int i = 0; i < QW_CMD_MAX; i++) QW_LANE(v[i], l) = q->v[i];
 }
@@ -98,7 +87,7 @@ static inline void check(const chunk* k, qw_cmd_level level, vd* v) {
     const int j = k->j + l;
     if (QW_LANE(ok, l) || j >= b->n || QW_LANE(alive, l) == 0.0) continue;
     qw_command q = {level, {0.0}};
-    lane_get(v, l, &q);
+    for (int i = 0; i < QW_CMD_MAX; i++) q.v[i] = QW_LANE(v[i], l);
     const int r = qb_lane_check(b, j, &q);
     if (r) {
       qb_lane_diverged(b, j, r, b->step);
@@ -130,7 +119,9 @@ static inline void control(const chunk* k, const qb_cmd* cmd) {
     given(k, cmd, v);
   else
     level = qs_builtin(c, &y, b->ref_pos, b->ref_vel, b->ref_acc, v);
+  k->b->cmd_level = level;  // the same in every chunk
   if (cmd->v || level != QW_CMD_POSITION) check(k, level, v);  // the reference needs none
+  stn(k, QB_CMD, v, QW_CMD_MAX);
   const qs_loops L = {&y, vp, rp, &indi, &tr, b->vpid_primed, b->rpid_primed, b->indi_primed};
   vd om[QW_ROTOR_MAX];
   qs_close(c, &L, level, v, om);
@@ -258,6 +249,7 @@ static inline void chunk_step(const chunk* k, const qb_cmd* cmd) {
   rotors(k, fly);
   qs_body x;
   ldn(k, QB_BODY, &x, 13);
+  stn(k, QB_VPREV, x.vel, 3);
   // the wind's V and the log cache at the step's start (src/wind.c, qw_wind_prepare)
   const vd h0 = -x.pos[2];
   st(k, QB_H, h0);

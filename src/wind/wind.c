@@ -67,9 +67,8 @@ static void hold(const qw_model* m, qw_data* d) {
 
 // start the turbulence if it is enabled and due at d->time; 1 if it started
 static int start_if_due(const qw_model* m, qw_data* d) {
-  const qw_turbulence* tb = &m->wind.turb;
   qw_turb_state* ts = &d->wind_state.turb;
-  if (!tb->enabled || ts->started || d->time < tb->t_start - 1e-12) return 0;
+  if (ts->started || !qs_turb_due(m, d->time)) return 0;
   qw_turb_start(m, ts, -d->body.pos[2], &d->rng);
   return 1;
 }

@@ -251,6 +251,18 @@ static inline int qs_speed_due(const qw_model* m, int started, double t) {
   return started || (m->derived.n_gust_dist > 0 && t + m->scenario.dt > m->derived.gust_dist_t0);
 }
 
+// the turbulence is due at t (enabled and its onset reached)
+static inline int qs_turb_due(const qw_model* m, double t) {
+  return m->wind.turb.enabled && !(t < m->wind.turb.t_start - 1e-12);
+}
+
+// some distance-domain gust has begun by t
+static inline int qs_dist_begun(const qw_derived* der, double t) {
+  for (int k = 0; k < der->n_gust_dist; k++)
+    if (t >= der->gust_dist[k].t_start) return 1;
+  return 0;
+}
+
 // the wind held over the next step from t: the turbulence in earth NED (started) plus the
 // distance-domain gusts; whether any of it is live
 static inline int qs_held(const qw_derived* der, double t, int started, const vd earth[3],
