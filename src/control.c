@@ -38,14 +38,14 @@ static qs_loops loops_of(qw_data* d) {
   return L;
 }
 
-// the loops a command closed from `level` down to `to` ran now hold a sample (each PID its flag)
+// the loops a command closed from `level` down to `to` ran now hold a sample
 static void primed(const qw_model* m, qw_data* d, qw_cmd_level level, qw_cmd_level to) {
-  int vel = d->vel_pid[0].primed, rate = d->rate_pid[0].primed;
-  qs_primed(m, level, to, &vel, &rate, &d->indi.primed);
-  for (int i = 0; i < 3; i++) {
-    d->vel_pid[i].primed = vel;
-    d->rate_pid[i].primed = rate;
-  }
+  const int run = qs_loops_run(m, level, to);
+  if (run & QS_VEL)
+    for (int i = 0; i < 3; i++) d->vel_pid[i].primed = 1;
+  if (run & QS_RATE)
+    for (int i = 0; i < 3; i++) d->rate_pid[i].primed = 1;
+  if (run & QS_INDI) d->indi.primed = 1;
 }
 
 int qw_control_builtin(const qw_model* m, qw_data* d, qw_command* cmd) {

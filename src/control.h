@@ -137,12 +137,13 @@ static inline void qs_lower(const qs_ctx* c, const qs_loops* L, qw_cmd_level lev
     for (int i = 0; i < QW_CMD_MAX; i++) out[i] = v[i];
 }
 
-// the loops that closing a command from `level` down to `to` runs now hold a sample (their
-// flags: the velocity PIDs, the rate PIDs, INDI's filters)
-static inline void qs_primed(const qw_model* m, qw_cmd_level level, qw_cmd_level to, int* vel,
-                             int* rate, int* indi) {
-  if (level >= QW_CMD_VELOCITY && to < QW_CMD_VELOCITY) *vel = 1;
-  if (level >= QW_CMD_RATES && to < QW_CMD_RATES) *(m->controller.type == QW_CTRL_INDI ? indi : rate) = 1;
+// the loops that closing a command from `level` down to `to` runs, which then hold a sample:
+// QS_VEL (the velocity PIDs), QS_RATE (the rate PIDs), QS_INDI (INDI's filters)
+enum { QS_VEL = 1, QS_RATE = 2, QS_INDI = 4 };
+static inline int qs_loops_run(const qw_model* m, qw_cmd_level level, qw_cmd_level to) {
+  int r = level >= QW_CMD_VELOCITY && to < QW_CMD_VELOCITY ? QS_VEL : 0;
+  if (level >= QW_CMD_RATES && to < QW_CMD_RATES) r |= m->controller.type == QW_CTRL_INDI ? QS_INDI : QS_RATE;
+  return r;
 }
 
 // a checked command closed to rotor speeds om at an instant (qw_control_apply): rotor speeds

@@ -9,6 +9,7 @@
 #include "sensors.h"
 #include "integrator.h"
 #include "sim.h"
+#include "wind/wind_internal.h"
 #include "wind/wind_stage.h"
 
 _Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
@@ -16,7 +17,7 @@ _Static_assert(sizeof(qw_ctl_trace) == 13 * sizeof(double), "qw_ctl_trace: 13 do
 
 static __attribute__((noinline)) void update_outputs(const qw_model* m, qw_data* d) {
   qs_euler(d->body.quat, d->euler);
-  qw_wind_eval(m, d, d->time, d->body.pos, &d->wind);
+  qw_wind_outputs(m, d, d->time, d->body.pos, &d->wind);
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
 }
 
@@ -86,7 +87,7 @@ static __attribute__((noinline)) void fly(const qw_model* m, qw_data* d) {
   qw_wind_prepare(m, d);
   for (int i = 0; i < 3; i++) d->sensor.vel_prev[i] = d->body.vel[i];
   qs_wplan plan;
-  qs_wind_plan(m, d->time, m->scenario.dt, &plan);
+  qs_wind_plan(m, d->time, m->scenario.dt, &d->wind_state.mean_final, &plan);
   const qw_wind_state* ws = &d->wind_state;
   qs_step_in in = {.lc = ws->log_h, .held = ws->held, .held_live = ws->held_live, .plan = &plan};
   qs_rotor_wrench(&c, w_fly, in.U);

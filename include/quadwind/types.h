@@ -472,6 +472,8 @@ typedef struct qw_derived {
   int n_gust_dist;          // enabled distance-domain gusts
   qw_gust_packed gust_dist[QW_GUST_MAX];  // them, in schedule order
   double gust_dist_t0;      // earliest start of a distance-domain gust, s
+  double mean_final[QW_GUST_MAX][3];  // each time-domain gust's v dir once it changes no more
+  double mean_final_sum[3];           // their sum (in schedule order), earth NED, m/s
   double turb_p_scale;      // 4b/pi, the p channel's scale length, m
   qw_turb_filter turb_filter[4];  // normalised filters at the explicit lengths
   int compiled;             // QW_COMPILED once qw_model_compile has succeeded
@@ -555,6 +557,7 @@ typedef struct qw_wind_state {
   double held[3];       // the wind held over a step, earth NED, m/s: turbulence V_wd plus
                         // the distance-domain gusts (each stage adds it to the mean wind)
   int held_live;        // held is live (turbulence started or a distance gust begun)
+  int mean_final;       // the mean wind's shear and time-domain gusts change no more
   double speed;         // V of the turbulence filters and distance gusts this step, m/s
   double h;             // height (earth -z) at the start of this step, m
   double log_h[3];      // shear log cache: height h0 (m), 1/h0 (1/m), ln(h0 / 1 m)

@@ -130,6 +130,7 @@ static void gather(const qw_batch* b, int j, uint64_t steps, qw_data* d) {
   d->delay_head = b->delay_head;
   d->wind_state.held_live = b->held_live;
   d->wind_state.turb.started = b->turb_started;
+  d->wind_state.mean_final = b->mean_final;
   d->step = steps;
   d->time = (double)steps * b->m.scenario.dt;
   d->ctrl_count = b->ctrl_count;
@@ -400,6 +401,7 @@ int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   b->cmd_level = QW_CMD_ROTOR;
   b->turb_started = d0->wind_state.turb.started;
   b->held_live = d0->wind_state.held_live;
+  b->mean_final = 0;
   b->delay_head = 0;
   b->alive = b->n;
   b->stats_n = b->stats_t0 = b->stats_t1 = 0.0;
@@ -417,10 +419,10 @@ static void step_shared(qw_batch* b) {
   b->ctrl_due = b->ctrl_count == 0;
   qw_reference(s, b->time, b->ref_pos, b->ref_vel);
   if (m->controller.type == QW_CTRL_SE3 && b->ctrl_due) qw_reference_acc(s, b->time, b->ref_acc);
-  qs_wind_plan(m, b->time, s->dt, &b->plan);
+  qs_wind_plan(m, b->time, s->dt, &b->mean_final, &b->plan);
   const double t1 = (double)(b->step + 1) * s->dt;
-  for (int i = 0; i < 3; i++) b->gust_end[i] = 0.0;
-  qw_time_gusts(m, t1, b->gust_end);
+  for (int i = 0; i < 3; i++) b->gust_end[i] = b->mean_final ? m->derived.mean_final_sum[i] : 0.0;
+  if (!b->mean_final) qw_time_gusts(m, t1, b->gust_end);
   b->turb_live_end = b->turb_started || qs_turb_due(m, t1);
   b->stats_due = qw_stats_due(m, t1);
   if (b->stats_due) {
@@ -434,7 +436,10 @@ static void step_after(qw_batch* b) {
   const qw_model* m = &b->m;
   const qw_derived* der = &m->derived;
   if (b->ctrl_due) {  // b->cmd_level: the kernel's
-    qs_primed(m, b->cmd_level, QW_CMD_ROTOR, &b->vpid_primed, &b->rpid_primed, &b->indi_primed);
+    const int run = qs_loops_run(m, b->cmd_level, QW_CMD_ROTOR);
+    b->vpid_primed |= (run & QS_VEL) != 0;
+    b->rpid_primed |= (run & QS_RATE) != 0;
+    b->indi_primed |= (run & QS_INDI) != 0;
     b->ctrl_count = der->ctrl_every;
   }
   b->ctrl_count--;

@@ -69,6 +69,7 @@ struct qw_batch {
   int turb_started;       // the turbulence has begun (at the step's start)
   int turb_live_end;      // it has by the step's end
   int held_live;          // the held wind is live
+  int mean_final;         // the mean wind changes no more (qs_mean_final)
   int vector_turb;        // the paper's Dryden with explicit parameters: in the kernel
   int lane_sense;         // sensors on: each vehicle's sensors step by step (src/sensors.c)
   int delay_head;

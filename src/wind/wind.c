@@ -111,12 +111,15 @@ static inline void time_gusts(const qw_model* m, double t, double out[3]) {
   }
 }
 
-void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double pos[3],
-                  qw_wind_sample* w) {
+QW_HOT_EXTERN void qw_wind_outputs(const qw_model* m, const qw_data* d, double t,
+                                   const double pos[3], qw_wind_sample* w) {
   const qs_ctx c = ctx_of(m);
   const qw_wind_state* ws = &d->wind_state;
   double sh[3], gu[3], tg[3] = {0.0, 0.0, 0.0};
-  time_gusts(m, t, tg);
+  if (ws->mean_final && t >= d->time)  // no later changes
+    for (int i = 0; i < 3; i++) tg[i] = m->derived.mean_final_sum[i];
+  else
+    time_gusts(m, t, tg);
   qs_mean_sample(&c, t, ws->log_h, -pos[2], tg, ws->gust_dist, sh, gu);
   const int tu = ws->turb.started;
   for (int i = 0; i < 3; i++) {
@@ -128,6 +131,11 @@ void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double po
     w->turb_pqr[i] = tu ? ws->turb.pqr[i] : 0.0;
     w->total[i] = sh[i] + gu[i] + tb;
   }
+}
+
+void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double pos[3],
+                  qw_wind_sample* w) {
+  qw_wind_outputs(m, d, t, pos, w);
 }
 
 void qw_time_gusts(const qw_model* m, double t, double out[3]) { time_gusts(m, t, out); }

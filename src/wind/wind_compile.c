@@ -131,6 +131,16 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
     if (dist && gu->t_start < der->gust_dist_t0) der->gust_dist_t0 = gu->t_start;
   }
 
+  // the time-domain gusts once they change no more: at the peak, or after the fall
+  for (int i = 0; i < 3; i++) der->mean_final_sum[i] = 0.0;
+  for (int j = 0; j < der->n_gust_time; j++) {
+    const qw_gust_packed* g = &der->gust_time[j];
+    const double v = g->decay > 0.0 ? 0.0 : g->v_peak;
+    for (int i = 0; i < 3; i++) {
+      der->mean_final[j][i] = v * g->dir[i];
+      der->mean_final_sum[i] += v * g->dir[i];
+    }
+  }
   qw_turb_compile(m);
   return 0;
 }

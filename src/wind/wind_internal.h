@@ -10,6 +10,10 @@
 #define QW_FT 0.3048   // m per ft
 #define QW_KT 0.514444 // m/s per knot (1852 m / 3600 s)
 
+// qw_wind_eval, inlined into the single step's outputs (src/sim.c)
+void qw_wind_outputs(const qw_model* m, const qw_data* d, double t, const double pos[3],
+                     qw_wind_sample* w);
+
 // ---------------------------------------------------------------- turbulence
 
 // normalised transfer function of channel ch of a standard model: H(z) = k N(z) / D(z)

@@ -147,11 +147,32 @@ static inline int qs_plan_fixed(const qw_model* m, double t0, double t1, qs_wsta
   return 1;
 }
 
-// the mean wind's plan of the step from t over h (the same for every vehicle)
-static inline void qs_wind_plan(const qw_model* m, double t, double h, qs_wplan* p) {
+// nothing in the mean wind changes from t on: the shear blows (or is off) and every
+// time-domain gust is past its rise for good (no fall) or past its fall: qs_gust_fixed's last
+// branches, which hold for every later time (derived.mean_final are the gusts' values then)
+static inline int qs_mean_final(const qw_model* m, double t) {
+  const qw_shear* sh = &m->wind.shear;
+  if (sh->enabled && t < sh->t_start) return 0;
+  for (int k = 0; k < m->derived.n_gust_time; k++) {
+    const qw_gust_packed* g = &m->derived.gust_time[k];
+    const double x = t - g->t_start;
+    if (!(x > g->rise) || (g->decay > 0.0 && !(x - g->rise - g->hold >= g->decay))) return 0;
+  }
+  return 1;
+}
+
+// the mean wind's plan of the step from t over h (the same for every vehicle); *final: the mean
+// wind no longer changes (qs_mean_final), kept from step to step by the caller
+static inline void qs_wind_plan(const qw_model* m, double t, double h, int* final, qs_wplan* p) {
+  if (*final) {
+    p->fixed = 1;
+    p->one = (qs_wstage){m->wind.shear.enabled, m->derived.n_gust_time, (const double(*)[3])m->derived.mean_final};
+    return;
+  }
   const double t1 = m->scenario.integrator == QW_INT_EULER ? t : t + h;
   p->fixed = qs_plan_fixed(m, t, t1, &p->one, p->one_val);
   if (!p->fixed) qw_wind_plan_stages(m, t, h, p);
+  *final = qs_mean_final(m, t);
 }
 
 // the wind at a stage of height h: mean wind plus the wind held over the step (held_live)
