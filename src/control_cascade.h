@@ -42,7 +42,8 @@ static inline vd qs_pid_update(const qs_ctx* c, int l, qs_pid* s, int primed, vd
   }
   vd u = pt + i_term + dt_;
   // anti-windup: do not integrate further into a saturated output
-  const vi sat = (vabs(u) > out_limit) & (u * e > v1(0.0));
+  vi sat = vabs(u) > out_limit;
+  if (vany(sat)) sat = sat & (u * e > v1(0.0));
   if (vany(sat)) {
     u = vsel(sat, pt + ki * integ + dt_, u);
     s->integ = vsel(sat, integ, i_new);

@@ -15,7 +15,7 @@
 _Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
 _Static_assert(sizeof(qw_ctl_trace) == 13 * sizeof(double), "qw_ctl_trace: 13 doubles");
 
-static __attribute__((noinline)) void update_outputs(const qw_model* m, qw_data* d) {
+static inline __attribute__((always_inline)) void update_outputs(const qw_model* m, qw_data* d) {
   qs_euler(d->body.quat, d->euler);
   qw_wind_outputs(m, d, d->time, d->body.pos, &d->wind);
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
@@ -71,7 +71,7 @@ int qw_step1(const qw_model* m, qw_data* d) {
 }
 
 // the rotors, the wind's V and the integration of one step, then the step's end
-static __attribute__((noinline)) void fly(const qw_model* m, qw_data* d) {
+static inline __attribute__((always_inline)) void fly(const qw_model* m, qw_data* d) {
   const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
   double w_buf[QW_ROTOR_MAX];
   const double* w_fly = d->omega;

@@ -31,28 +31,37 @@ static inline const vd* qs_rotor_lag(const qs_ctx* c, const vd* om_cmd, vd* om, 
   return fly;
 }
 
+// x - x is NaN exactly when x is not finite (and 0 otherwise: no overflow)
+static inline vd qs_inf(vd x) { return x - x; }
+
 // the divergence checks on the state x against the position command ref (earth NED): a mask
 // of the lanes that diverged, and in code (where a lane did) the first that failed of
-// nonfinite, tilt, position (not in the open loop), rate, ground
+// nonfinite, tilt, position (not in the open loop), rate, ground. A first test of every bound
+// negated (a NaN or an infinity fails it too) covers them all; only where it fails are they
+// told apart.
 static inline vi qs_diverged(const qs_ctx* c, const vd x[QS_NX], const double ref[3], vi code[1]) {
   const qs_par* p = c->p;
-  // x 0 is NaN exactly when x is not finite: one test for the state
-  vd z = x[0] * v1(0.0);
-  for (int i = 1; i < QS_NX; i++) z = z + x[i] * v1(0.0);
-  const vi nonfinite = z != z;
+  const int open = c->m->scenario.kind == QW_SCN_OPEN_LOOP;
   // tilt of the body z axis from the vertical: cos = R[2][2] = 1 - 2(x^2 + y^2)
-  const vi tilt = v1(1.0) - v1(2.0) * (x[7] * x[7] + x[8] * x[8]) < p->cos_max_tilt;
+  const vd ct = v1(1.0) - v1(2.0) * (x[7] * x[7] + x[8] * x[8]);
   vd e2 = v1(0.0);
   for (int i = 0; i < 3; i++) e2 = e2 + (x[i] - v1(ref[i])) * (x[i] - v1(ref[i]));
-  const vi pos = c->m->scenario.kind != QW_SCN_OPEN_LOOP ? e2 > p->max_pos_err2 : vi1(0);
-  const vi rate = (vabs(x[10]) > p->max_rate) | (vabs(x[11]) > p->max_rate) |
-                  (vabs(x[12]) > p->max_rate);
-  const vi ground = -x[2] <= p->ground_h;
+  // what the bounds do not see: the velocity, q0 and q3 (and in the open loop the position)
+  vd z = qs_inf(x[3]) + qs_inf(x[4]) + qs_inf(x[5]) + qs_inf(x[6]) + qs_inf(x[9]);
+  if (open) z = z + qs_inf(x[0]) + qs_inf(x[1]) + qs_inf(x[2]);
+  const vi rate = vnot((vabs(x[10]) <= p->max_rate) & (vabs(x[11]) <= p->max_rate) &
+                       (vabs(x[12]) <= p->max_rate));
+  const vi seen = vnot(ct >= p->cos_max_tilt) | (z != z) | rate | vnot(-x[2] > p->ground_h) |
+                  (open ? vi1(0) : vnot(e2 <= p->max_pos_err2));
+  if (!vany(seen)) return seen;
+  // told apart, in the order of the codes
+  vd s = x[0] * v1(0.0);
+  for (int i = 1; i < QS_NX; i++) s = s + x[i] * v1(0.0);
+  const vi nonfinite = s != s, tilt = ct < p->cos_max_tilt;
+  const vi pos = open ? vi1(0) : e2 > p->max_pos_err2, ground = -x[2] <= p->ground_h;
   const vi bad = nonfinite | tilt | pos | rate | ground;
-  if (!vany(bad)) return bad;
   const vi k = vi1(QW_DIV_NONFINITE), t = vi1(QW_DIV_TILT), ps = vi1(QW_DIV_POSITION);
-  const vi r = vi1(QW_DIV_RATE), g = vi1(QW_DIV_GROUND);
-  code[0] = visel(nonfinite, k, visel(tilt, t, visel(pos, ps, visel(rate, r, g))));
+  code[0] = visel(nonfinite, k, visel(tilt, t, visel(pos, ps, visel(rate, vi1(QW_DIV_RATE), vi1(QW_DIV_GROUND)))));
   return bad;
 }
 

@@ -163,11 +163,18 @@ static inline vd vrint(vd x) {
 
 #endif
 
-// as the scalar code's ternaries: a < b ? a : b, a > b ? a : b
+// as the scalar code's ternaries: a < b ? a : b, a > b ? a : b; qw_clamp(x, lo, hi):
+// x < lo ? lo : (x > hi ? hi : x) (at width 1 the ternaries themselves, which compile to
+// minsd and maxsd where a mask would not)
+#if QW_W == 1
+static inline vd vmin(vd a, vd b) { return a < b ? a : b; }
+static inline vd vmax(vd a, vd b) { return a > b ? a : b; }
+static inline vd vclamp(vd x, vd lo, vd hi) { return x < lo ? lo : (x > hi ? hi : x); }
+#else
 static inline vd vmin(vd a, vd b) { return vsel(a < b, a, b); }
 static inline vd vmax(vd a, vd b) { return vsel(a > b, a, b); }
-// qw_clamp(x, lo, hi): x < lo ? lo : (x > hi ? hi : x)
 static inline vd vclamp(vd x, vd lo, vd hi) { return vsel(x < lo, lo, vsel(x > hi, hi, x)); }
+#endif
 
 // W consecutive rows' lanes: n rows of the batch's structure of arrays (stride doubles
 // apart, from p) into n lane values, and back (the stages' state structs are made of vd only)
