@@ -49,7 +49,8 @@ set(QW_CORE_SOURCES
   src/wind/turbulence.c src/wind/turb_noise.c src/wind/dryden_mil.c src/wind/von_karman.c
   src/wind/turb_params.c
   src/batch/batch.c src/batch/batch_params.c src/batch/batch_w1.c src/batch/batch_w2.c
-  src/batch/batch_w4.c src/batch/batch_w8.c)
+  src/batch/batch_w4.c src/batch/batch_w8.c src/batch/batch_w2_lanes.c src/batch/batch_w4_lanes.c
+  src/batch/batch_w8_lanes.c)
 # (src/batch/batch_w4.c and batch_w8.c set their own targets, AVX2 and AVX-512, on x86-64 only;
 # src/batch/batch.c picks the width at run time, so the library runs where they are absent)
 

@@ -22,22 +22,22 @@ static inline __attribute__((always_inline)) void qs_aero(const qs_par* p, int f
     // F_hb's 0: a signed zero at most, which the 0 + below absorbs)
     vd bx = R[0][0] * vk[0] + R[1][0] * vk[1] + R[2][0] * vk[2];
     vd by = R[0][1] * vk[0] + R[1][1] * vk[1] + R[2][1] * vk[2];
-    vd hx = p->neg_k_flap * bx, hy = p->neg_k_flap * by;
+    vd hx = QP(p, neg_k_flap) * bx, hy = QP(p, neg_k_flap) * by;
     f0 = v1(0.0) + (R[0][0] * hx + R[0][1] * hy);
     f1 = v1(0.0) + (R[1][0] * hx + R[1][1] * hy);
     f2 = v1(0.0) + (R[2][0] * hx + R[2][1] * hy);
-    m0 = v1(0.0) + p->l_flap * hy;      // M_hxb = l F_hyb
-    m1 = v1(0.0) + p->neg_l_flap * hx;  // M_hyb = -l F_hxb
+    m0 = v1(0.0) + QP(p, l_flap) * hy;      // M_hxb = l F_hyb
+    m1 = v1(0.0) + QP(p, neg_l_flap) * hx;  // M_hyb = -l F_hxb
   }
   if (drag) {
     // q = 1/2 rho c S V^2; F = -q sgn(V) (f is never -0 here, so V = 0 leaves it as is)
-    const vd* k = p->drag_k;
-    vd q0 = k[0] * vk[0] * vk[0], q1 = k[1] * vk[1] * vk[1], q2 = k[2] * vk[2] * vk[2];
+    const vd q0 = QP(p, drag_k[0]) * vk[0] * vk[0], q1 = QP(p, drag_k[1]) * vk[1] * vk[1],
+             q2 = QP(p, drag_k[2]) * vk[2] * vk[2];
     const vd z = v1(0.0);
     f0 = vsel(vk[0] < z, f0 + q0, f0 - q0);
     f1 = vsel(vk[1] < z, f1 + q1, f1 - q1);
     f2 = vsel(vk[2] < z, f2 + q2, f2 - q2);
-    const vd arm = p->arm;
+    const vd arm = QP(p, arm);
     switch (moment) {
       case QW_DRAG_MOMENT_PAPER:
         m0 = m0 + q0 * arm;

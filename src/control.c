@@ -27,7 +27,7 @@ int qw_cmd_level_values(const qw_model* m, qw_cmd_level level) {
 }
 
 static qs_ctx ctx_of(const qw_model* m) {
-  qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  qs_ctx c = QS_CTX1(m);
   return c;
 }
 

@@ -24,25 +24,25 @@ void qw_control_delay(const qw_model* m, qw_data* d);
 static inline int qs_cmd_bounds(const qs_par* p, qw_cmd_level level, int i, vd* lo, vd* hi) {
   switch (level) {
     case QW_CMD_ROTOR:
-      *lo = p->omega_lo[i];
-      *hi = p->omega_hi[i];
+      *lo = QP(p, omega_lo[i]);
+      *hi = QP(p, omega_hi[i]);
       return 1;
     case QW_CMD_WRENCH:
     case QW_CMD_RATES:
     case QW_CMD_ATTITUDE:
       if (i == 0) {
         *lo = v1(0.0);
-        *hi = p->thrust_max;
+        *hi = QP(p, thrust_max);
         return 1;
       }
-      *hi = level == QW_CMD_WRENCH ? p->torque_max[i - 1]
-            : level == QW_CMD_RATES ? p->rate_max[i - 1]
-                                    : p->tilt_max;
+      *hi = level == QW_CMD_WRENCH ? QP(p, torque_max[i - 1])
+            : level == QW_CMD_RATES ? QP(p, rate_max[i - 1])
+                                    : QP(p, tilt_max);
       *lo = -*hi;
       return level != QW_CMD_ATTITUDE || i < 3;  // attitude: the yaw is free
     case QW_CMD_VELOCITY:
       if (i >= 3) return 0;
-      *hi = p->vel_max[i];
+      *hi = QP(p, vel_max[i]);
       *lo = -*hi;
       return 1;
     case QW_CMD_POSITION:
@@ -75,7 +75,7 @@ static inline qw_cmd_level qs_builtin(const qs_ctx* c, const qs_sensed* y, const
   const qs_par* p = c->p;
   switch (c->m->scenario.kind) {
     case QW_SCN_OPEN_LOOP:
-      for (int i = 0; i < c->m->derived.n_rotor; i++) v[i] = p->open_loop_omega[i];
+      for (int i = 0; i < c->nr; i++) v[i] = QP(p, open_loop_omega[i]);
       return QW_CMD_ROTOR;
     case QW_SCN_HOVER:
     case QW_SCN_TRACK:
@@ -91,9 +91,9 @@ static inline qw_cmd_level qs_builtin(const qs_ctx* c, const qs_sensed* y, const
   }
   for (int i = 0; i < 3; i++) {
     v[i] = v1(ref_pos[i]);
-    v[4 + i] = p->ff_velocity * v1(ref_vel[i]);
+    v[4 + i] = QP(p, ff_velocity) * v1(ref_vel[i]);
   }
-  v[3] = p->yaw_cmd;
+  v[3] = QP(p, yaw_cmd);
   return QW_CMD_POSITION;
 }
 
@@ -152,7 +152,7 @@ static inline void qs_close(const qs_ctx* c, const qs_loops* L, qw_cmd_level lev
                             vd* om) {
   if (level == QW_CMD_ROTOR) {
     qs_rotor_wrench(c, in, L->trace->u);
-    for (int i = 0; i < c->m->derived.n_rotor; i++) om[i] = in[i];
+    for (int i = 0; i < c->nr; i++) om[i] = in[i];
     return;
   }
   qs_lower(c, L, level, QW_CMD_ROTOR, in, om);

@@ -26,12 +26,12 @@ static inline vd qs_pid_update(const qs_ctx* c, int l, qs_pid* s, int primed, vd
   vd d_filt = s->d_filt;
   if (primed) {
     const vd raw = (y - s->prev) * v1(c->m->derived.ctrl_inv_dt);
-    d_filt = d_filt + p->d_alpha * (raw - d_filt);
+    d_filt = d_filt + QP(p, d_alpha) * (raw - d_filt);
     s->d_filt = d_filt;
   }
   s->prev = y;
-  const vd ki = p->pid_ki[l], i_limit = p->pid_i_limit[l], out_limit = p->pid_out_limit[l];
-  const vd pt = p->pid_kp[l] * e, dt_ = p->pid_neg_kd[l] * d_filt, integ = s->integ;
+  const vd ki = QP(p, pid_ki[l]), i_limit = QP(p, pid_i_limit[l]), out_limit = QP(p, pid_out_limit[l]);
+  const vd pt = QP(p, pid_kp[l]) * e, dt_ = QP(p, pid_neg_kd[l]) * d_filt, integ = s->integ;
   vd i_new = integ + e * v1(dt);
   vd i_term = ki * i_new;
   const vi over = vabs(i_term) > i_limit;
@@ -77,8 +77,8 @@ static inline void qs_cascade_position(const qs_ctx* c, const qs_loops* L, const
   const qs_par* p = c->p;
   const vd yaw = in[3];
   for (int i = 0; i < 3; i++) {
-    const vd v = p->pos_kp[i] * (in[i] - L->y->pos[i]) + in[4 + i];
-    out[i] = vclamp(v, -p->vel_max[i], p->vel_max[i]);
+    const vd v = QP(p, pos_kp[i]) * (in[i] - L->y->pos[i]) + in[4 + i];
+    out[i] = vclamp(v, -QP(p, vel_max[i]), QP(p, vel_max[i]));
   }
   out[3] = yaw;
 }
@@ -88,7 +88,7 @@ static inline void qs_cascade_position(const qs_ctx* c, const qs_loops* L, const
 static inline void qs_tilt(const qs_ctx* c, const vd u[3], vd cy, vd sy, vd* roll, vd* pitch) {
   const vd fwd = cy * u[0] + sy * u[1];     // toward the nose
   const vd right = -sy * u[0] + cy * u[1];  // toward the right
-  const vd g = c->p->gravity;
+  const vd g = QP(c->p, gravity);
   switch (c->m->controller.tilt_unit) {
     case QW_TILT_ACCEL:
       *pitch = qv_atan2(-fwd, g);
@@ -125,15 +125,15 @@ static inline void qs_cascade_velocity(const qs_ctx* c, const qs_loops* L, const
   vd roll, pitch;
   qs_tilt(c, u, vsel(pos, hc / hn, v1(1.0)), vsel(pos, hs / hn, v1(0.0)), &roll, &pitch);
   const vd tilt = vsqrt(pitch * pitch + roll * roll);
-  const vi big = tilt > p->tilt_max;
+  const vi big = tilt > QP(p, tilt_max);
   if (vany(big)) {
-    pitch = vsel(big, pitch * (p->tilt_max / tilt), pitch);
-    roll = vsel(big, roll * (p->tilt_max / tilt), roll);
+    pitch = vsel(big, pitch * (QP(p, tilt_max) / tilt), pitch);
+    roll = vsel(big, roll * (QP(p, tilt_max) / tilt), roll);
   }
   // thrust for the commanded vertical acceleration (NED, down positive)
   vd tc = v1(1.0) - v1(2.0) * (q[1] * q[1] + q[2] * q[2]);  // cos(roll) cos(pitch)
   tc = vsel(tc < v1(0.2), v1(0.2), tc);
-  out[0] = vclamp(p->mass * (p->gravity - u[2]) / tc, v1(0.0), p->thrust_max);
+  out[0] = vclamp(QP(p, mass) * (QP(p, gravity) - u[2]) / tc, v1(0.0), QP(p, thrust_max));
   out[1] = roll;
   out[2] = pitch;
   out[3] = yaw;
@@ -147,7 +147,7 @@ static inline void qs_cascade_attitude(const qs_ctx* c, const qs_loops* L, const
   for (int i = 0; i < 3; i++) L->trace->att_cmd[i] = in[i + 1];
   const vd err[3] = {in[1] - e[0], in[2] - e[1], qs_wrap_pi(in[3] - e[2])};
   out[0] = in[0];
-  for (int i = 0; i < 3; i++) out[i + 1] = vclamp(p->att_kp[i] * err[i], -p->rate_max[i], p->rate_max[i]);
+  for (int i = 0; i < 3; i++) out[i + 1] = vclamp(QP(p, att_kp[i]) * err[i], -QP(p, rate_max[i]), QP(p, rate_max[i]));
 }
 
 // rate PID: in = thrust (N), body rates (rad/s); out = thrust, moments as a fraction of the
@@ -158,7 +158,7 @@ static inline void qs_cascade_rates(const qs_ctx* c, const qs_loops* L, const vd
   out[0] = in[0];
   for (int i = 0; i < 3; i++) {
     const vd f = qs_pid_update(c, 3 + i, &L->rate[i], L->rate_primed, in[i + 1] - rate[i], rate[i]);
-    out[i + 1] = f * c->p->torque_max[i];
+    out[i + 1] = f * QP(c->p, torque_max[i]);
   }
 }
 

@@ -31,7 +31,7 @@ void qw_indi_filter_phi(double f_cut, double zeta, double h, double phi[2][2]) {
 }
 
 void qw_indi_rates(const qw_model* m, qw_data* d, const double* in, double* out) {
-  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  const qs_ctx c = QS_CTX1(m);
   const qs_loops L = {&d->sensed, d->vel_pid, d->rate_pid, &d->indi, &d->trace, 1, 1, d->indi.primed};
   qs_indi_rates(&c, &L, in, out);
   d->indi.primed = 1;

@@ -14,21 +14,21 @@ void qw_indi_rates(const qw_model* m, qw_data* d, const double* in, double* out)
 // one period of the filter on x = (value, derivative), input u held over the period
 static inline void qs_indi_filter(const qs_par* p, vd x[2], vd u) {
   const vd dx = x[0] - u, v = x[1];
-  x[0] = u + p->indi_phi[0][0] * dx + p->indi_phi[0][1] * v;
-  x[1] = p->indi_phi[1][0] * dx + p->indi_phi[1][1] * v;
+  x[0] = u + QP(p, indi_phi[0][0]) * dx + QP(p, indi_phi[0][1]) * v;
+  x[1] = QP(p, indi_phi[1][0]) * dx + QP(p, indi_phi[1][1]) * v;
 }
 
 // INDI rate loop: in = thrust (N), body rates (rad/s); out = thrust, moments (N m), from the
 // gyro and the rotor speeds (y->omega) through the filter (in and out may alias)
-static inline void qs_indi_rates(const qs_ctx* c, const qs_loops* L, const vd* in, vd* out) {
+QS_SOMETIMES void qs_indi_rates(const qs_ctx* c, const qs_loops* L, const vd* in, vd* out) {
   const qs_par* p = c->p;
   const qs_sensed* y = L->y;
   qs_indi* s = L->indi;
-  const int n = c->m->derived.n_rotor;
+  const int n = c->nr;
   vd mo[3] = {v1(0.0), v1(0.0), v1(0.0)};  // rows 1..3 of B omega^2
   for (int i = 0; i < n; i++) {
     const vd w2 = y->omega[i] * y->omega[i];
-    for (int k = 0; k < 3; k++) mo[k] = mo[k] + p->mix[k + 1][i] * w2;
+    for (int k = 0; k < 3; k++) mo[k] = mo[k] + QP(p, mix[k + 1][i]) * w2;
   }
   if (!L->indi_primed)  // the filters at rest at the current sample
     for (int k = 0; k < 3; k++) {
@@ -41,8 +41,8 @@ static inline void qs_indi_rates(const qs_ctx* c, const qs_loops* L, const vd* i
     qs_indi_filter(p, s->rate_f[k], y->rate[k]);
     qs_indi_filter(p, s->moment_f[k], mo[k]);
     L->trace->rate_cmd[k] = in[k + 1];
-    const vd alpha_cmd = p->indi_k[k] * (in[k + 1] - s->rate_f[k][0]);
-    out[k + 1] = s->moment_f[k][0] + p->inertia[k] * (alpha_cmd - s->rate_f[k][1]);
+    const vd alpha_cmd = QP(p, indi_k[k]) * (in[k + 1] - s->rate_f[k][0]);
+    out[k + 1] = s->moment_f[k][0] + QP(p, inertia[k]) * (alpha_cmd - s->rate_f[k][1]);
   }
 }
 

@@ -3,7 +3,7 @@
 #include "control_se3.h"
 
 void qw_se3_update(const qw_model* m, qw_data* d, double wrench[4]) {
-  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  const qs_ctx c = QS_CTX1(m);
   double acc[3];
   qw_reference_acc(&m->scenario, d->time, acc);
   qs_se3(&c, &d->sensed, d->ref_pos, d->ref_vel, acc, wrench);

@@ -19,22 +19,22 @@ static inline vd qs_norm3(const vd a[3]) { return vsqrt(a[0] * a[0] + a[1] * a[1
 
 // the wrench (thrust N, moments body FRD N m) that tracks the reference position, velocity and
 // acceleration (earth NED) from the controller's view of the state y
-static inline void qs_se3(const qs_ctx* c, const qs_sensed* y, const double ref_pos[3],
+QS_SOMETIMES void qs_se3(const qs_ctx* c, const qs_sensed* y, const double ref_pos[3],
                           const double ref_vel[3], const double ref_acc[3], vd wrench[4]) {
   const qs_par* p = c->p;
-  const vd mass = p->mass;
+  const vd mass = QP(p, mass);
   vd R[3][3];
   qs_dcm(y->quat, R);
   // A = -m kx ex - m kv ev - m g e3 + m ad: the thrust vector wanted, earth NED
   vd A[3];
   for (int i = 0; i < 3; i++) {
     const vd ex = y->pos[i] - v1(ref_pos[i]), ev = y->vel[i] - v1(ref_vel[i]);
-    A[i] = mass * (-p->se3_kx[i] * ex - p->se3_kv[i] * ev + v1(ref_acc[i]));
+    A[i] = mass * (-QP(p, se3_kx[i]) * ex - QP(p, se3_kv[i]) * ev + v1(ref_acc[i]));
   }
-  A[2] = A[2] - mass * p->gravity;
+  A[2] = A[2] - mass * QP(p, gravity);
   // b3d = -A/|A| (the current b3 if A vanishes); b1d from the yaw command
   vd b3d[3], b2d[3], b1d[3];
-  const vd cy[3] = {p->cos_yaw, p->sin_yaw, v1(0.0)};
+  const vd cy[3] = {QP(p, cos_yaw), QP(p, sin_yaw), v1(0.0)};
   const vd na = qs_norm3(A);
   const vi big = na > v1(1e-9);
   for (int i = 0; i < 3; i++) b3d[i] = vsel(big, -A[i] / na, R[i][2]);
@@ -62,11 +62,11 @@ static inline void qs_se3(const qs_ctx* c, const qs_sensed* y, const double ref_
                     v1(0.5) * (E[1][0] - E[0][1])};
   const vd* W = y->rate;
   vd JW[3], WJW[3];
-  for (int i = 0; i < 3; i++) JW[i] = p->inertia[i] * W[i];
+  for (int i = 0; i < 3; i++) JW[i] = QP(p, inertia[i]) * W[i];
   qs_cross(W, JW, WJW);
   // M = -kR J eR - kW J eW + W x J W
   for (int i = 0; i < 3; i++)
-    wrench[i + 1] = -p->inertia[i] * (p->se3_kr[i] * eR[i] + p->se3_kw[i] * W[i]) + WJW[i];
+    wrench[i + 1] = -QP(p, inertia[i]) * (QP(p, se3_kr[i]) * eR[i] + QP(p, se3_kw[i]) * W[i]) + WJW[i];
 }
 
 #endif

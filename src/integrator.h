@@ -28,7 +28,13 @@ static inline __attribute__((always_inline)) void qs_deriv(const qs_ctx* c, cons
 
 // one RK4 step of h in place, the mean wind of plan call k (k1 + 2 k2 + 2 k3 + k4 summed as the
 // stages come, in that order)
-static __attribute__((noinline)) void qs_rk4(const qs_ctx* c, const qs_step_in* in,
+// (out of line for one vehicle: the step around it keeps its registers)
+#if QW_W == 1
+#define QS_RK4_INLINE __attribute__((noinline))
+#else
+#define QS_RK4_INLINE inline __attribute__((always_inline))
+#endif
+static QS_RK4_INLINE void qs_rk4(const qs_ctx* c, const qs_step_in* in,
                                                          int call, double h, vd x[QS_NX]) {
   const qs_wplan* pl = in->plan;
   const qs_wstage* st[3] = {&pl->one, &pl->one, &pl->one};

@@ -47,7 +47,7 @@ void qw_mixer_saturate(const qw_step_par* p, int n, const double u[4], double* o
 }
 
 void qw_mixer_solve(const qw_model* m, const double u[4], double* omega) {
-  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  const qs_ctx c = QS_CTX1(m);
   const double uc[4] = {u[0], u[1], u[2], u[3]};  // omega may alias u
   qs_mixer(&c, uc, omega);
 }

@@ -21,9 +21,9 @@ static inline __attribute__((always_inline)) void qs_mixer_n(const qs_ctx* c, co
   vd w2[QW_ROTOR_MAX];
   vi ok = vi1(-1);
   for (int i = 0; i < n; i++) {
-    w2[i] = p->unmix[i][0] * u[0] + p->unmix[i][1] * u[1] + p->unmix[i][2] * u[2] +
-            p->unmix[i][3] * u[3];
-    ok = ok & (w2[i] >= p->w2_lo[i]) & (w2[i] <= p->w2_hi[i]);
+    w2[i] = QP(p, unmix[i][0]) * u[0] + QP(p, unmix[i][1]) * u[1] + QP(p, unmix[i][2]) * u[2] +
+            QP(p, unmix[i][3]) * u[3];
+    ok = ok & (w2[i] >= QP(p, w2_lo[i])) & (w2[i] <= QP(p, w2_hi[i]));
   }
   for (int i = 0; i < n; i++) om[i] = vsqrt(w2[i]);
   if (vall(ok)) return;
@@ -37,11 +37,10 @@ static inline __attribute__((always_inline)) void qs_mixer_n(const qs_ctx* c, co
 }
 
 static inline __attribute__((always_inline)) void qs_mixer(const qs_ctx* c, const vd u[4], vd* om) {
-  const int n = c->m->derived.n_rotor;
-  if (n == 4)
+  if (c->nr == 4)
     qs_mixer_n(c, 4, u, om);
   else
-    qs_mixer_n(c, n, u, om);
+    qs_mixer_n(c, c->nr, u, om);
 }
 
 #endif

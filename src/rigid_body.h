@@ -19,8 +19,8 @@ static inline __attribute__((always_inline)) void qs_rotor_wrench_n(const qs_par
   w2[0] = om[0] * om[0];  // n >= 4 (qw_model_compile)
   for (int i = 1; i < n; i++) w2[i] = om[i] * om[i];
   for (int k = 0; k < 4; k++) {
-    vd s = p->mix[k][0] * w2[0];
-    for (int i = 1; i < n; i++) s = s + p->mix[k][i] * w2[i];
+    vd s = QP(p, mix[k][0]) * w2[0];
+    for (int i = 1; i < n; i++) s = s + QP(p, mix[k][i]) * w2[i];
     U[k] = s;
   }
 }
@@ -28,11 +28,10 @@ static inline __attribute__((always_inline)) void qs_rotor_wrench_n(const qs_par
 // the same for the model's rotor count (the quad's loops unrolled: a constant count)
 static inline __attribute__((always_inline)) void qs_rotor_wrench(const qs_ctx* c, const vd* om,
                                                                   vd U[4]) {
-  const int n = c->m->derived.n_rotor;
-  if (n == 4)
+  if (c->nr == 4)
     qs_rotor_wrench_n(c->p, 4, om, U);
   else
-    qs_rotor_wrench_n(c->p, n, om, U);
+    qs_rotor_wrench_n(c->p, c->nr, om, U);
 }
 
 // the state derivative dx of x under the rotor wrench U and the wind w (earth NED): the body's
@@ -53,17 +52,15 @@ static inline __attribute__((always_inline)) void qs_body_deriv(const qs_ctx* c,
   qs_aero(p, ae->flapping, ae->drag, ae->drag_moment, (const vd(*)[3])R, vk, fa, ma);
 
   // m dV_e/dt = R_e^b F_T + G + F_he + F_we, F_T = (0, 0, -U1)
-  const vd inv_m = p->inv_mass, nu = -U[0];
+  const vd inv_m = QP(p, inv_mass), nu = -U[0];
   const vd a0 = (nu * R[0][2] + fa[0]) * inv_m;
   const vd a1 = (nu * R[1][2] + fa[1]) * inv_m;
-  const vd a2 = (nu * R[2][2] + fa[2]) * inv_m + p->gravity;
+  const vd a2 = (nu * R[2][2] + fa[2]) * inv_m + QP(p, gravity);
 
   // J dw/dt = U + M_aero - w x (J w)
-  const vd* dJ = p->inertia_diff;
-  const vd* iJ = p->inv_inertia;
-  const vd e0 = (U[1] + ma[0] - dJ[0] * qr * rr) * iJ[0];
-  const vd e1 = (U[2] + ma[1] - dJ[1] * pr * rr) * iJ[1];
-  const vd e2 = (U[3] + ma[2] - dJ[2] * pr * qr) * iJ[2];
+  const vd e0 = (U[1] + ma[0] - QP(p, inertia_diff[0]) * qr * rr) * QP(p, inv_inertia[0]);
+  const vd e1 = (U[2] + ma[1] - QP(p, inertia_diff[1]) * pr * rr) * QP(p, inv_inertia[1]);
+  const vd e2 = (U[3] + ma[2] - QP(p, inertia_diff[2]) * pr * qr) * QP(p, inv_inertia[2]);
 
   // dq/dt = q (x) (0, w) / 2
   const vd h = v1(0.5);

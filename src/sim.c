@@ -72,7 +72,7 @@ int qw_step1(const qw_model* m, qw_data* d) {
 
 // the rotors, the wind's V and the integration of one step, then the step's end
 static inline __attribute__((always_inline)) void fly(const qw_model* m, qw_data* d) {
-  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  const qs_ctx c = QS_CTX1(m);
   double w_buf[QW_ROTOR_MAX];
   const double* w_fly = d->omega;
   if (m->derived.n_rotor == 4 && m->controller.delay == 0 && !(m->vehicle.motor_tau > 0.0)) {
@@ -108,7 +108,7 @@ int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
   }
   d->ctrl_count--;
   fly(m, d);
-  const qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  const qs_ctx c = QS_CTX1(m);
   vi code = QW_OK;
   if (qs_diverged(&c, d->body.x, d->ref_pos, &code)) d->diverged = (int)code;
   return d->diverged;

@@ -14,7 +14,7 @@ int qw_stats_due(const qw_model* m, double t);
 // commanded om_cmd: with a lag, the exact first-order response, the step flown on its mean
 // (into fly); without, om_cmd itself. Returns the speeds the step is flown on.
 static inline const vd* qs_rotor_lag(const qs_ctx* c, const vd* om_cmd, vd* om, vd* fly) {
-  const int n = c->m->derived.n_rotor;
+  const int n = c->nr;
   if (!(c->m->vehicle.motor_tau > 0.0)) {
     if (n == 4)  // fixed trip count: the quad's copy unrolled
       for (int i = 0; i < 4; i++) om[i] = om_cmd[i];
@@ -22,7 +22,7 @@ static inline const vd* qs_rotor_lag(const qs_ctx* c, const vd* om_cmd, vd* om, 
       for (int i = 0; i < n; i++) om[i] = om_cmd[i];
     return om;
   }
-  const vd a = c->p->motor_a, mean = c->p->motor_mean;
+  const vd a = QP(c->p, motor_a), mean = QP(c->p, motor_mean);
   for (int i = 0; i < n; i++) {
     const vd e = om[i] - om_cmd[i];
     fly[i] = om_cmd[i] + e * mean;
@@ -49,16 +49,16 @@ static inline vi qs_diverged(const qs_ctx* c, const vd x[QS_NX], const double re
   // what the bounds do not see: the velocity, q0 and q3 (and in the open loop the position)
   vd z = qs_inf(x[3]) + qs_inf(x[4]) + qs_inf(x[5]) + qs_inf(x[6]) + qs_inf(x[9]);
   if (open) z = z + qs_inf(x[0]) + qs_inf(x[1]) + qs_inf(x[2]);
-  const vi rate = vnot((vabs(x[10]) <= p->max_rate) & (vabs(x[11]) <= p->max_rate) &
-                       (vabs(x[12]) <= p->max_rate));
-  const vi seen = vnot(ct >= p->cos_max_tilt) | (z != z) | rate | vnot(-x[2] > p->ground_h) |
-                  (open ? vi1(0) : vnot(e2 <= p->max_pos_err2));
+  const vi rate = vnot((vabs(x[10]) <= QP(p, max_rate)) & (vabs(x[11]) <= QP(p, max_rate)) &
+                       (vabs(x[12]) <= QP(p, max_rate)));
+  const vi seen = vnot(ct >= QP(p, cos_max_tilt)) | (z != z) | rate | vnot(-x[2] > QP(p, ground_h)) |
+                  (open ? vi1(0) : vnot(e2 <= QP(p, max_pos_err2)));
   if (!vany(seen)) return seen;
   // told apart, in the order of the codes
   vd s = x[0] * v1(0.0);
   for (int i = 1; i < QS_NX; i++) s = s + x[i] * v1(0.0);
-  const vi nonfinite = s != s, tilt = ct < p->cos_max_tilt;
-  const vi pos = open ? vi1(0) : e2 > p->max_pos_err2, ground = -x[2] <= p->ground_h;
+  const vi nonfinite = s != s, tilt = ct < QP(p, cos_max_tilt);
+  const vi pos = open ? vi1(0) : e2 > QP(p, max_pos_err2), ground = -x[2] <= QP(p, ground_h);
   const vi bad = nonfinite | tilt | pos | rate | ground;
   const vi k = vi1(QW_DIV_NONFINITE), t = vi1(QW_DIV_TILT), ps = vi1(QW_DIV_POSITION);
   code[0] = visel(nonfinite, k, visel(tilt, t, visel(pos, ps, visel(rate, vi1(QW_DIV_RATE), vi1(QW_DIV_GROUND)))));

@@ -13,17 +13,29 @@
 #include "lane/vmath.h"
 #include "internal.h"
 
-// the per-vehicle values of the lanes: qw_step_par (QW_STEP_PAR_LIST) with a lane for each
-// double. At width 1 it is qw_step_par itself (the model's derived.par).
-#if QW_W == 1
-typedef qw_step_par qs_par;
-#else
+// the per-vehicle values of the lanes, read by the stages as QP(p, field): at width 1, and
+// in a batch of one model (QS_PAR_LANES 0), qw_step_par itself (the model's derived.par),
+// each value broadcast to the lanes as it is read; in a batch of many models (QS_PAR_LANES
+// 1), qw_step_par with a lane for each double (each lane its own vehicle's value)
+#if QW_W > 1 && defined(QS_PAR_LANES) && QS_PAR_LANES
 #define QS_PAR_FIELD_(name, dims) vd name dims;
 typedef struct qs_par {
   QW_STEP_PAR_LIST(QS_PAR_FIELD_)
 } qs_par;
 #undef QS_PAR_FIELD_
 _Static_assert(sizeof(qs_par) == QW_W * sizeof(qw_step_par), "qs_par: a lane for each double");
+#define QP(p, field) ((p)->field)
+#else
+typedef qw_step_par qs_par;
+#define QP(p, field) v1((p)->field)
+#endif
+
+// a stage only some models run (SE(3), INDI): inline for one vehicle, out of line in the
+// batch's kernels, which then stay small enough for the instruction cache
+#if QW_W == 1
+#define QS_SOMETIMES static inline
+#else
+#define QS_SOMETIMES static __attribute__((noinline, unused))
 #endif
 
 // a stage's context: the shared model, the lanes' values, and each lane's own as scalar code
@@ -32,7 +44,11 @@ typedef struct qs_ctx {
   const qw_model* m;            // what every lane shares: switches, timing, layout, gusts
   const qs_par* p;              // the lanes' values
   const qw_step_par* lp[QW_W];  // lane l's values, as a plain struct
+  int nr;                       // the model's rotor count (a constant where a driver knows it)
 } qs_ctx;
+
+// the context of one vehicle's model (width 1)
+#define QS_CTX1(model) {(model), &(model)->derived.par, {&(model)->derived.par}, (model)->derived.n_rotor}
 
 // ---------------------------------------------------------------- the lanes' state
 // Each is the public struct at width 1 (the single step works in qw_data itself) and a

@@ -36,7 +36,7 @@ int qw_batch_best_width(void) {
 
 // each width's vehicle-steps per second over qw_step's on one core, whole 60 s flights of the
 // paper's hover (docs/performance.md, "Batched step"): what a chunk of lanes costs
-static const double qb_speed[9] = {[1] = 0.58, [2] = 1.13, [4] = 2.71, [8] = 4.25};
+static const double qb_speed[9] = {[1] = 0.78, [2] = 1.14, [4] = 2.54, [8] = 4.24};
 
 static double qb_cost(int n, int w) {
   const int lanes = (n + w - 1) / w * w;  // the chunks' lanes
@@ -53,13 +53,13 @@ int qw_batch_width_for(int n, int max_width) {
 
 // the vehicles' chunks: n rounded up to the width (the rows' padding to 8 is not flown)
 static void kernel(qw_batch* b, const qb_cmd* c) {
-  const int end = (b->n + b->width - 1) / b->width * b->width;
+  const int end = (b->n + b->width - 1) / b->width * b->width, each = b->par_each;
   switch (b->width) {
 #if QB_HAVE_X86
-    case 8: qb_step_w8(b, 0, end, c); break;
-    case 4: qb_step_w4(b, 0, end, c); break;
+    case 8: (each ? qb_step_w8_lanes : qb_step_w8)(b, 0, end, c); break;
+    case 4: (each ? qb_step_w4_lanes : qb_step_w4)(b, 0, end, c); break;
 #endif
-    case 2: qb_step_w2(b, 0, end, c); break;
+    case 2: (each ? qb_step_w2_lanes : qb_step_w2)(b, 0, end, c); break;
     default: qb_step_w1(b, 0, end, c); break;
   }
 }
@@ -153,8 +153,8 @@ static void stats_of(const qw_batch* b, int j, qw_stats* s) {
                     &s->euler[1],   &s->euler[2],   &s->err_norm};
   for (int k = 0; k < 7; k++) {
     const double* r = qb_row(b, QB_ST + 4 * k) + j;
-    const size_t np = (size_t)b->np;
-    *st[k] = (qw_stat){b->stats_n, r[0], r[np], r[2 * np], r[3 * np]};
+    const size_t w = (size_t)b->stride;
+    *st[k] = (qw_stat){b->stats_n, r[0], r[w], r[2 * w], r[3 * w]};
   }
   s->t0 = b->stats_t0;
   s->t1 = b->stats_t1;
@@ -279,18 +279,19 @@ static int distinct_models(qw_batch* b, const qw_model* one, const qw_model* con
   return b->models && b->inits ? 0 : -1;
 }
 
-// the lanes' values: one block for every chunk (one model), or one block a chunk
+// the lanes' values read as lanes: many models at a width over 1, a block a chunk; one model at
+// width 2, one block for every chunk (where a broadcast costs as much as a load: no AVX)
 static int fill_params(qw_batch* b) {
+  b->par_each = b->width > 1 && (b->nmodels > 1 || b->width == 2);
+  if (!b->par_each) return 0;
   const size_t block = (size_t)b->width * sizeof(qw_step_par);
-  b->par_each = b->nmodels > 1;
-  const size_t blocks = b->par_each ? (size_t)(b->np / b->width) : 1;
+  const size_t blocks = b->nmodels > 1 ? (size_t)(b->np / b->width) : 1;
+  b->par_step = blocks > 1 ? block / sizeof(double) : 0;
   b->par = aligned_alloc(64, (blocks * block + 63) / 64 * 64);
   if (!b->par) return -1;
   for (size_t c = 0; c < blocks; c++)
-    for (int l = 0; l < b->width; l++) {
-      const qw_step_par* p = &qb_model_of(b, b->par_each ? (int)c * b->width + l : 0)->derived.par;
-      qb_params_fill(p, b->par + c * block / sizeof(double), l, b->width);
-    }
+    for (int l = 0; l < b->width; l++)
+      qb_params_fill(&qb_model_of(b, (int)c * b->width + l)->derived.par, b->par + c * block / sizeof(double), l, b->width);
   return 0;
 }
 
@@ -312,8 +313,9 @@ static qw_batch* batch_new(const qw_model* one, const qw_model* const* ms, int n
   b->n = n;
   b->width = width;
   b->np = (n + 7) / 8 * 8;  // every width's chunks end at np
+  b->stride = b->np / 8 % 2 ? b->np : b->np + 8;
   b->nrows = QB_FIELDS + m->controller.delay * QW_ROTOR_MAX;
-  const size_t bytes = (size_t)b->nrows * (size_t)b->np * sizeof(double);
+  const size_t bytes = (size_t)b->nrows * (size_t)b->stride * sizeof(double);
   b->soa = aligned_alloc(64, (bytes + 63) / 64 * 64);
   b->lane = calloc((size_t)n, sizeof *b->lane);
   b->res = calloc((size_t)n, sizeof *b->res);
@@ -373,7 +375,7 @@ const qw_model* qw_batch_model_of(const qw_batch* b, int i) {
 }
 size_t qw_batch_bytes_per_vehicle(const qw_batch* b) {
   return (size_t)b->nrows * sizeof(double) + sizeof(qw_data) + sizeof(qw_batch_result) +
-         sizeof(*b->mi) + (b->par_each ? sizeof(qw_step_par) : 0);
+         sizeof(*b->mi) + (b->par_step ? sizeof(qw_step_par) : 0);
 }
 double qw_batch_time(const qw_batch* b) { return b->time; }
 uint64_t qw_batch_steps(const qw_batch* b) { return b->step; }

@@ -52,12 +52,16 @@ struct qw_batch {
                           // does not fly (diverged, or padding)
   int nmodels;
   int* mi;                // per vehicle: its model, models[mi[j]]
-  double* par;            // the lanes' values (qs_par at the width): one block for every chunk
-                          // (one model), or one per chunk (par_each)
-  int par_each;
+  double* par;            // many models at a width over 1: each chunk's lanes' values (qs_par
+                          // with lanes, src/stage.h), a block a chunk; else NULL (the models'
+                          // own derived.par, read as they are)
+  int par_each;           // the lanes read b->par
+  size_t par_step;        // doubles from a chunk's block to the next's (0: one block for all)
   int n, np, width;       // vehicles, rows' length (n rounded up to 8), lane width
+  int stride;             // doubles from a row to the next: np, or np + 8 where np's lines are
+                          // even (an odd count of cache lines: a chunk's rows fill every set)
   int nrows;              // rows allocated
-  double* soa;            // nrows x np
+  double* soa;            // nrows x stride
   qw_data* lane;          // per vehicle: its cold state (turbulence filters, counters; its
                           // generator is in the rows) and, once it diverged, its state there
   qw_batch_result* res;   // per vehicle
@@ -90,7 +94,7 @@ static inline const qw_model* qb_model_of(const qw_batch* b, int j) {
   return j < b->n ? &b->models[b->mi[j]] : &b->m;
 }
 
-static inline double* qb_row(const qw_batch* b, int f) { return b->soa + (size_t)f * (size_t)b->np; }
+static inline double* qb_row(const qw_batch* b, int f) { return b->soa + (size_t)f * (size_t)b->stride; }
 
 // vehicle j's generator from its rows, and into them
 static inline void qb_rng_get(const qw_batch* b, int j, qw_rng* r) {
@@ -117,6 +121,10 @@ void qb_step_w1(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w2(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w4(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w8(qw_batch* b, int j0, int j1, const qb_cmd* c);
+// the same with each lane its own values (a batch of many models, qs_par's lanes in b->par)
+void qb_step_w2_lanes(qw_batch* b, int j0, int j1, const qb_cmd* c);
+void qb_step_w4_lanes(qw_batch* b, int j0, int j1, const qb_cmd* c);
+void qb_step_w8_lanes(qw_batch* b, int j0, int j1, const qb_cmd* c);
 
 // per-vehicle work the kernels hand to scalar code (src/batch.c)
 void qb_lane_turb(qw_batch* b, int j);                        // turbulence step or onset

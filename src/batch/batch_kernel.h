@@ -13,7 +13,11 @@
 
 #define QB_CAT2(a, b) a##b
 #define QB_CAT(a, b) QB_CAT2(a, b)
-#define QB_STEP QB_CAT(qb_step_w, QW_W)
+#if QW_W > 1 && defined(QS_PAR_LANES) && QS_PAR_LANES
+#define QB_STEP QB_CAT(QB_CAT(qb_step_w, QW_W), _lanes)  // each lane its own values
+#else
+#define QB_STEP QB_CAT(qb_step_w, QW_W)  // every lane one model's (at width 1: the lane's own)
+#endif
 
 // one chunk of QW_W vehicles: its rows at column j, its stage context
 typedef struct chunk {
@@ -27,10 +31,10 @@ static inline vd ld(const chunk* k, int f) { return vload(rowp(k, f)); }
 static inline void st(const chunk* k, int f, vd v) { vstore(rowp(k, f), v); }
 // n rows from f into a stage struct (made of vd), and back
 static inline void ldn(const chunk* k, int f, void* x, int n) {
-  vload_rows((vd*)x, rowp(k, f), (size_t)k->b->np, n);
+  vload_rows((vd*)x, rowp(k, f), (size_t)k->b->stride, n);
 }
 static inline void stn(const chunk* k, int f, const void* x, int n) {
-  vstore_rows(rowp(k, f), (size_t)k->b->np, (const vd*)x, n);
+  vstore_rows(rowp(k, f), (size_t)k->b->stride, (const vd*)x, n);
 }
 static inline vi flying(const chunk* k) { return ld(k, QB_ALIVE) != v1(0.0); }
 // three PIDs' memory, 3 rows each (qs_pid: at width 1 qw_pid_state, whose flag is shared)
@@ -58,7 +62,10 @@ static inline void lane_put(vd* v, int l, const qw_command* q) {
 }
 
 // the caller's commands (qw_batch_step_cmd) into the lanes; lanes not flying a benign one
-static inline void given(const chunk* k, const qb_cmd* cmd, vd* v) {
+// (the rare paths out of line and cold: the kernel's hot code stays in the instruction cache)
+#define QB_RARE static __attribute__((noinline, cold))
+
+QB_RARE void given(const chunk* k, const qb_cmd* cmd, vd* v) {
   const qw_batch* b = k->b;
   const vd alive = ld(k, QB_ALIVE);
   for (int l = 0; l < QW_W; l++) {
@@ -78,11 +85,8 @@ static inline void given(const chunk* k, const qb_cmd* cmd, vd* v) {
 
 // the check of a command (qw_control_apply): the lanes that fail the vector test are checked
 // vehicle by vehicle (clamped and counted, or a fault that ends the vehicle's flight)
-static inline void check(const chunk* k, qw_cmd_level level, vd* v) {
+QB_RARE void check_lanes(const chunk* k, qw_cmd_level level, vi ok, vd alive, vd* v) {
   qw_batch* b = k->b;
-  const vi ok = qs_cmd_ok(&k->c, level, qw_cmd_level_values(k->c.m, level), v);
-  const vd alive = ld(k, QB_ALIVE);
-  if (vall(ok | (alive == v1(0.0)))) return;
   for (int l = 0; l < QW_W; l++) {
     const int j = k->j + l;
     if (QW_LANE(ok, l) || j >= b->n || QW_LANE(alive, l) == 0.0) continue;
@@ -97,6 +101,12 @@ static inline void check(const chunk* k, qw_cmd_level level, vd* v) {
   }
 }
 
+static inline void check(const chunk* k, qw_cmd_level level, vd* v) {
+  const vi ok = qs_cmd_ok(&k->c, level, qw_cmd_level_values(k->c.m, level), v);
+  const vd alive = ld(k, QB_ALIVE);
+  if (!vall(ok | (alive == v1(0.0)))) check_lanes(k, level, ok, alive, v);
+}
+
 // a controller instant: each vehicle's command (the model's own, or the caller's), checked,
 // closed to rotor speeds in QB_OMEGA_CTRL (src/control.c, qw_control_run)
 static inline void control(const chunk* k, const qb_cmd* cmd) {
@@ -109,7 +119,6 @@ static inline void control(const chunk* k, const qb_cmd* cmd) {
   sensed(k, &y);
   ld_pids(k, QB_VPID, vp);
   ld_pids(k, QB_RPID, rp);
-  ldn(k, QB_TRACE, &tr, 13);
   const int use_indi = c->m->controller.type == QW_CTRL_INDI;
   if (use_indi) ldn(k, QB_INDI, &indi, 12);
   vd v[QW_CMD_MAX];
@@ -121,11 +130,12 @@ static inline void control(const chunk* k, const qb_cmd* cmd) {
     level = qs_builtin(c, &y, b->ref_pos, b->ref_vel, b->ref_acc, v);
   k->b->cmd_level = level;  // the same in every chunk
   if (cmd->v || level != QW_CMD_POSITION) check(k, level, v);  // the reference needs none
+  if (level < QW_CMD_VELOCITY) ldn(k, QB_TRACE, &tr, 13);  // from velocity on, all written
   stn(k, QB_CMD, v, QW_CMD_MAX);
   const qs_loops L = {&y, vp, rp, &indi, &tr, b->vpid_primed, b->rpid_primed, b->indi_primed};
   vd om[QW_ROTOR_MAX];
   qs_close(c, &L, level, v, om);
-  stn(k, QB_OMEGA_CTRL, om, c->m->derived.n_rotor);
+  stn(k, QB_OMEGA_CTRL, om, c->nr);
   st_pids(k, QB_VPID, vp);
   st_pids(k, QB_RPID, rp);
   stn(k, QB_TRACE, &tr, 13);
@@ -138,19 +148,23 @@ static inline void control(const chunk* k, const qb_cmd* cmd) {
 // lanes (its normals drawn in every flying lane at once, src/vrng.h, or lane by lane where
 // the lanes disagree on the spare), or vehicle by vehicle (the other models, the MIL
 // parameters, every onset)
+QB_RARE void turbulence_lanes(const chunk* k, vd speed, vd h0) {
+  qw_batch* b = k->b;
+  const vd alive = ld(k, QB_ALIVE);
+  for (int l = 0; l < QW_W; l++) {
+    const int j = k->j + l;
+    if (j >= b->n || QW_LANE(alive, l) == 0.0) continue;
+    qb_row(b, QB_H)[j] = QW_LANE(h0, l);
+    qb_row(b, QB_SPEED)[j] = QW_LANE(speed, l);
+    qb_lane_turb(b, j);
+  }
+}
+
 static inline void turbulence(const chunk* k, vd speed, vd h0) {
   qw_batch* b = k->b;
   const qs_par* p = k->c.p;
   if (!(b->vector_turb && b->turb_started)) {
-    if (!b->turb_live_end) return;
-    const vd alive = ld(k, QB_ALIVE);
-    for (int l = 0; l < QW_W; l++) {
-      const int j = k->j + l;
-      if (j >= b->n || QW_LANE(alive, l) == 0.0) continue;
-      qb_row(b, QB_H)[j] = QW_LANE(h0, l);
-      qb_row(b, QB_SPEED)[j] = QW_LANE(speed, l);
-      qb_lane_turb(b, j);
-    }
+    if (b->turb_live_end) turbulence_lanes(k, speed, h0);
     return;
   }
   vd eta[3];
@@ -164,7 +178,9 @@ static inline void turbulence(const chunk* k, vd speed, vd h0) {
   st(k, QB_RNG + 5, g.has);
   vd uvw[3], earth[3];
   ldn(k, QB_TURB, uvw, 3);
-  qs_dryden_paper(p->turb_tau_l, p->turb_var, speed, k->c.m->scenario.dt, eta, uvw);
+  const vd tau_l[3] = {QP(p, turb_tau_l[0]), QP(p, turb_tau_l[1]), QP(p, turb_tau_l[2])};
+  const vd var[3] = {QP(p, turb_var[0]), QP(p, turb_var[1]), QP(p, turb_var[2])};
+  qs_dryden_paper(tau_l, var, speed, k->c.m->scenario.dt, eta, uvw);
   qs_turb_earth(p, uvw, earth);
   stn(k, QB_TURB, uvw, 3);
   stn(k, QB_TEARTH, earth, 3);
@@ -190,21 +206,25 @@ static inline void outputs(const chunk* k, const qs_body* x, const vd lc[3], vd 
   stn(k, QB_GUST, gw, 3);
 }
 
+// the lanes that diverged ended, and the benign state they fly on from in x and eu
+QB_RARE void diverged_lanes(const chunk* k, vi bad, vi code, qs_body* x, vd eu[3]) {
+  qw_batch* b = k->b;
+  const vd alive = ld(k, QB_ALIVE);
+  for (int l = 0; l < QW_W; l++) {
+    const int j = k->j + l;
+    if (j < b->n && QW_LANE(alive, l) != 0.0 && QW_LANE(bad, l))
+      qb_lane_diverged(b, j, (int)QW_LANE(code, l), b->step + 1);
+  }
+  ldn(k, QB_BODY, x, 13);
+  ldn(k, QB_EULER, eu, 3);
+}
+
 // the divergence checks (src/sim.c) and the statistics of the vehicles flying (src/stats.c)
 static inline void checks(const chunk* k, qs_body* x, vd eu[3]) {
   qw_batch* b = k->b;
   vi code = vi1(QW_OK);
   const vi bad = qs_diverged(&k->c, x->x, b->ref_pos, &code);
-  vd alive = ld(k, QB_ALIVE);
-  if (vany(bad & (alive != v1(0.0)))) {
-    for (int l = 0; l < QW_W; l++) {
-      const int j = k->j + l;
-      if (j < b->n && QW_LANE(alive, l) != 0.0 && QW_LANE(bad, l))
-        qb_lane_diverged(b, j, (int)QW_LANE(code, l), b->step + 1);
-    }
-    ldn(k, QB_BODY, x, 13);  // the benign state the lanes fly on from
-    ldn(k, QB_EULER, eu, 3);
-  }
+  if (vany(bad & flying(k))) diverged_lanes(k, bad, code, x, eu);
   if (!b->stats_due) return;
   vd xs[7], s[28];
   qs_stat_sample(x->x, eu, b->stats_ref, xs);
@@ -221,7 +241,7 @@ static inline void checks(const chunk* k, qs_body* x, vd eu[3]) {
 // (the lag); the speeds the step is flown on into fly
 static inline void rotors(const chunk* k, vd* fly) {
   const qw_batch* b = k->b;
-  const int n = k->c.m->derived.n_rotor;
+  const int n = k->c.nr;
   vd ocmd[QW_ROTOR_MAX], om[QW_ROTOR_MAX];
   ldn(k, QB_OMEGA_CTRL, ocmd, n);
   if (k->c.m->controller.delay > 0) {
@@ -239,7 +259,7 @@ static inline void rotors(const chunk* k, vd* fly) {
     for (int i = 0; i < n; i++) fly[i] = f[i];
 }
 
-static inline void chunk_step(const chunk* k, const qb_cmd* cmd) {
+static inline __attribute__((always_inline)) void chunk_step(const chunk* k, const qb_cmd* cmd) {
   const qw_batch* b = k->b;
   const qs_ctx* c = &k->c;
   const qw_model* m = c->m;
@@ -287,13 +307,25 @@ static inline void chunk_step(const chunk* k, const qb_cmd* cmd) {
   checks(k, &x, eu);
 }
 
-void QB_STEP(qw_batch* b, int j0, int j1, const qb_cmd* cmd) {
-  const size_t block = sizeof(qs_par) / sizeof(double);
-  chunk k = {b, {&b->m, (const qs_par*)b->par, {NULL}}, 0};
+// the chunks from j0 to j1; nr: the rotor count, a constant in the quadrotor's copy
+static inline __attribute__((always_inline)) void chunks(qw_batch* b, int j0, int j1,
+                                                         const qb_cmd* cmd, const int nr) {
+  chunk k = {b, {&b->m, NULL, {NULL}, nr}, 0};
   for (int j = j0; j < j1; j += QW_W) {
     k.j = j;
-    if (b->par_each) k.c.p = (const qs_par*)(b->par + (size_t)(j / QW_W) * block);
+#if QW_W > 1 && defined(QS_PAR_LANES) && QS_PAR_LANES
+    k.c.p = (const qs_par*)(b->par + (size_t)(j / QW_W) * b->par_step);
+#else
+    k.c.p = &qb_model_of(b, j)->derived.par;  // width 1: the lane's own; else every lane's
+#endif
     qb_lane_pars(b, j, QW_W, k.c.lp);
     chunk_step(&k, cmd);
   }
+}
+
+void QB_STEP(qw_batch* b, int j0, int j1, const qb_cmd* cmd) {
+  if (b->m.derived.n_rotor == 4)
+    chunks(b, j0, j1, cmd, 4);
+  else
+    chunks(b, j0, j1, cmd, b->m.derived.n_rotor);
 }

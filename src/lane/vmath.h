@@ -76,6 +76,10 @@ static inline void qv_sincos(vd x, vd* s, vd* c) {
 
 #else
 
+// each function once per translation unit, called: the batch's kernel stays small enough for
+// the instruction cache (inlined at every call, it was several times larger and slower)
+#define QV_OUTLINE __attribute__((noinline, unused))
+
 static inline vu qv_u1_(uint64_t x) { return (vu){0} + x; }
 
 // 1.5 * 2^52: (t + SHIFT) - SHIFT is t rounded to an integer k (ties to even, |t| < 2^51),
@@ -129,7 +133,7 @@ static inline vd qv_exp(vd x) {
 // scaled by 2^54 first; f exact); with s = f / (2 + f), z = s^2,
 // log(1 + f) = f - f^2/2 + s (f^2/2 + z P(z)) (P: 7 terms, error 2^-59.5 of 2s), ln2 in
 // two parts (e ln2_hi exact).
-static inline vd qv_log(vd x) {
+static QV_OUTLINE vd qv_log(vd x) {
   const uint64_t sqrt_half = UINT64_C(0x3fe6a09e667f3bcd);  // sqrt(1/2), rounded
   vi sub = x < 0x1p-1022;
   vd xs = vsel(sub, x * 0x1p54, x);
@@ -190,21 +194,21 @@ static inline vd qv_quadrant_(vi k, vd sr, vd cr) {
   return (vd)((vu)v ^ (((vu)k & 2u) << 62));
 }
 
-static inline vd qv_sin(vd x) {
+static QV_OUTLINE vd qv_sin(vd x) {
   vd sr, cr;
   vi k;
   qv_sincos_r_(x, &sr, &cr, &k);
   return qv_quadrant_(k, sr, cr);
 }
 
-static inline vd qv_cos(vd x) {
+static QV_OUTLINE vd qv_cos(vd x) {
   vd sr, cr;
   vi k;
   qv_sincos_r_(x, &sr, &cr, &k);
   return qv_quadrant_(k + 1, sr, cr);
 }
 
-static inline void qv_sincos(vd x, vd* s, vd* c) {
+static QV_OUTLINE void qv_sincos(vd x, vd* s, vd* c) {
   vd sr, cr;
   vi k;
   qv_sincos_r_(x, &sr, &cr, &k);
@@ -215,7 +219,7 @@ static inline void qv_sincos(vd x, vd* s, vd* c) {
 // asin |x| = s + s z P(z) for |x| <= 1/2 (s = |x|, z = x^2), pi/2 - 2 (s + s z P(z)) above
 // (z = (1 - |x|)/2 exact, s = sqrt z), P: 13 terms, relative error 2^-59.9; pi/2 in two
 // parts. |x| > 1 makes z < 0 and sqrt z NaN.
-static inline vd qv_asin(vd x) {
+static QV_OUTLINE vd qv_asin(vd x) {
   vd a = vabs(x);
   vi big = a > 0.5;
   vd z = vsel(big, 0.5 - 0.5 * a, a * a);
@@ -247,7 +251,7 @@ static inline vd qv_asin(vd x) {
 // or -0: pi - ...; pi/4 in two parts; k pi/4_hi + u's leading bits exact), y's sign. Special
 // lanes before the division: both infinite -> 1/1, both zero -> 0/1; above 2^1022 both
 // scaled by 1/4 so that num + den is finite.
-static inline vd qv_atan2(vd y, vd x) {
+static QV_OUTLINE vd qv_atan2(vd y, vd x) {
   vd ax = vabs(x), ay = vabs(y);
   vi sw = ay > ax;
   vd num = vsel(sw, ax, ay), den = vsel(sw, ay, ax);

@@ -14,7 +14,7 @@
 #include "wind/wind_stage.h"
 
 static qs_ctx ctx_of(const qw_model* m) {
-  qs_ctx c = {m, &m->derived.par, {&m->derived.par}};
+  qs_ctx c = QS_CTX1(m);
   return c;
 }
 

@@ -73,20 +73,20 @@ static inline vd qs_cached_log(const vd lc[3], vd h) {
 static inline vd qs_shear_speed(const qs_ctx* c, const vd lc[3], vd h) {
   const qs_par* p = c->p;
   if (c->m->wind.shear.profile == QW_SHEAR_POWER)
-    return qs_shear_profile(QW_SHEAR_POWER, p->v_ref, p->alpha, p->z0, p->ln_h_ref_z0,
-                            qs_cached_log(lc, h) - p->ln_h_ref, h);
-  return qs_shear_profile(QW_SHEAR_LOG, p->v_ref, p->alpha, p->z0, p->ln_h_ref_z0,
-                          qs_cached_log(lc, h) - p->ln_z0, h);
+    return qs_shear_profile(QW_SHEAR_POWER, QP(p, v_ref), QP(p, alpha), QP(p, z0), QP(p, ln_h_ref_z0),
+                            qs_cached_log(lc, h) - QP(p, ln_h_ref), h);
+  return qs_shear_profile(QW_SHEAR_LOG, QP(p, v_ref), QP(p, alpha), QP(p, z0), QP(p, ln_h_ref_z0),
+                          qs_cached_log(lc, h) - QP(p, ln_z0), h);
 }
 
 // the shear (with its vertical component) at h, added to w
 static inline void qs_add_shear(const qs_ctx* c, const vd lc[3], vd h, vd w[3]) {
   const qs_par* p = c->p;
   const vd s = qs_shear_speed(c, lc, h);
-  w[0] = w[0] + s * p->shear_dir[0];
-  w[1] = w[1] + s * p->shear_dir[1];
-  w[2] = w[2] + s * p->shear_dir[2];
-  if (vany(p->v_vertical != v1(0.0))) w[2] = w[2] - p->v_vertical;  // x - +0 is x
+  w[0] = w[0] + s * QP(p, shear_dir[0]);
+  w[1] = w[1] + s * QP(p, shear_dir[1]);
+  w[2] = w[2] + s * QP(p, shear_dir[2]);
+  if (vany(QP(p, v_vertical) != v1(0.0))) w[2] = w[2] - QP(p, v_vertical);  // x - +0 is x
 }
 
 // ---------------------------------------------------------------- the mean wind at a stage
@@ -200,7 +200,7 @@ static inline vd qs_wind_speed(const qs_ctx* c, const vd vel[3], const vd shear[
                                const vd gust[3]) {
   switch (c->m->wind.turb.speed) {
     case QW_TURB_V_FIXED:
-      return c->p->v_fixed;
+      return QP(c->p, v_fixed);
     case QW_TURB_V_RELATIVE:
       break;
   }
@@ -210,7 +210,7 @@ static inline vd qs_wind_speed(const qs_ctx* c, const vd vel[3], const vd shear[
     vr2 = vr2 + dv * dv;
   }
   const vd vr = vsqrt(vr2);
-  return vsel(vr > c->p->v_floor, vr, c->p->v_floor);
+  return vsel(vr > QP(c->p, v_floor), vr, QP(c->p, v_floor));
 }
 
 // one exact step of dt of the paper's first-order filters (states uvw, m/s) at speed V:
@@ -225,14 +225,14 @@ static inline void qs_dryden_paper(const vd tau_l[3], const vd var[3], vd speed,
 
 // the turbulence in its axes (uvw) to earth NED
 static inline void qs_turb_earth(const qs_par* p, const vd uvw[3], vd earth[3]) {
-  const vi ident = p->turb_identity != v1(0.0);
+  const vi ident = QP(p, turb_identity) != v1(0.0);
   if (vall(ident)) {
     for (int i = 0; i < 3; i++) earth[i] = uvw[i];
     return;
   }
   for (int i = 0; i < 3; i++) {
-    const vd e = p->turb_axes[i][0] * uvw[0] + p->turb_axes[i][1] * uvw[1] +
-                 p->turb_axes[i][2] * uvw[2];
+    const vd e = QP(p, turb_axes[i][0]) * uvw[0] + QP(p, turb_axes[i][1]) * uvw[1] +
+                 QP(p, turb_axes[i][2]) * uvw[2];
     earth[i] = vsel(ident, uvw[i], e);
   }
 }
