@@ -90,6 +90,7 @@ add_subdirectory(fleet)     # quadwind_fleet: many flights on threads, batched w
 add_subdirectory(io)        # quadwind_io: scenario files, run output, shared helpers
 add_subdirectory(campaign)  # quadwind_campaign: sweeps and Monte Carlo on threads and MPI
 add_subdirectory(plot)      # quadwind_plot: gnuplot figures and the report
+add_subdirectory(sitl)      # quadwind_sitl: PX4 and ArduPilot in the loop (docs/sitl.md)
 add_subdirectory(tools/quadwind)
 # the Python package's extension (python/CMakeLists.txt); python/setup.py turns it on
 option(QUADWIND_PYTHON "Build the Python extension quadwind._core (python/)" OFF)
@@ -131,7 +132,7 @@ foreach(t 60 120 180 300)
   math(EXPR QW_T${t} "${t} * ${QW_TSCALE}")
 endforeach()
 if(QUADWIND_TESTS)
-  foreach(dir tests/core tests/fleet tests/vehicles tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism tests/viewer tests/install tests/docs)
+  foreach(dir tests/core tests/fleet tests/vehicles tests/cli tests/plot tests/wind tests/campaign tests/fuzz tests/determinism tests/viewer tests/install tests/docs tests/sitl)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

@@ -35,7 +35,8 @@ typedef enum vkind { V_NONE, V_TEXT, V_SEED, V_JOBS, V_POSITIVE, V_NONNEG, V_VEC
 
 typedef enum oid {
   O_SET, O_SEED, O_OUT, O_PRESET, O_CASE, O_NO_PLOTS, O_MAX_OUTPUT, O_JOBS, O_RESUME, O_FORCE,
-  O_DRY_RUN, O_FORMAT, O_DURATION, O_DT, O_RATE, O_AT, O_VEL, O_PATH, O_JSON, O_N
+  O_DRY_RUN, O_FORMAT, O_DURATION, O_DT, O_RATE, O_AT, O_VEL, O_PATH, O_JSON, O_ADDRESS, O_PORT,
+  O_N
 } oid;
 
 static const struct opt {
@@ -64,6 +65,8 @@ static const struct opt {
     [O_VEL] = {"--vel", NULL, V_VEC3, "VX,VY,VZ (three numbers)"},
     [O_PATH] = {"--path", NULL, V_TEXT, "a CSV file"},
     [O_JSON] = {"--json", NULL, V_NONE, NULL},
+    [O_ADDRESS] = {"--address", NULL, V_TEXT, "a numeric IPv4 or IPv6 address"},
+    [O_PORT] = {"--port", NULL, V_TEXT, "a port number from 1 to 65535"},
 };
 
 // 1 if the space-separated list `allowed` holds the word w
@@ -148,6 +151,8 @@ static int take(qwc_args* a, int o, const char* val) {
     case O_PRESET: a->preset = val; return 0;
     case O_CASE: a->aero_case = val; return 0;
     case O_PATH: a->path_file = val; return 0;
+    case O_ADDRESS: a->address = val; return *val ? 0 : -1;
+    case O_PORT: a->port = val; return 0;
     case O_FORMAT:
       a->format = val;
       return strcmp(val, "csv") && strcmp(val, "hdf5") && strcmp(val, "both") ? -1 : 0;

@@ -19,6 +19,7 @@ int qwc_cmd_check(int argc, char** argv);
 int qwc_cmd_sweep(int argc, char** argv);
 int qwc_cmd_wind(int argc, char** argv);
 int qwc_cmd_params(int argc, char** argv);
+int qwc_cmd_sitl(int argc, char** argv);
 
 // ---------------------------------------------------------------- shared options (args.c)
 
@@ -51,6 +52,8 @@ typedef struct qwc_args {
   double duration, dt, rate;  // wind --duration, --dt, --rate (-1: not given)
   double at[3], vel[3];    // wind --at, --vel
   int has_at, has_vel;
+  const char* address;     // sitl --address
+  const char* port;        // sitl --port (checked by sitl)
 } qwc_args;
 
 // 1 for --help or -h

@@ -22,6 +22,7 @@ static const char* const usage_main =
     "  sweep FILE     a campaign: Monte Carlo seeds and parameter sweeps, all cores\n"
     "  wind [FILE]    export the wind alone, at a point or along a path\n"
     "  params [FILE]  list every parameter key with its unit and value\n"
+    "  sitl px4|ardupilot [FILE]  fly PX4 or ArduPilot as the autopilot (software in the loop)\n"
     "  help [COMMAND] this text, or what COMMAND takes\n"
     "  version        print the version\n"
     "\n"
@@ -35,7 +36,7 @@ static const struct {
 } k_commands[] = {
     {"run", qwc_cmd_run},     {"paper", qwc_cmd_paper}, {"check", qwc_cmd_check},
     {"plot", qwc_cmd_plot},   {"sweep", qwc_cmd_sweep}, {"wind", qwc_cmd_wind},
-    {"params", qwc_cmd_params},
+    {"params", qwc_cmd_params}, {"sitl", qwc_cmd_sitl},
 };
 
 // a closed standard stream gets /dev/null opened read-only in its place: no
