@@ -33,16 +33,16 @@ typedef struct ap {
   int nreply;
 } ap;
 
-// the servo packet: 0 with the frame rate, count and PWM filled, -1 if it is not one
-static int parse_servo(const uint8_t* b, ssize_t n, unsigned* rate, uint32_t* count,
-                       double pwm[QWS_OUT_MAX], int* nch) {
+int qws_servo_parse(const uint8_t* b, size_t n, unsigned* rate, uint32_t* count,
+                    double pwm[QWS_OUT_MAX], int* nch) {
   if (n < 8) return -1;
   unsigned magic = (unsigned)b[0] | (unsigned)b[1] << 8;
   *nch = magic == MAGIC16 ? 16 : magic == MAGIC32 ? 32 : 0;
-  if (!*nch || n != 8 + 2 * *nch) return -1;
+  if (!*nch || n != 8 + 2 * (size_t)*nch) return -1;
   *rate = (unsigned)b[2] | (unsigned)b[3] << 8;
   *count = (uint32_t)b[4] | (uint32_t)b[5] << 8 | (uint32_t)b[6] << 16 | (uint32_t)b[7] << 24;
-  for (int i = 0; i < *nch; i++) pwm[i] = (double)((unsigned)b[8 + 2 * i] | (unsigned)b[9 + 2 * i] << 8);
+  for (int i = 0; i < *nch; i++)
+    pwm[i] = (double)((unsigned)b[8 + 2 * i] | (unsigned)b[9 + 2 * i] << 8);
   return 0;
 }
 
@@ -125,7 +125,7 @@ static int datagram(ap* a, const uint8_t* b, ssize_t n, const struct sockaddr_st
   uint32_t count;
   double pwm[QWS_OUT_MAX];
   int nch;
-  int valid = parse_servo(b, n, &rate, &count, pwm, &nch) == 0;
+  int valid = n >= 0 && qws_servo_parse(b, (size_t)n, &rate, &count, pwm, &nch) == 0;
   double now = qwio_now_s();
   if (a->peer_len && !same_peer(a, s, sl)) {
     if (!valid || now - a->last_heard < TAKEOVER_S) {

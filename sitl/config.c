@@ -23,6 +23,7 @@ static const char* const k_frames[] = {
     NULL};
 static const char* const k_curves[] = {"speed", "thrust", NULL};
 static const char* const k_bool[] = {"false", "true", NULL};
+static const char* const k_boots[] = {"realtime", "lockstep", NULL};
 
 #define OFF(f) offsetof(qws_config, f)
 static const qws_key k_keys[] = {
@@ -30,6 +31,8 @@ static const qws_key k_keys[] = {
      "latitude, longitude (WGS-84) and altitude above mean sea level of the origin"},
     {"sitl.rate", QWS_K_DOUBLE, OFF(rate), 1, NULL, "Hz", 0, 1e4, 1,
      "PX4: sensor frames (HIL_SENSOR) per second"},
+    {"sitl.boot", QWS_K_ENUM, OFF(boot), 1, k_boots, "", 0, 1, 0,
+     "PX4: realtime (until the first answer, real time without waiting) or lockstep"},
     {"sitl.timeout", QWS_K_DOUBLE, OFF(timeout), 1, NULL, "s", 0, 3600, 1,
      "wall time without a word from the peer before the run ends"},
     {"sitl.wait", QWS_K_DOUBLE, OFF(wait), 1, NULL, "s", 0, 1e6, 0,

@@ -296,51 +296,71 @@ static size_t valid_inside(const qws_mav_reader* r, size_t end) {
   return 0;
 }
 
+// a frame start at r->buf: its message id is known and its flags are ours
+static int plausible(const qws_mav_reader* r) {
+  const uint8_t* p = r->buf;
+  if (p[0] == QWS_MAV_STX1) return qws_msg_find(p[5]) != NULL;
+  return !(p[2] & ~QWS_MAV_SIGNED) && qws_msg_find((uint32_t)get_le(p + 7, 3)) != NULL;
+}
+
+static int is_stx(uint8_t b) { return b == QWS_MAV_STX2 || b == QWS_MAV_STX1; }
+
+// k bytes passed: garbage, but for those of a bad frame already counted (r->shadow)
+static void pass(qws_mav_reader* r, size_t k) {
+  size_t s = k < r->shadow ? k : r->shadow;
+  r->shadow -= s;
+  r->c.garbage += k - s;
+  drop(r, k);
+}
+
+// the frame at the start failed (complete): counted once (not inside one counted already),
+// then passed up to the next frame start inside it
+static void failed(qws_mav_reader* r, size_t need, int ok) {
+  if (!r->shadow) {
+    if (r->buf[0] == QWS_MAV_STX2 && (r->buf[2] & ~QWS_MAV_SIGNED)) r->c.bad_flags++;
+    else if (!ok) r->c.unknown++;
+    else r->c.bad_crc++;
+  }
+  if (r->shadow < need) r->shadow = need;
+  size_t k = 1;
+  while (k < need && !is_stx(r->buf[k])) k++;
+  r->shadow -= k;
+  drop(r, k);
+}
+
 int qws_mav_next(qws_mav_reader* r, qws_mav_frame* f) {
   for (;;) {
     size_t k = 0;
-    while (k < r->n && r->buf[k] != QWS_MAV_STX2 && r->buf[k] != QWS_MAV_STX1) k++;
-    r->c.garbage += k;
-    drop(r, k);
-    if (r->n == 0) return 0;
+    while (k < r->n && !is_stx(r->buf[k])) k++;
+    pass(r, k);
+    if (r->n < (r->buf[0] == QWS_MAV_STX2 ? (size_t)QWS_MAV_HDR2 : 6u)) return 0;
     size_t need = frame_need(r->buf, r->n);
-    if (!need) {
-      // incomplete: a valid frame inside it means this one was cut short
-      size_t in = valid_inside(r, r->n);
-      if (!in) return 0;
-      r->c.truncated++;
-      drop(r, in);
-      continue;
-    }
-    int rc = frame_check(r->buf, f);
-    if (rc == 0) {
+    int ok = plausible(r);
+    if (ok && need && frame_check(r->buf, f) == 0) {
       r->c.frames++;
+      r->shadow = 0;
       drop(r, need);
       return 1;
     }
-    if (rc == 2) {
-      r->c.unknown++;
-      drop(r, need);
-      continue;
+    // a valid frame beginning inside this one: it was cut short (a known id), or garbage
+    size_t in = valid_inside(r, need ? need : r->n);
+    if (in) {
+      if (ok && !r->shadow) r->c.truncated++;
+      else if (!r->shadow) r->c.garbage += in;
+      r->shadow = 0;
+      drop(r, in);
+    } else if (!need) {
+      return 0;  // more bytes first
+    } else {
+      failed(r, need, ok);
     }
-    if (rc == 3) {
-      r->c.bad_flags++;
-      drop(r, 1);
-      continue;
-    }
-    // a wrong checksum: cut short if a valid frame begins inside it, else skipped whole
-    size_t in = valid_inside(r, need);
-    if (in) r->c.truncated++;
-    else r->c.bad_crc++;
-    drop(r, in ? in : need);
   }
 }
 
 void qws_mav_finish(qws_mav_reader* r) {
-  if (r->n == 0) return;
-  if (r->buf[0] == QWS_MAV_STX2 || r->buf[0] == QWS_MAV_STX1)
-    r->c.truncated++;
-  else
-    r->c.garbage += r->n;
-  r->n = 0;
+  if (r->n > r->shadow) {
+    if (is_stx(r->buf[0]) && !r->shadow) r->c.truncated++;
+    else r->c.garbage += r->n - r->shadow;
+  }
+  r->n = r->shadow = 0;
 }

@@ -96,7 +96,7 @@ typedef struct qws_mav_counts {
   uint64_t garbage;      // bytes skipped before a frame start
   uint64_t bad_crc;      // frames with a wrong checksum
   uint64_t truncated;    // frames cut short (a valid frame began inside them)
-  uint64_t unknown;      // frames of a message id the bridge does not know (skipped whole)
+  uint64_t unknown;      // frames of a message id the bridge does not know (skipped)
   uint64_t bad_flags;    // MAVLink 2 frames with incompatibility flags the bridge lacks
 } qws_mav_counts;
 
@@ -106,6 +106,7 @@ typedef struct qws_mav_counts {
 typedef struct qws_mav_reader {
   uint8_t buf[QWS_MAV_BUF];
   size_t n;
+  size_t shadow;  // bytes at buf that belong to a bad frame counted already
   qws_mav_counts c;
 } qws_mav_reader;
 

@@ -2,8 +2,9 @@
 // (127.0.0.1:4560 by default) and PX4 connects; each frame it sends HIL_SENSOR (time_usec
 // the simulation's), HIL_GPS when a fix is due, HIL_STATE_QUATERNION (the truth) and a
 // HEARTBEAT each simulated second; PX4 answers with HIL_ACTUATOR_CONTROLS. Until the first
-// answer the bridge flies at real time without waiting (PX4 boots on its clock); from then
-// on in lockstep, one answer per frame before the next.
+// answer the bridge flies at real time without waiting (PX4 boots on its clock; sitl.boot
+// lockstep waits from the first frame); from then on in lockstep, one answer per frame
+// before the next.
 #include <math.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -230,6 +231,7 @@ static int accept_peer(px4* p) {
 // frames until the end; the end in r
 static void fly(px4* p) {
   p->wall0 = qwio_now_s();
+  p->locked = p->c->boot == 1;
   while (!qws_flight_done(&p->f)) {
     p->got = 0;
     if (send_frame(p)) {

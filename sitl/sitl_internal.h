@@ -111,6 +111,13 @@ int qws_flight_done(const qws_flight* f);  // scenario.duration flown
 int qws_flight_close(qws_flight* f, qws_result* r, const char* protocol, char* err,
                      size_t err_sz);
 
+// ---------------------------------------------------------------- ArduPilot (ardupilot.c)
+
+// ArduPilot's servo packet (magic 18458 and 16 channels, or 29569 and 32: n must be 40 or
+// 72): 0 with its frame rate (Hz), frame count and PWM (us) filled, or -1 if it is not one
+int qws_servo_parse(const uint8_t* b, size_t n, unsigned* rate, uint32_t* count,
+                    double pwm[QWS_OUT_MAX], int* nch);
+
 // ---------------------------------------------------------------- sockets (net.c)
 
 // set by qws_request_stop (a signal handler): the bridges end their run

@@ -16,6 +16,12 @@ HOME = (47.397742, 8.545594, 488.0)  # sitl.home's default
 FRAME_US = 4000                      # sitl.rate 250 Hz
 
 
+def bridge(qw, work, args):
+    """the PX4 bridge in lockstep from its first frame (sitl.boot), so that frame k is
+    answered by the peer's answer k"""
+    return Bridge(qw, "px4", work, ["--set", "sitl.boot=lockstep"] + list(args))
+
+
 def connect(port, timeout=10.0):
     t_end = time.time() + timeout
     while True:
@@ -83,7 +89,7 @@ def case_frames(qw, work):
     frame; fields_updated as the rates say; units and frames (at rest: -g on z, FRD; the
     home in 1e7 deg; mm; hPa)"""
     mav.check_crc_extras()
-    b = Bridge(qw, "px4", work, ["--set", "scenario.duration=2", "--set", "sitl.timeout=5"])
+    b = bridge(qw, work, ["--set", "scenario.duration=2", "--set", "sitl.timeout=5"])
     peer = Peer(b.port)
     seqs, counts = [], {0: 0, 107: 0, 113: 0, 115: 0}
     frames = fly_zero(peer, 500)
@@ -156,7 +162,7 @@ def units_at_rest(k, s, msgs):
 
 def hover(qw, work, seconds, extra=()):
     """the peer's own controller on the truth (HIL_STATE_QUATERNION), in lockstep"""
-    b = Bridge(qw, "px4", work, ["--set", "scenario.duration=%g" % seconds,
+    b = bridge(qw, work, ["--set", "scenario.duration=%g" % seconds,
                                  "--set", "scenario.stats_t0=5",
                                  "--set", "scenario.ref_offset=0,0,-6"] + list(extra))
     peer = Peer(b.port)
@@ -198,7 +204,7 @@ def case_hover(qw, work):
 
 def case_second_peer(qw, work):
     """a second peer is refused (closed at once), the first flies on in lockstep"""
-    b = Bridge(qw, "px4", work, ["--set", "scenario.duration=1"])
+    b = bridge(qw, work, ["--set", "scenario.duration=1"])
     peer = Peer(b.port)
     fly_zero(peer, 10)
     s2 = connect(b.port)
@@ -228,17 +234,17 @@ def listening_address(port, table="/proc/net/tcp"):
 
 def case_loopback(qw, work):
     """the bridge listens on 127.0.0.1 unless --address says otherwise"""
-    b = Bridge(qw, "px4", work, ["--set", "sitl.wait=1"])
+    b = bridge(qw, work, ["--set", "sitl.wait=1"])
     check(listening_address(b.port) == "0100007F", "bound to %s" % listening_address(b.port))
     check(b.wait() == 4 and b.json("sitl.json")["end"] == "no_peer", "no_peer end: %s" % b.stderr())
-    b = Bridge(qw, "px4", work, ["--set", "sitl.wait=1", "--address", "0.0.0.0"])
+    b = bridge(qw, work, ["--set", "sitl.wait=1", "--address", "0.0.0.0"])
     check(listening_address(b.port) == "00000000", "--address 0.0.0.0: %s" % listening_address(b.port))
     b.wait()
 
 
 def case_silent(qw, work):
     """a peer that stops answering: the run ends after sitl.timeout, its files written"""
-    b = Bridge(qw, "px4", work, ["--set", "sitl.timeout=0.5"])
+    b = bridge(qw, work, ["--set", "sitl.timeout=0.5"])
     peer = Peer(b.port)
     fly_zero(peer, 20)
     t0 = time.time()
@@ -251,7 +257,7 @@ def case_silent(qw, work):
 
 def case_disconnect(qw, work):
     """a peer that disconnects: the run ends with a message, its files written"""
-    b = Bridge(qw, "px4", work, [])
+    b = bridge(qw, work, [])
     peer = Peer(b.port)
     fly_zero(peer, 30)
     peer.s.close()
@@ -264,7 +270,7 @@ def case_disconnect(qw, work):
 
 def bad_input(qw, work, raw_of, counter, n=50, expect=1):
     """n frames answered each with raw_of(k) before a valid answer: counted, lockstep kept"""
-    b = Bridge(qw, "px4", work, ["--set", "scenario.duration=%g" % (n * FRAME_US * 1e-6),
+    b = bridge(qw, work, ["--set", "scenario.duration=%g" % (n * FRAME_US * 1e-6),
                                  "--set", "sitl.timeout=3"])
     peer = Peer(b.port)
     for k in range(n):
@@ -280,7 +286,11 @@ def bad_input(qw, work, raw_of, counter, n=50, expect=1):
 
 
 def case_garbage(qw, work):
-    junk = bytes((37 * i + 11) % 256 for i in range(64)).replace(b"\xfd", b"\x00").replace(b"\xfe", b"\x01")
+    """bytes that are no frame before each answer (frame starts 0xFD and 0xFE among them)"""
+    junk = bytearray((37 * i + 11) % 256 for i in range(64))
+    junk[5] = junk[50] = 0xFD
+    junk[30] = 0xFE
+    junk = bytes(junk)
     bad_input(qw, work, lambda k: junk, "garbage_bytes", expect=64)
 
 
@@ -306,7 +316,7 @@ def case_unknown_id(qw, work):
 
 def case_bad_values(qw, work):
     """NaN and out-of-range outputs: counted, clamped or held; no crash"""
-    b = Bridge(qw, "px4", work, ["--set", "scenario.duration=0.2"])
+    b = bridge(qw, work, ["--set", "scenario.duration=0.2"])
     peer = Peer(b.port)
     values = ([float("nan")] * 4, [1.5, -0.2, 0.3, 2.0], [float("inf"), 0.1, 0.1, 0.1])
     n = 0
@@ -317,6 +327,35 @@ def case_bad_values(qw, work):
     j = b.json("sitl.json")
     check(n == 50 and j["bad_values"] == 4 * 17 + 3 * 17 + 1 * 16, "bad_values %d after %d frames" % (j["bad_values"], n))
     check("out of range or not finite" in b.stderr(), "not reported: %s" % b.stderr())
+
+
+def case_boot(qw, work):
+    """sitl.boot realtime (the default, for PX4's boot): until the first answer the frames
+    come at real time without waiting; from the first answer on, one frame per answer"""
+    b = Bridge(qw, "px4", work, ["--set", "scenario.duration=3", "--set", "sitl.timeout=5"])
+    peer = Peer(b.port)
+    t0 = time.time()
+    n = 0
+    while time.time() - t0 < 0.5:
+        check(peer.frame() is not None, "closed")
+        n += 1
+    check(80 <= n <= 200, "%d frames in 0.5 s before the first answer (real time: 125)" % n)
+    # the frames sent meanwhile are answered one by one; then lockstep: the bridge waits
+    while n < 400:
+        check(peer.frame() is not None, "closed")
+        peer.answer([0.0] * 4)
+        n += 1
+    time.sleep(0.3)
+    peer.s.setblocking(False)
+    try:
+        extra = peer.s.recv(65536)
+    except BlockingIOError:
+        extra = b""
+    peer.rd.feed(extra)
+    waiting = [m for m in peer.rd.frames() if m["id"] == 107]
+    check(len(waiting) <= 1, "%d frames sent without an answer in lockstep" % len(waiting))
+    peer.s.close()
+    check(b.wait() == 4, "exit code")
 
 
 CASES = {name[5:]: f for name, f in list(globals().items()) if name.startswith("case_")}

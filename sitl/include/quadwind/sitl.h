@@ -56,6 +56,8 @@ typedef struct qws_config {
   double home[3];          // geodetic position of the origin (earth NED 0, 0, 0): latitude,
                            // longitude (deg, WGS-84), altitude above mean sea level (m)
   double rate;             // PX4: HIL_SENSOR frames per second, Hz
+  int boot;                // PX4: 0 until the first answer, real time without waiting (PX4
+                           // boots on the simulation's clock); 1 lockstep from the first frame
   double timeout;          // s of wall time without the peer before the run ends
   double wait;             // s of wall time to wait for the first peer (0: for ever)
   int stand;               // the vehicle rests on a stand at its start until its rotors lift it
