@@ -11,6 +11,6 @@ target_link_libraries(quadwind_sitl PUBLIC quadwind_io m)
 
 # the bridge's speed: one vehicle in lockstep with a peer that answers at once, on threads
 # over the loopback (docs/performance.md, "The SITL bridges")
-#add_executable(quadwind-bench-sitl bench_sitl.c)
-#target_link_libraries(quadwind-bench-sitl PRIVATE quadwind_sitl Threads::Threads)
-#set_target_properties(quadwind-bench-sitl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_executable(quadwind-bench-sitl bench_sitl.c)
+target_link_libraries(quadwind-bench-sitl PRIVATE quadwind_sitl Threads::Threads)
+set_target_properties(quadwind-bench-sitl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
