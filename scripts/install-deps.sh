@@ -15,4 +15,8 @@ $SUDO apt-get install -y -qq --no-install-recommends \
 $SUDO apt-get install -y -qq --no-install-recommends \
   python3-dev python3-numpy python3-pytest python3-setuptools python3-pip python3-venv \
   python3-pandas >/dev/null
+# quadwind sitl's test of PX4's protocol against an independent MAVLink implementation
+# (tests/sitl/node: node-mavlink from npm, pinned by its package-lock.json)
+command -v npm >/dev/null || $SUDO apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null
+npm ci --prefix "$(dirname "$0")/../tests/sitl/node" --no-audit --no-fund --loglevel=error
 echo "install-deps: done"

@@ -44,6 +44,11 @@ foreach(t frames boot hover second_peer loopback silent disconnect garbage bad_c
                    $<TARGET_FILE:quadwind> ${CMAKE_CURRENT_BINARY_DIR}/work_px4_${t} ${t})
   set_tests_properties(sitl_px4_${t} PROPERTIES TIMEOUT ${QW_T120} LABELS sitl)
 endforeach()
+# an independent MAVLink implementation as PX4 (node-mavlink from npm; skipped without it)
+add_test(NAME sitl_px4_node_mavlink
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_px4.py
+                 $<TARGET_FILE:quadwind> ${CMAKE_CURRENT_BINARY_DIR}/work_px4_node node_mavlink)
+set_tests_properties(sitl_px4_node_mavlink PROPERTIES TIMEOUT ${QW_T120} LABELS sitl SKIP_RETURN_CODE 77)
 # ... and ArduPilot's
 foreach(t frames reset missed lost bad_magic bad_length garbage bad_values second_peer silent
           loopback hover winds)

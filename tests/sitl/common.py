@@ -164,7 +164,7 @@ def main(cases):
     os.makedirs(work, exist_ok=True)
     try:
         cases[name](qw, work)
-    except Fail as e:
-        print("FAIL: %s: %s" % (name, e))
+    except (Fail, ValueError, OSError) as e:
+        print("FAIL: %s: %s: %s" % (name, type(e).__name__, e))
         sys.exit(1)
     print("ok: %s" % name)

@@ -2,10 +2,14 @@
 library only), on the loopback: the frames, fields, units and frames of reference, lockstep,
 a hover in the paper's wind, and each bad input. Run: test_px4.py QUADWIND WORK CASE."""
 
+import json
 import math
 import os
+import shutil
 import socket
 import struct
+import subprocess
+import sys
 import time
 
 import common
@@ -356,6 +360,28 @@ def case_boot(qw, work):
     check(len(waiting) <= 1, "%d frames sent without an answer in lockstep" % len(waiting))
     peer.s.close()
     check(b.wait() == 4, "exit code")
+
+
+def case_node_mavlink(qw, work):
+    """an independent MAVLink implementation plays PX4 (tests/sitl/node/px4_peer.js over the
+    npm package node-mavlink): every frame parses with a valid checksum, the fields, units
+    and frames hold, and its own hover controller holds the vehicle for 30 s in the paper's
+    wind. Skipped (77) without node or without the package (scripts/install-deps.sh)"""
+    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "node")
+    node = shutil.which("node") or shutil.which("nodejs")
+    if not node or not os.path.isdir(os.path.join(here, "node_modules", "node-mavlink")):
+        print("skip: node or node-mavlink missing (npm ci --prefix tests/sitl/node)")
+        sys.exit(77)
+    b = bridge(qw, work, ["--set", "scenario.duration=30", "--set", "scenario.stats_t0=5",
+                          "--set", "scenario.ref_offset=0,0,-6"])
+    r = subprocess.run([node, os.path.join(here, "px4_peer.js"), str(b.port), "30"],
+                       capture_output=True, text=True, timeout=120)
+    check(b.wait(120) == 0, "bridge exit code: %s" % b.stderr())
+    check(r.returncode == 0, "node-mavlink's peer: %s %s" % (r.stdout, r.stderr))
+    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    check(seen["frames"] == 7500 and seen["valid"] == 7500 * 2 + 300 + 30, "node saw %s" % seen)
+    s = b.json("summary.json")
+    check(not s["diverged"] and s["max_position_error_m"] < 0.5, "summary %s" % s)
 
 
 CASES = {name[5:]: f for name, f in list(globals().items()) if name.startswith("case_")}
