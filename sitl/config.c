@@ -111,7 +111,7 @@ qws_config qws_config_default(void) {
   c.mag_inclination = 63.5 * DEG;
   c.mag_strength = 0.48;
   c.gps_rate = 10.0;
-  c.gps_latency = 0.11;
+  c.gps_latency = 0.01;  // EKF2_GPS_DELAY as PX4 sets it for its simulators
   c.gps_noise_h = 0.3;
   c.gps_noise_v = 0.5;
   c.gps_vel_noise = 0.05;

@@ -256,6 +256,28 @@ static void fly(px4* p) {
            p->f.m->scenario.duration);
 }
 
+// DIR/px4_rotors.txt: the geometry PX4's control allocation needs for this vehicle in the
+// bridge's motor order, as pxh shell commands (docs/sitl.md, "PX4")
+static void write_rotors(const px4* p, const char* dir) {
+  char path[QWIO_PATH];
+  if (!dir || qwio_join(path, sizeof path, dir, "px4_rotors.txt")) return;
+  FILE* f = fopen(path, "w");
+  if (!f) return;
+  const qw_model* m = p->f.m;
+  const qws_motors* mm = &p->f.mot;
+  fprintf(f, "# PX4's rotor geometry for this vehicle (CA_ROTORn: n = firmware output - 1), "
+          "in the bridge's motor order (%s)\nparam set CA_ROTOR_COUNT %d\n",
+          qws_frame_name(mm->frame), mm->n);
+  for (int i = 0; i < mm->n; i++) {
+    int r = mm->rotor[i];
+    const double* pos = m->derived.rotor_pos[r];
+    double km = m->derived.rotor_spin[r] * m->derived.rotor_c_torque[r] / m->derived.rotor_c_thrust[r];
+    fprintf(f, "param set CA_ROTOR%d_PX %.4f\nparam set CA_ROTOR%d_PY %.4f\nparam set CA_ROTOR%d_KM "
+            "%.4f\n", i, pos[0], i, pos[1], i, km);
+  }
+  fclose(f);
+}
+
 static void add_counts(qws_counts* n, const qws_mav_counts* c) {
   n->garbage += c->garbage;
   n->bad_crc += c->bad_crc;
@@ -284,6 +306,7 @@ int qws_px4_run(const qw_model* m, const qws_config* c, const qws_options* o, qw
     close(p.lfd);
     return -1;
   }
+  write_rotors(&p, o->out_dir);
   if (accept_peer(&p) == 0) fly(&p);
   if (p.pfd >= 0) {
     qws_mav_finish(&p.rd);

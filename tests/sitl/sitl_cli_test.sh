@@ -111,6 +111,9 @@ vehicles)
     grep -q "\"frame\": \"$want\"" "l_$l/sitl.json" || fail "$l: frame $(grep '"frame"' "l_$l/sitl.json")"
   done
   grep -q '"motor_order": \[1, 2, 3, 4\]' v_iris/sitl.json || fail "iris: PX4's quad x order is the file's"
+  # PX4's control allocation geometry of the vehicle, in the bridge's order
+  grep -qx "param set CA_ROTOR2_KM -0.0600" v_iris/px4_rotors.txt || fail "iris: px4_rotors.txt: $(cat v_iris/px4_rotors.txt)"
+  grep -qx "param set CA_ROTOR0_PY 0.2250" v_paper/px4_rotors.txt || fail "paper: px4_rotors.txt"
   # a geometry no table matches: refused with the way out; sitl.motor_order is the way
   # (a quad x whose spins are the firmware's quad x turned over)
   expect 2 "$QW" sitl px4 --set vehicle.layout=custom --set vehicle.rotors=4 \
