@@ -3,10 +3,11 @@
 # (.cppcheck-suppressions, .clang-tidy); any finding fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-srcs=(src fleet io campaign plot tools examples bench)
+srcs=(src fleet io campaign plot tools examples bench sitl)
 cppcheck --enable=warning,performance,portability --std=c11 --inline-suppr --quiet \
   --error-exitcode=1 --suppressions-list=.cppcheck-suppressions -D__GNUC__ \
-  -Iinclude -Isrc -Ifleet -Iio/include -Iio -Icampaign -Iplot -Itools/quadwind "${srcs[@]}"
+  -Iinclude -Isrc -Ifleet -Iio/include -Iio -Icampaign -Iplot -Isitl/include -Isitl -Itools/quadwind \
+  "${srcs[@]}"
 echo "cppcheck: no findings"
 B=${BUILD_LINT:-build-lint}
 # MPI on when OpenMPI is installed, so that campaign/exec_mpi.c is checked too

@@ -27,10 +27,9 @@ static int port_free(int type) {
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   socklen_t l = sizeof a;
-  bind(fd, (struct sockaddr*)&a, l);
-  getsockname(fd, (struct sockaddr*)&a, &l);
+  int ok = bind(fd, (struct sockaddr*)&a, l) == 0 && getsockname(fd, (struct sockaddr*)&a, &l) == 0;
   close(fd);
-  return ntohs(a.sin_port);
+  return ok ? ntohs(a.sin_port) : 45600;
 }
 
 // ---------------------------------------------------------------- the peers' controller

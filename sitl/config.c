@@ -122,11 +122,14 @@ qws_config qws_config_default(void) {
 
 // ---------------------------------------------------------------- one value
 
+// the key's field in c, by its offset
 static double* dval(qws_config* c, const qws_key* k, int i) {
-  return (double*)((char*)c + k->offset) + i;
+  void* p = (char*)c + k->offset;
+  return (double*)p + i;
 }
 static int* ival(qws_config* c, const qws_key* k, int i) {
-  return (int*)((char*)c + k->offset) + i;
+  void* p = (char*)c + k->offset;
+  return (int*)p + i;
 }
 
 // value v (in the key's unit) as element i of k; 0, or -1 with "key ..." in msg
@@ -283,6 +286,8 @@ static int load_key(qws_config* c, const config_setting_t* s, const char* file, 
   char key[96], msg[512], dym[160];
   snprintf(key, sizeof key, "sitl.%s", config_setting_name(s) ? config_setting_name(s) : "?");
   int line = (int)config_setting_source_line(s);
+  const char* sf = config_setting_source_file(s);
+  if (sf) file = sf;  // an @include'd file's own name
   const qws_key* k = qws_key_find(key);
   if (!k || config_setting_type(s) == CONFIG_TYPE_GROUP)
     return qwio_fail_at(err, err_sz, file, line, "%s: unknown key%s (docs/sitl.md lists the sitl "

@@ -190,7 +190,7 @@ static void describe_end(const qws_flight* f, qwio_result* r) {
 
 static void json_key(FILE* out, const qws_config* c, const qws_key* k) {
   fprintf(out, "    \"%s\": ", k->key + 5);
-  const char* base = (const char*)c + k->offset;
+  const void* base = (const char*)c + k->offset;
   int n = k->type == QWS_K_ORDER ? c->n_order : k->count;
   if (k->count > 1) fputc('[', out);
   for (int j = 0; j < n; j++) {
@@ -209,18 +209,22 @@ static void json_key(FILE* out, const qws_config* c, const qws_key* k) {
   if (k->count > 1) fputc(']', out);
 }
 
-static const char* const k_count_names[] = {
-    "frames_out", "frames_in", "garbage_bytes", "bad_crc", "truncated", "unknown_id",
-    "bad_flags", "bad_packets", "bad_values", "extra_commands", "replies_resent",
-    "frames_lost", "resets", "peers_refused", "other_messages"};
-
 static void write_sitl_json(FILE* out, const qws_flight* f, const qws_result* r,
                             const char* protocol) {
+  const qws_counts* n = &r->n;
+  const struct { const char* name; uint64_t v; } k[] = {
+      {"frames_out", n->frames_out},   {"frames_in", n->frames_in},
+      {"garbage_bytes", n->garbage},   {"bad_crc", n->bad_crc},
+      {"truncated", n->truncated},     {"unknown_id", n->unknown},
+      {"bad_flags", n->bad_flags},     {"bad_packets", n->bad_packets},
+      {"bad_values", n->bad_values},   {"extra_commands", n->extra},
+      {"replies_resent", n->resent},   {"frames_lost", n->lost},
+      {"resets", n->resets},           {"peers_refused", n->refused},
+      {"other_messages", n->other}};
   fprintf(out, "{\n  \"protocol\": \"%s\",\n  \"peer\": \"%s\",\n", protocol, r->peer);
   fprintf(out, "  \"end\": \"%s\",\n  \"why\": \"%s\",\n", qws_end_name(r->end), r->why);
-  const uint64_t* n = &r->n.frames_out;
-  for (int i = 0; i < (int)(sizeof k_count_names / sizeof k_count_names[0]); i++)
-    fprintf(out, "  \"%s\": %llu,\n", k_count_names[i], (unsigned long long)n[i]);
+  for (size_t i = 0; i < sizeof k / sizeof k[0]; i++)
+    fprintf(out, "  \"%s\": %llu,\n", k[i].name, (unsigned long long)k[i].v);
   fprintf(out, "  \"frame\": \"%s\",\n  \"motor_order\": [", qws_frame_name(f->mot.frame));
   for (int i = 0; i < f->mot.n; i++) fprintf(out, "%s%d", i ? ", " : "", f->mot.rotor[i] + 1);
   fputs("],\n  \"keys\": {\n", out);

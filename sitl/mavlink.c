@@ -266,19 +266,20 @@ static size_t frame_need(const uint8_t* p, size_t n) {
 
 // 0 valid, 1 wrong checksum, 2 unknown id, 3 unknown flags (a complete frame at p)
 static int frame_check(const uint8_t* p, qws_mav_frame* f) {
-  int v2 = p[0] == QWS_MAV_STX2, hdr = v2 ? QWS_MAV_HDR2 : 6, len = p[1];
+  int v2 = p[0] == QWS_MAV_STX2;
+  size_t hdr = v2 ? QWS_MAV_HDR2 : 6, len = p[1];
   if (v2 && (p[2] & ~QWS_MAV_SIGNED)) return 3;
   uint32_t id = v2 ? (uint32_t)get_le(p + 7, 3) : p[5];
   const qws_msgdef* d = qws_msg_find(id);
   if (!d) return 2;
-  uint16_t crc = qws_crc(0xFFFF, p + 1, (size_t)(hdr - 1 + len));
+  uint16_t crc = qws_crc(0xFFFF, p + 1, hdr - 1 + len);
   crc = qws_crc_byte(crc, d->crc_extra);
   if (crc != (uint16_t)get_le(p + hdr + len, 2)) return 1;
   if (f) {
     memset(f->payload, 0, sizeof f->payload);
-    memcpy(f->payload, p + hdr, (size_t)len);
+    memcpy(f->payload, p + hdr, len);
     f->msgid = id;
-    f->len = len;
+    f->len = (int)len;
     f->version = v2 ? 2 : 1;
     f->seq = v2 ? p[4] : p[2];
     f->sysid = v2 ? p[5] : p[3];

@@ -16,8 +16,6 @@
 
 volatile sig_atomic_t qws_stop;
 
-void qws_request_stop(void) { qws_stop = 1; }
-
 void qws_note(const qws_options* o, const char* fmt, ...) {
   if (o->quiet) return;
   va_list ap;

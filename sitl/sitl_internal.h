@@ -120,9 +120,6 @@ int qws_servo_parse(const uint8_t* b, size_t n, unsigned* rate, uint32_t* count,
 
 // ---------------------------------------------------------------- sockets (net.c)
 
-// set by qws_request_stop (a signal handler): the bridges end their run
-extern volatile sig_atomic_t qws_stop;
-
 // a TCP listener / a UDP socket bound to address:port (numeric address); fd or -1
 int qws_listen_tcp(const char* address, int port, char* err, size_t err_sz);
 int qws_bind_udp(const char* address, int port, char* err, size_t err_sz);

@@ -1,14 +1,16 @@
-# quadwind sitl (docs/sitl.md): the MAVLink framing and the parsers (cmocka, the fuzz corpus
-# replayed), the bridges against peers of the tests' own on the loopback (test_px4.py,
+# quadwind sitl (docs/sitl.md): the MAVLink framing and the parsers, the autopilot's sensors
+# and the motor map (cmocka; the fuzz corpus replayed), the bridges against peers of the tests' own on the loopback (test_px4.py,
 # test_ardupilot.py: the standard library only), and the command as a user runs it.
 find_path(QWS_CMOCKA_INCLUDE_DIR NAMES cmocka.h)
 find_library(QWS_CMOCKA_LIBRARY NAMES cmocka)
 if(QWS_CMOCKA_INCLUDE_DIR AND QWS_CMOCKA_LIBRARY)
-  add_executable(test_sitl_mavlink test_mavlink.c)
-  target_include_directories(test_sitl_mavlink PRIVATE ${QWS_CMOCKA_INCLUDE_DIR})
-  target_link_libraries(test_sitl_mavlink PRIVATE quadwind_sitl ${QWS_CMOCKA_LIBRARY} m)
-  add_test(NAME sitl_mavlink COMMAND test_sitl_mavlink)
-  set_tests_properties(sitl_mavlink PROPERTIES TIMEOUT ${QW_T120} LABELS sitl)
+  foreach(t mavlink apsense)
+    add_executable(test_sitl_${t} test_${t}.c)
+    target_include_directories(test_sitl_${t} PRIVATE ${QWS_CMOCKA_INCLUDE_DIR})
+    target_link_libraries(test_sitl_${t} PRIVATE quadwind_sitl ${QWS_CMOCKA_LIBRARY} m)
+    add_test(NAME sitl_${t} COMMAND test_sitl_${t})
+    set_tests_properties(sitl_${t} PROPERTIES TIMEOUT ${QW_T120} LABELS sitl)
+  endforeach()
 endif()
 
 # the parsers' fuzz harness: the corpus replayed always; libFuzzer with -DQUADWIND_FUZZ=ON

@@ -119,7 +119,7 @@ static void test_one_byte_at_a_time(void** st) {
   for (int i = 0; i < 10; i++) n += (size_t)actuator_frame(b + n, 0.1 * i, (uint8_t)i);
   qws_mav_reader r;
   qws_mav_reader_init(&r);
-  double got[16];
+  double got[16] = {0};
   int k = 0;
   for (size_t i = 0; i < n; i++) k += feed(&r, b + i, 1, got + k, 16 - k);
   assert_int_equal(k, 10);
@@ -248,7 +248,7 @@ static void test_fuzz_stream(void** st) {
       nf++;
     }
     qws_mav_reader_init(&r);
-    double got[2048];
+    static double got[2048];
     int k = 0;
     for (size_t i = 0; i < n;) {
       size_t c = 1 + rnd() % 300;

@@ -32,12 +32,12 @@ static const char* const usage_sitl =
 static volatile sig_atomic_t interrupted;
 static void on_int(int sig) {
   interrupted = sig;
-  qws_request_stop();
+  qws_stop = 1;
 }
 
 // the model and the sitl keys: defaults, --preset, FILE, --case, --set (in that order)
 static int build(const qwc_args* a, qw_model* m, qws_config* c) {
-  char err[1024];
+  char err[1024] = "";
   qwio_origin* o = calloc(1, sizeof *o);
   if (!o) return -1;
   qwc_args b = *a;

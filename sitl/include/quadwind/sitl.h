@@ -14,6 +14,7 @@
 #ifndef QUADWIND_SITL_H
 #define QUADWIND_SITL_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -172,9 +173,9 @@ int qws_px4_run(const qw_model* m, const qws_config* c, const qws_options* o, qw
 int qws_ardupilot_run(const qw_model* m, const qws_config* c, const qws_options* o,
                       qws_result* r, char* err, size_t err_sz);
 
-// end the run of a bridge at its next wait, as the peer going would (async-signal-safe: for a
-// SIGINT or SIGTERM handler)
-void qws_request_stop(void);
+// set non-zero (a SIGINT or SIGTERM handler may): a bridge ends its run at its next wait, as
+// if the peer had gone (r->end QWS_END_SIGNAL)
+extern volatile sig_atomic_t qws_stop;
 
 // the end's name in sitl.json ("duration", "diverged", "peer_closed", ...)
 const char* qws_end_name(qws_end e);
