@@ -138,6 +138,15 @@ files)
   grep -q '"end": "no_peer"' run/sitl.json || fail "sitl.json end"
   # the folder's scenario.cfg flies again with quadwind run (the sitl keys are in sitl.json)
   expect 0 "$QW" run run/scenario.cfg --out again
+  # interrupted while it waits: exit 130, the files written, the end named
+  "$QW" sitl px4 --port "$(port)" --set scenario.stats_t0=0 --out int >int.out 2>int.err &
+  pid=$!
+  sleep 0.5
+  kill -INT "$pid"
+  wait "$pid"; rc=$?
+  [ "$rc" -eq 130 ] || fail "SIGINT: exit $rc: $(cat int.err)"
+  grep -q '"end": "signal"' int/sitl.json 2>/dev/null || fail "SIGINT: sitl.json end"
+  grep -qF "interrupted at t = 0.000 s" int.err || fail "SIGINT: message: $(cat int.err)"
   ;;
 *) echo "unknown test $T"; exit 2 ;;
 esac
