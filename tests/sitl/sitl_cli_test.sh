@@ -139,9 +139,10 @@ files)
   # the folder's scenario.cfg flies again with quadwind run (the sitl keys are in sitl.json)
   expect 0 "$QW" run run/scenario.cfg --out again
   # interrupted while it waits: exit 130, the files written, the end named
-  "$QW" sitl px4 --port "$(port)" --set scenario.stats_t0=0 --out int >int.out 2>int.err &
+  p=$(port)
+  "$QW" sitl px4 --port "$p" --set scenario.stats_t0=0 --out int >int.out 2>int.err &
   pid=$!
-  sleep 0.5
+  for i in $(seq 50); do grep -q "listening on" int.err 2>/dev/null && break; sleep 0.1; done
   kill -INT "$pid"
   wait "$pid"; rc=$?
   [ "$rc" -eq 130 ] || fail "SIGINT: exit $rc: $(cat int.err)"

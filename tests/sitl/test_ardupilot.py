@@ -194,7 +194,7 @@ def case_second_peer(qw, work):
 
 
 def case_silent(qw, work):
-    b = Bridge(qw, "ardupilot", work, ["--set", "sitl.timeout=0.4"], kind=socket.SOCK_DGRAM)
+    b = Bridge(qw, "ardupilot", work, ["--set", "sitl.timeout=1"], kind=socket.SOCK_DGRAM)
     p = Peer(b.port)
     for k in range(10):
         p.step([1000] * 4)

@@ -248,7 +248,7 @@ def case_loopback(qw, work):
 
 def case_silent(qw, work):
     """a peer that stops answering: the run ends after sitl.timeout, its files written"""
-    b = bridge(qw, work, ["--set", "sitl.timeout=0.5"])
+    b = bridge(qw, work, ["--set", "sitl.timeout=1"])
     peer = Peer(b.port)
     fly_zero(peer, 20)
     t0 = time.time()
@@ -333,31 +333,48 @@ def case_bad_values(qw, work):
     check("out of range or not finite" in b.stderr(), "not reported: %s" % b.stderr())
 
 
+def drain(peer):
+    """the frames waiting in the socket, without blocking"""
+    peer.s.setblocking(False)
+    try:
+        while True:
+            data = peer.s.recv(65536)
+            if not data:
+                break
+            peer.rd.feed(data)
+    except BlockingIOError:
+        pass
+    peer.s.setblocking(True)
+    peer.pending.extend(peer.rd.frames())
+    return [m["msg"] for m in peer.pending if m["id"] == 107]
+
+
 def case_boot(qw, work):
     """sitl.boot realtime (the default, for PX4's boot): until the first answer the frames
     come at real time without waiting; from the first answer on, one frame per answer"""
     b = Bridge(qw, "px4", work, ["--set", "scenario.duration=3", "--set", "sitl.timeout=5"])
     peer = Peer(b.port)
     t0 = time.time()
-    n = 0
-    while time.time() - t0 < 0.5:
-        check(peer.frame() is not None, "closed")
-        n += 1
-    check(80 <= n <= 200, "%d frames in 0.5 s before the first answer (real time: 125)" % n)
-    # the frames sent meanwhile are answered one by one; then lockstep: the bridge waits
-    while n < 400:
-        check(peer.frame() is not None, "closed")
-        peer.answer([0.0] * 4)
-        n += 1
+    time.sleep(0.5)
+    sensors = drain(peer)
+    wall = time.time() - t0
+    t_sim = sensors[-1]["time_usec"] * 1e-6 if sensors else -1
+    check(abs(t_sim - wall) < 0.25, "before the first answer: %.3f s simulated in %.3f s of wall "
+          "time (real time expected)" % (t_sim, wall))
+    # the first answer locks: the frames sent until it arrived are dropped (PX4 reads every
+    # frame as it comes), then each answer brings exactly one frame, the next
+    peer.answer([0.0] * 4)
     time.sleep(0.3)
-    peer.s.setblocking(False)
-    try:
-        extra = peer.s.recv(65536)
-    except BlockingIOError:
-        extra = b""
-    peer.rd.feed(extra)
-    waiting = [m for m in peer.rd.frames() if m["id"] == 107]
-    check(len(waiting) <= 1, "%d frames sent without an answer in lockstep" % len(waiting))
+    peer.pending = []
+    last = drain(peer)[-1]["time_usec"]
+    peer.pending = []
+    for k in range(200):
+        peer.answer([0.0] * 4)
+        s = find(peer.frame(), 107)[0]
+        check(s["time_usec"] == last + FRAME_US, "after the lock: %d after %d" % (s["time_usec"], last))
+        last = s["time_usec"]
+    time.sleep(0.3)
+    check(drain(peer) == [], "frames sent without an answer in lockstep")
     peer.s.close()
     check(b.wait() == 4, "exit code")
 
