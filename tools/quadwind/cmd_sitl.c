@@ -71,20 +71,26 @@ static int parse_port(const char* s) {
 
 // the bridge's counts of bad input, when there was any
 static void say_counts(const char* proto, const qws_counts* n) {
-  const struct { uint64_t v; const char* what; } k[] = {
-      {n->garbage, "bytes of garbage"},       {n->bad_crc, "frames with a wrong checksum"},
-      {n->truncated, "frames cut short"},     {n->unknown, "frames of an unknown message"},
-      {n->bad_flags, "frames with unknown flags"}, {n->bad_packets, "packets of a wrong magic or length"},
-      {n->bad_values, "command values out of range or not finite"},
-      {n->extra, "commands beyond one a frame"}, {n->resent, "replies sent again"},
-      {n->lost, "frames lost"},               {n->resets, "firmware restarts"},
-      {n->refused, "second peers refused"}};
+  const struct { uint64_t v; const char *one, *many; } k[] = {
+      {n->garbage, "byte of garbage", "bytes of garbage"},
+      {n->bad_crc, "frame with a wrong checksum", "frames with a wrong checksum"},
+      {n->truncated, "frame cut short", "frames cut short"},
+      {n->unknown, "frame of an unknown message", "frames of an unknown message"},
+      {n->bad_flags, "frame with unknown flags", "frames with unknown flags"},
+      {n->bad_packets, "packet of a wrong magic or length", "packets of a wrong magic or length"},
+      {n->bad_values, "command value out of range or not finite",
+       "command values out of range or not finite"},
+      {n->extra, "command beyond one a frame", "commands beyond one a frame"},
+      {n->resent, "reply sent again", "replies sent again"},
+      {n->lost, "frame lost", "frames lost"},
+      {n->resets, "firmware restart", "firmware restarts"},
+      {n->refused, "second peer refused", "second peers refused"}};
   char line[1024];
   size_t w = 0;
   for (size_t i = 0; i < sizeof k / sizeof k[0] && w < sizeof line; i++)
     if (k[i].v)
       w += (size_t)snprintf(line + w, sizeof line - w, "%s%llu %s", w ? ", " : "",
-                            (unsigned long long)k[i].v, k[i].what);
+                            (unsigned long long)k[i].v, k[i].v == 1 ? k[i].one : k[i].many);
   if (w) fprintf(stderr, "quadwind sitl %s: %s (DIR/sitl.json)\n", proto, line);
 }
 
