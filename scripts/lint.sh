@@ -4,10 +4,11 @@
 # (scripts/long_functions.py); any finding fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-srcs=(src fleet io campaign plot tools examples bench)
+srcs=(src fleet io campaign plot tools examples bench sitl)
 cppcheck --enable=warning,performance,portability --std=c11 --inline-suppr --quiet \
   --error-exitcode=1 --suppressions-list=.cppcheck-suppressions -D__GNUC__ \
-  -Iinclude -Isrc -Ifleet -Iio -Icampaign/include -Icampaign -Iplot/include -Iplot -Itools/quadwind "${srcs[@]}"
+  -Iinclude -Isrc -Ifleet -Iio -Icampaign/include -Icampaign -Iplot/include -Iplot -Isitl/include -Isitl \
+  -Itools/quadwind "${srcs[@]}"
 echo "cppcheck: no findings"
 # no function over 80 lines in io, campaign, plot and the tool (campaign/exec*.c not yet:
 # its worker is 109 lines)
