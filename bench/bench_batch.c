@@ -83,6 +83,72 @@ static double measure(const qw_model* m, const qw_model* const* ms, int n, int w
   return sum;
 }
 
+// n copies of m, each vehicle its own point: its mass and velocity gains moved apart
+// (qw_batch_new_each); 0, or -1 with a message
+static int make_points(const qw_model* m, int n, qw_model** pts_out, const qw_model*** ms_out) {
+  char key[64], err[256];
+  qw_model* pts = malloc((size_t)n * sizeof *pts);
+  const qw_model** ms = malloc((size_t)n * sizeof(qw_model*));  // NOLINT(bugprone-sizeof-expression)
+  if (!pts || !ms) {
+    fprintf(stderr, "quadwind-bench: out of memory\n");
+    free(pts);
+    free(ms);
+    return -1;
+  }
+  for (int i = 0; i < n; i++) {
+    pts[i] = *m;
+    pts[i].vehicle.mass *= 1.0 + 1e-3 * (i % 7);
+    for (int a = 0; a < 3; a++) pts[i].controller.vel[a].kp *= 1.0 + 2e-3 * (i % 5);
+    if (qw_model_compile(&pts[i], key, sizeof key, err, sizeof err)) {
+      fprintf(stderr, "quadwind-bench: point %d: %s\n", i, err);
+      free(pts);
+      free(ms);
+      return -1;
+    }
+    ms[i] = &pts[i];
+  }
+  *pts_out = pts;
+  *ms_out = ms;
+  return 0;
+}
+
+// the figures: each variant's median, and the bytes per vehicle
+static void report(const qw_model* m, const qw_model* const* ms, int n, long steps, int reps,
+                   const char* const* kv, int nkv, const int* width, const int* threads, int nv,
+                   int pv, const double* med, FILE* out) {
+  const int best = qw_batch_best_width();
+  fprintf(out, "model: paper hover, everything on (as quadwind-bench)");
+  for (int i = 0; i < nkv; i++) fprintf(out, "%s %s", i ? "," : "; with", kv[i]);
+  fprintf(out, "; whole %g s flights, "
+               "batches of %d vehicles, qw_step on up to 8 flights; median of %d rounds\n",
+          (double)steps * m->scenario.dt, n, reps);
+  fprintf(out, "single_vehicle_steps_per_second: %.0f (qw_step, one core)\n", med[0]);
+  int bv = 0;  // the best width, one model, one core
+  for (int v = 1; v < pv; v++)
+    if (width[v] == best && threads[v] == 1) bv = v;
+  for (int v = 1; v < nv; v++) {
+    if (v == pv)
+      fprintf(out, "batch_width_%d_points_vehicle_steps_per_second: %.0f (one core, each vehicle its "
+                   "own mass and velocity gains; %.2f x single, %.2f x one model)\n",
+              width[v], med[v], med[v] / med[0], med[v] / med[bv]);
+    else if (threads[v] == 1)
+      fprintf(out, "batch_width_%d_vehicle_steps_per_second: %.0f (one core; %.2f x single)\n",
+              width[v], med[v], med[v] / med[0]);
+    else
+      fprintf(out, "batch_width_%d_cores_%d_vehicle_steps_per_second: %.0f (%.2f x single on one core)\n",
+              width[v], threads[v], med[v], med[v] / med[0]);
+  }
+  qw_batch* b = qw_batch_new(m, 1, 1, NULL, 0);
+  if (b) fprintf(out, "bytes_per_vehicle: %zu (rows, cold state, result; constant in the flight)\n",
+                 qw_batch_bytes_per_vehicle(b));
+  qw_batch_free(b);
+  b = qw_batch_new_each(ms, n, best, NULL, 0);
+  if (b) fprintf(out, "bytes_per_vehicle_points: %zu (each its own model: its parameters too; and each "
+                      "distinct model once, %zu)\n",
+                 qw_batch_bytes_per_vehicle(b), sizeof(qw_model) + sizeof(qw_data));
+  qw_batch_free(b);
+}
+
 int qw_bench_batch(int n, double seconds, int reps, const char* const* kv, int nkv, FILE* out) {
   qw_model m = qw_model_default();
   char key[64], err[256];
@@ -110,26 +176,9 @@ int qw_bench_batch(int n, double seconds, int reps, const char* const* kv, int n
   for (int c = 2; c <= cores; c++) width[nv] = best, threads[nv++] = c;
   // and the best width on one core with each vehicle its own point: its mass and velocity
   // gains moved apart (qw_batch_new_each)
-  qw_model* pts = malloc((size_t)n * sizeof *pts);
-  const qw_model** ms = malloc((size_t)n * sizeof(qw_model*));  // NOLINT(bugprone-sizeof-expression)
-  if (!pts || !ms) {
-    fprintf(stderr, "quadwind-bench: out of memory\n");
-    free(pts);
-    free(ms);
-    return 1;
-  }
-  for (int i = 0; i < n; i++) {
-    pts[i] = m;
-    pts[i].vehicle.mass *= 1.0 + 1e-3 * (i % 7);
-    for (int a = 0; a < 3; a++) pts[i].controller.vel[a].kp *= 1.0 + 2e-3 * (i % 5);
-    if (qw_model_compile(&pts[i], key, sizeof key, err, sizeof err)) {
-      fprintf(stderr, "quadwind-bench: point %d: %s\n", i, err);
-      free(pts);
-      free(ms);
-      return 1;
-    }
-    ms[i] = &pts[i];
-  }
+  qw_model* pts = NULL;
+  const qw_model** ms = NULL;
+  if (make_points(&m, n, &pts, &ms)) return 1;
   const int pv = nv;  // the points' variant
   width[nv] = best, threads[nv++] = 1;
   static double r[MAXV][MAXR];
@@ -142,36 +191,7 @@ int qw_bench_batch(int n, double seconds, int reps, const char* const* kv, int n
     qsort(r[v], (size_t)reps, sizeof r[v][0], cmpd);
     med[v] = r[v][reps / 2];
   }
-  fprintf(out, "model: paper hover, everything on (as quadwind-bench)");
-  for (int i = 0; i < nkv; i++) fprintf(out, "%s %s", i ? "," : "; with", kv[i]);
-  fprintf(out, "; whole %g s flights, "
-               "batches of %d vehicles, qw_step on up to 8 flights; median of %d rounds\n",
-          (double)steps * m.scenario.dt, n, reps);
-  fprintf(out, "single_vehicle_steps_per_second: %.0f (qw_step, one core)\n", med[0]);
-  int bv = 0;  // the best width, one model, one core
-  for (int v = 1; v < pv; v++)
-    if (width[v] == best && threads[v] == 1) bv = v;
-  for (int v = 1; v < nv; v++) {
-    if (v == pv)
-      fprintf(out, "batch_width_%d_points_vehicle_steps_per_second: %.0f (one core, each vehicle its "
-                   "own mass and velocity gains; %.2f x single, %.2f x one model)\n",
-              width[v], med[v], med[v] / med[0], med[v] / med[bv]);
-    else if (threads[v] == 1)
-      fprintf(out, "batch_width_%d_vehicle_steps_per_second: %.0f (one core; %.2f x single)\n",
-              width[v], med[v], med[v] / med[0]);
-    else
-      fprintf(out, "batch_width_%d_cores_%d_vehicle_steps_per_second: %.0f (%.2f x single on one core)\n",
-              width[v], threads[v], med[v], med[v] / med[0]);
-  }
-  qw_batch* b = qw_batch_new(&m, 1, 1, NULL, 0);
-  if (b) fprintf(out, "bytes_per_vehicle: %zu (rows, cold state, result; constant in the flight)\n",
-                 qw_batch_bytes_per_vehicle(b));
-  qw_batch_free(b);
-  b = qw_batch_new_each(ms, n, best, NULL, 0);
-  if (b) fprintf(out, "bytes_per_vehicle_points: %zu (each its own model: its parameters too; and each "
-                      "distinct model once, %zu)\n",
-                 qw_batch_bytes_per_vehicle(b), sizeof(qw_model) + sizeof(qw_data));
-  qw_batch_free(b);
+  report(&m, ms, n, steps, reps, kv, nkv, width, threads, nv, pv, med, out);
   free(pts);
   free(ms);
   if (sink == 12345.678) fprintf(out, "%g\n", sink);

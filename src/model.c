@@ -15,12 +15,8 @@ static qw_pid pid(double kp, double ki, double kd, double i_limit, double out_li
   return p;
 }
 
-qw_model qw_model_default(void) {
-  qw_model m;
-  memset(&m, 0, sizeof m);
-
-  // Table 1
-  qw_vehicle* v = &m.vehicle;
+// Table 1
+static void vehicle_default(qw_vehicle* v) {
   v->mass = 1.45;
   v->arm = 0.225;
   v->inertia[0] = 0.041;
@@ -39,19 +35,10 @@ qw_model qw_model_default(void) {
   v->motor_tau = 0.0;
   v->layout = QW_LAYOUT_PLUS;
   v->rotors = 4;  // the custom layout's count; the presets set their own
+}
 
-  m.env.rho = 1.29;
-  m.env.gravity = 9.81;
-
-  // the study's wind, from t = 10 s (src/wind.c)
-  m.wind = qw_wind_default();
-
-  m.aero.flapping = 1;
-  m.aero.drag = 1;
-  m.aero.drag_moment = QW_DRAG_MOMENT_PAPER;
-
-  // Table 2
-  qw_controller* c = &m.controller;
+// Table 2, and the other controllers' gains (docs/controllers.md, "Gains")
+static void controller_default(qw_controller* c) {
   c->pos_kp[0] = 1.0;
   c->pos_kp[1] = 1.0;
   c->pos_kp[2] = 1.0;
@@ -76,7 +63,7 @@ qw_model qw_model_default(void) {
   c->frequency = 0.0;  // every step, as the paper
   c->delay = 0;
   c->on_limit = QW_LIMIT_CLAMP;
-  for (int i = 0; i < 3; i++) {  // docs/controllers.md, "Gains"
+  for (int i = 0; i < 3; i++) {
     // se3: translation wn 3 rad/s, roll/pitch 15 rad/s, yaw 6 rad/s, zeta 0.9
     c->se3.kx[i] = 9.0;
     c->se3.kv[i] = 5.4;
@@ -86,22 +73,25 @@ qw_model qw_model_default(void) {
   }
   c->indi.f_cut = 30.0;
   c->indi.zeta = 0.7;
+}
 
-  // sensors: off (the controller sees the true state, as in the paper). When on: the IMU of
-  // PX4's Gazebo Iris model, motion capture at 100 Hz with mm noise (docs/controllers.md,
-  // "Sensors", for the sources)
-  m.sensors.enabled = 0;
-  m.sensors.gyro_noise = 1.8665e-4;
-  m.sensors.gyro_bias_walk = 3.8785e-5;
-  m.sensors.accel_noise = 1.86e-3;
-  m.sensors.accel_bias_walk = 6.0e-3;
-  m.sensors.att_noise = 0.1 * QW_DEG;
-  m.sensors.pos_noise = 1.0e-3;
-  m.sensors.vel_noise = 0.01;
-  m.sensors.pos_rate = 100.0;
+// off (the controller sees the true state, as in the paper). When on: the IMU of PX4's
+// Gazebo Iris model, motion capture at 100 Hz with mm noise (docs/controllers.md,
+// "Sensors", for the sources)
+static void sensors_default(qw_sensors* n) {
+  n->enabled = 0;
+  n->gyro_noise = 1.8665e-4;
+  n->gyro_bias_walk = 3.8785e-5;
+  n->accel_noise = 1.86e-3;
+  n->accel_bias_walk = 6.0e-3;
+  n->att_noise = 0.1 * QW_DEG;
+  n->pos_noise = 1.0e-3;
+  n->vel_noise = 0.01;
+  n->pos_rate = 100.0;
+}
 
-  // point hover at 5 m
-  qw_scenario* s = &m.scenario;
+// point hover at 5 m
+static void scenario_default(const qw_vehicle* v, double gravity, qw_scenario* s) {
   s->kind = QW_SCN_HOVER;
   s->duration = 60.0;
   s->dt = 0.001;
@@ -111,7 +101,7 @@ qw_model qw_model_default(void) {
   s->init_pos[2] = -5.0;
   // open loop: every rotor at its hover speed (the one computation, rotors_compile)
   qw_derived rot;
-  if (rotors_compile(v, m.env.gravity, &rot, NULL, 0, NULL, 0) == 0)
+  if (rotors_compile(v, gravity, &rot, NULL, 0, NULL, 0) == 0)
     for (int i = 0; i < QW_ROTOR_MAX; i++) s->open_loop_omega[i] = rot.omega_hover[i < rot.n_rotor ? i : 0];
   s->stats_t0 = 20.0;
   s->stats_t1 = 0.0;
@@ -120,6 +110,21 @@ qw_model qw_model_default(void) {
   s->max_pos_error = 50.0;
   s->max_rate = 1000.0 * QW_DEG;
   s->ground_h = 0.0;
+}
+
+qw_model qw_model_default(void) {
+  qw_model m;
+  memset(&m, 0, sizeof m);
+  vehicle_default(&m.vehicle);
+  m.env.rho = 1.29;
+  m.env.gravity = 9.81;
+  m.wind = qw_wind_default();  // the study's wind, from t = 10 s
+  m.aero.flapping = 1;
+  m.aero.drag = 1;
+  m.aero.drag_moment = QW_DRAG_MOMENT_PAPER;
+  controller_default(&m.controller);
+  sensors_default(&m.sensors);
+  scenario_default(&m.vehicle, m.env.gravity, &m.scenario);
   return m;
 }
 
