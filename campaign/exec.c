@@ -174,34 +174,13 @@ static int feed_take(void* ctx, int t, qw_fleet_run* runs, int max) {
   return k;
 }
 
-// -0.0 and +0.0 print differently; keep one of them
-static double clean(double v) { return v + 0.0; }
-
-// a run's record from its result (the statistics of stats.c's qwc_campaign_fly)
-static void rec_of(qwc_rec* r, int64_t run, const qw_fleet_result* res) {
-  const qw_stats* s = &res->stats;
-  memset(r, 0, sizeof *r);
-  r->run = run;
-  r->steps = res->steps;
-  r->diverged = res->diverged;
-  r->t_div = res->diverged ? clean(res->time) : NAN;
-  for (int i = 0; i < 3; i++) {
-    const int has = s->pos_err[i].n > 0.0;
-    r->v[QWC_ST_POS_STD_X + i] = has ? clean(qw_stat_std(&s->pos_err[i])) : NAN;
-    r->v[QWC_ST_POS_MEAN_X + i] = has ? clean(s->pos_err[i].mean) : NAN;
-    r->v[QWC_ST_ATT_MEAN_R + i] = has ? clean(s->euler[i].mean * QWIO_DEG) : NAN;
-    r->v[QWC_ST_ATT_STD_R + i] = has ? clean(qw_stat_std(&s->euler[i]) * QWIO_DEG) : NAN;
-  }
-  r->v[QWC_ST_MAX_POS_ERR] = s->err_norm.n > 0.0 ? clean(s->err_norm.max) : NAN;
-}
-
 static int feed_done(void* ctx, int t, const qw_fleet_run* runs, const qw_fleet_result* res,
                      int n) {
   (void)t;
   feed* fd = ctx;
   for (int i = 0; i < n; i++) {
     qwc_rec r;
-    rec_of(&r, runs[i].id, &res[i]);
+    qwc_rec_of(runs[i].model, runs[i].id, &res[i], &r);
     push(fd->sh, &r);
   }
   return 0;

@@ -1,4 +1,4 @@
-// quadwind campaign: one statistics-only flight, the per-run statistics, and their
+// quadwind campaign: a run's record (the per-run statistics), and their
 // aggregation over seeds (mean, std, Student-t confidence interval).
 #include <math.h>
 #ifndef M_PI
@@ -85,60 +85,22 @@ uint64_t qwc_derive_seed(uint64_t s, uint64_t i) {
 // -0.0 and +0.0 print differently; keep one of them
 static double clean(double v) { return v + 0.0; }
 
-// a flight's record from its outcome and statistics: the statistics of its summary
-// (qwio_summary, what summary.json writes)
-static void rec_fill(qwc_rec* r, const qw_model* m, uint64_t steps, int rc, double time,
-                     const qw_stats* s) {
-  r->steps = steps;
-  r->diverged = rc;
-  r->pad_ = 0;
-  r->t_div = rc ? clean(time) : NAN;
-  qwio_result res;
-  memset(&res, 0, sizeof res);
-  res.stats = *s;
+void qwc_rec_of(const qw_model* m, int64_t run, const qw_fleet_result* res, qwc_rec* r) {
+  memset(r, 0, sizeof *r);
+  r->run = run;
+  r->steps = res->steps;
+  r->diverged = res->diverged;
+  r->t_div = res->diverged ? clean(res->time) : NAN;
+  qwio_result sum;
+  memset(&sum, 0, sizeof sum);
+  sum.stats = res->stats;
   qwio_summary_field f[QWIO_SUMMARY_FIELDS];
-  qwio_summary(m, 0, &res, f);
+  qwio_summary(m, 0, &sum, f);
   int k = 0;
   for (int g = 0; g < QWC_NGROUPS; g++) {
     const qwio_summary_field* x = &f[k_stat_fields[g]];
     for (int i = 0; i < (x->sub ? 3 : 1); i++) r->v[k++] = clean(x->v[i]);
   }
-}
-
-int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec* r) {
-  qw_data d;
-  qw_stats s;
-  qw_reset(m, &d, seed);
-  qw_stats_init(&s);
-  // same step count and loop as qwio_run (io/run.c), so a run can be reproduced
-  // with `quadwind run --seed S`
-  uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
-  int rc = QW_OK;
-  for (uint64_t i = 1; i <= n; i++) {
-    if ((i & 4095u) == 0 && stop && atomic_load_explicit(stop, memory_order_relaxed)) return 1;
-    rc = qw_step(m, &d);
-    if (rc) break;
-    qw_stats_add(m, &d, &s);
-  }
-  rec_fill(r, m, d.step, rc, d.time, &s);
-  return 0;
-}
-
-int qwc_campaign_fly_batch(qw_batch* b, const uint64_t* seeds, atomic_int* stop, qwc_rec* r) {
-  const qw_model* m = qw_batch_model(b);
-  qw_batch_reset(b, seeds);
-  // the step count of qwc_campaign_fly; each vehicle's statistics as it adds them
-  uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
-  for (uint64_t i = 1; i <= n; i++) {
-    if ((i & 4095u) == 0 && stop && atomic_load_explicit(stop, memory_order_relaxed)) return 1;
-    if (qw_batch_step(b) == 0) break;
-  }
-  for (int j = 0; j < qw_batch_size(b); j++) {
-    qw_batch_result res;
-    qw_batch_result_of(b, j, &res);
-    rec_fill(&r[j], m, res.steps, res.diverged, res.time, &res.stats);
-  }
-  return 0;
 }
 
 // ---------------------------------------------------------------- Student t

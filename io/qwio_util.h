@@ -25,11 +25,6 @@ extern "C" {
 #define QWIO_PRINTF(f, a)
 #endif
 
-// ---------------------------------------------------------------- time
-
-// seconds on the monotonic clock
-double qwio_now_s(void);
-
 // ---------------------------------------------------------------- error messages
 
 // vsnprintf into err; nothing if err is NULL or err_sz 0
@@ -45,9 +40,6 @@ void qwio_err_at(char* err, size_t err_sz, const char* file, int line, const cha
 // msg without a leading "key: " (for a caller that names the key itself)
 const char* qwio_after_key(const char* msg, const char* key);
 
-// "key: message", or the message alone when it starts with the key already
-// (followed by ' ', '[', '=' or ':')
-void qwio_key_msg(char* out, size_t sz, const char* key, const char* msg);
 
 // ---------------------------------------------------------------- suggestions
 
@@ -56,11 +48,6 @@ int qwio_edit_distance(const char* a, const char* b);
 // the candidate closest to word if it is close enough to be a likely typo
 // (at most a third of word's length away, at least 1 edit), else NULL
 const char* qwio_suggest(const char* word, const char* const* cands, int n);
-// the same over the parameter keys (qw_params) and the aliases; also the key
-// whose last part is word's last part (vehicle.mass for mass)
-const char* qwio_suggest_key(const char* key);
-// "; did you mean 'best'?" into buf, or "" when best is NULL; returns buf
-const char* qwio_did_you_mean(char* buf, size_t sz, const char* best);
 
 // ---------------------------------------------------------------- paths and files
 

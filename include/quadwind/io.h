@@ -249,6 +249,21 @@ const char* qwio_scenario_name(const qw_model* m);
 // degrees per radian
 #define QWIO_DEG 57.29577951308232
 
+// ---------------------------------------------------------------- for front ends
+// (the quadwind tool and the Python package word their messages with these)
+
+// seconds on the monotonic clock
+double qwio_now_s(void);
+// "key: message", or the message alone when it starts with the key already
+// (followed by ' ', '[', '=' or ':')
+void qwio_key_msg(char* out, size_t sz, const char* key, const char* msg);
+// the parameter key (qw_params) or alias nearest a mistyped key (at most a third of its
+// length away, at least 1 edit), also the key whose last part is key's last part
+// (vehicle.mass for mass); else NULL
+const char* qwio_suggest_key(const char* key);
+// "; did you mean 'best'?" into buf, or "" when best is NULL; returns buf
+const char* qwio_did_you_mean(char* buf, size_t sz, const char* best);
+
 #ifdef __cplusplus
 }
 #endif

@@ -272,10 +272,19 @@ static PyObject* Batch_reset(BatchObject* self, PyObject* args, PyObject* kw) {
 static PyObject* Batch_table(BatchObject* self, PyObject* noargs) {
   (void)noargs;
   qw_fleet_result* r = PyMem_RawMalloc((size_t)self->n * sizeof *r);
-  if (!r) return PyErr_NoMemory();
-  for (int i = 0; i < self->n; i++) qw_fleet_result_of(self->f, i, &r[i]);
-  PyObject* t = qwpy_table(r, PyArray_DATA(self->seeds), self->n);
+  const qw_model** ms = PyMem_RawMalloc((size_t)self->n * sizeof *ms);
+  PyObject* t = NULL;
+  if (r && ms) {
+    for (int i = 0; i < self->n; i++) {
+      qw_fleet_result_of(self->f, i, &r[i]);
+      ms[i] = qw_fleet_model_of(self->f, i);
+    }
+    t = qwpy_table(ms, r, PyArray_DATA(self->seeds), self->n);
+  } else {
+    PyErr_NoMemory();
+  }
   PyMem_RawFree(r);
+  PyMem_RawFree(ms);
   return t;
 }
 
@@ -405,7 +414,7 @@ PyObject* qwpy_sweep(PyObject* self, PyObject* args, PyObject* kw) {
     Py_BEGIN_ALLOW_THREADS
     rc = qw_fleet_fly(&o, runs, n, res, err, sizeof err);
     Py_END_ALLOW_THREADS
-    t = rc ? qwpy_value_error("%s", err) : qwpy_table(res, seeds, n);
+    t = rc ? qwpy_value_error("%s", err) : qwpy_table(ms, res, seeds, n);
   } else if (!PyErr_Occurred()) {
     PyErr_NoMemory();
   }

@@ -7,7 +7,6 @@
 
 #include "qwpy.h"
 #include "quadwind/io.h"
-#include "qwio_util.h"
 
 static int Model_init(ModelObject* self, PyObject* args, PyObject* kw) {
   static char* kwlist[] = {NULL};

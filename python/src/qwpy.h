@@ -63,8 +63,9 @@ uint64_t qwpy_steps(const qw_model* m);
 
 // summary.json of a flight: its model, result and seed; NaN -> None
 PyObject* qwpy_summary(const qw_model* m, const qw_fleet_result* r, uint64_t seed);
-// the runs table: seeds and results of n runs, column by column
-PyObject* qwpy_table(const qw_fleet_result* r, const uint64_t* seeds, int n);
+// the runs table: models, results and seeds of n runs, column by column
+PyObject* qwpy_table(const qw_model* const* ms, const qw_fleet_result* r, const uint64_t* seeds,
+                     int n);
 // the observation from what the controller senses (the body's 13 values) and the reference
 void qwpy_obs(const double* sensed, const double* ref_pos, const double* ref_vel, double* obs);
 

@@ -6,7 +6,6 @@
 
 #include "qwpy.h"
 #include "quadwind/io.h"
-#include "qwio_util.h"
 
 typedef struct {
   PyObject_HEAD

@@ -62,12 +62,9 @@ const char* qwc_div_code(int code);
 // and back; -1 if unknown
 int qwc_div_parse(const char* s);
 
-// fly m from seed with statistics only (no per-step storage); returns 0, or 1 if
-// *stop (may be NULL) became non-zero during the flight (r is then incomplete)
-int qwc_campaign_fly(const qw_model* m, uint64_t seed, atomic_int* stop, qwc_rec* r);
-// the same for the vehicles of batch b (include/quadwind/batch.h) from seeds[0..n-1] at once:
-// r[j] is vehicle j's record but for its run index; 0, or 1 if *stop became non-zero
-int qwc_campaign_fly_batch(qw_batch* b, const uint64_t* seeds, atomic_int* stop, qwc_rec* r);
+// run `run`'s record from its fleet result (include/quadwind/fleet.h) flying m: the
+// statistics of its summary.json (io's qwio_summary), NaN where it has no samples
+void qwc_rec_of(const qw_model* m, int64_t run, const qw_fleet_result* res, qwc_rec* r);
 
 // ---------------------------------------------------------------- aggregation
 
