@@ -146,9 +146,33 @@ t_big_output() {
   [ ! -e nolog/timeseries.csv ] && [ -s nolog/summary.json ] || fail "log_rate 0: wrong files: $(ls nolog)"
 }
 
+# a run's folder and a campaign's are not mixed (issue 23.12): sweep into a run's folder,
+# run, check and sitl into a campaign's are refused naming the file found, nothing written;
+# --force writes there
+t_mixed_folders() {
+  expect 0 "$QW" run $short --out arun
+  expect 0 "$QW" sweep tiny.cfg --out acamp --jobs 1
+  local before
+  before=$(ls acamp | tr '\n' ' ')
+  expect 2 "$QW" sweep tiny.cfg --out arun --jobs 1
+  grep -q "'arun' holds a run's files (summary.json)" err.txt || fail "sweep into a run: $(cat err.txt)"
+  [ ! -e arun/runs.csv ] && [ ! -e arun/campaign.json ] || fail "sweep into a run wrote: $(ls arun)"
+  for cmd in run check; do
+    expect 2 "$QW" $cmd $short --out acamp
+    grep -q "'acamp' holds a campaign's files (campaign.json)" err.txt || fail "$cmd into a campaign: $(cat err.txt)"
+  done
+  expect 2 "$QW" sitl px4 $short --out acamp --set sitl.wait=0.1
+  grep -q "holds a campaign's files" err.txt || fail "sitl into a campaign: $(cat err.txt)"
+  [ "$(ls acamp | tr '\n' ' ')" = "$before" ] || fail "the campaign's folder changed: $(ls acamp)"
+  expect 0 "$QW" run $short --out acamp --force
+  [ -s acamp/summary.json ] && [ -s acamp/runs.csv ] || fail "run --force: $(ls acamp)"
+  expect 0 "$QW" sweep tiny.cfg --out arun --jobs 1 --force
+  [ -s arun/runs.csv ] && [ -s arun/summary.json ] || fail "sweep --force: $(ls arun)"
+}
+
 case $T in
-  long_out | write_errors | atomic | lock | big_output) t_$T ;;
-  all) for t in long_out write_errors atomic lock big_output; do echo "== $t"; t_$t; done ;;
+  long_out | write_errors | atomic | lock | big_output | mixed_folders) t_$T ;;
+  all) for t in long_out write_errors atomic lock big_output mixed_folders; do echo "== $t"; t_$t; done ;;
   *) echo "unknown test $T"; exit 1 ;;
 esac
 [ $fails -eq 0 ] || { echo "$fails failure(s) in $T"; exit 1; }

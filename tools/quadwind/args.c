@@ -319,3 +319,25 @@ int qwt_output_check(const qw_model* m, const char* cmd, int say) {
             m->scenario.duration);
   return 0;
 }
+
+// ---------------------------------------------------------------- the output folder
+
+int qwt_folder_check(const char* dir, qwt_folder kind, int force, const char* cmd, int say) {
+  static const char* const run_files[] = {"summary.json", "timeseries.csv", "model.json",
+                                          "sitl.json", NULL};
+  static const char* const campaign_files[] = {"campaign.json", "runs.csv", "runs.h5",
+                                               "checkpoint", "aggregate.csv", NULL};
+  const char* const* other = kind == QWT_FOLDER_RUN ? campaign_files : run_files;
+  if (force || !dir) return 0;
+  char path[QWIO_PATH];
+  for (int i = 0; other[i]; i++) {
+    if (qwio_join(path, sizeof path, dir, other[i]) || !qwio_exists(path)) continue;
+    if (say)
+      fprintf(stderr, "quadwind %s: '%s' holds %s's files (%s): %s's would mix with them; use "
+              "another --out, or --force to write there anyway\n", cmd, dir,
+              kind == QWT_FOLDER_RUN ? "a campaign" : "a run", other[i],
+              kind == QWT_FOLDER_RUN ? "a run" : "a campaign");
+    return -1;
+  }
+  return 0;
+}

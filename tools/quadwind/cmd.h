@@ -30,7 +30,7 @@ int qwt_cmd_sitl(int argc, char** argv);
 #define QWT_NOTICE_BYTES 1e8
 
 // the options of run, and of check, which validates what run would fly
-#define QWT_RUN_OPTS "FILE --set --seed --out --preset --case --max-output"
+#define QWT_RUN_OPTS "FILE --set --seed --out --preset --case --max-output --force"
 
 // every command's options (args.c, docs/cli.md); each command takes some of them
 typedef struct qwt_args {
@@ -45,7 +45,7 @@ typedef struct qwt_args {
   int no_plots;            // paper --no-plots
   const char* max_output;  // --max-output SIZE (also set as QUADWIND_MAX_OUTPUT)
   int jobs;                // sweep --jobs (0: not given)
-  int resume, force, dry;  // sweep --resume, --force, --dry-run
+  int resume, force, dry;  // sweep --resume, --dry-run; --force (sweep, run, sitl)
   const char* format;      // sweep --format csv|hdf5|both (NULL: not given)
   int json;                // params --json
   const char* path_file;   // wind --path
@@ -84,6 +84,13 @@ int qwt_model_build(const qwt_args* a, const char* cmd, qw_model* m);
 // the time series of m within the output limit (--max-output, QUADWIND_MAX_OUTPUT,
 // 1 GB): 0, with a note on stderr above QWT_NOTICE_BYTES if say; or -1 after a message
 int qwt_output_check(const qw_model* m, const char* cmd, int say);
+
+// the kinds of output folder: a run's (run, sitl: summary.json, timeseries.csv, ...) and a
+// campaign's (sweep: runs.csv, campaign.json, ...)
+typedef enum qwt_folder { QWT_FOLDER_RUN, QWT_FOLDER_CAMPAIGN } qwt_folder;
+// dir for output of kind `kind`: 0 if it holds none of the other kind's files (or force),
+// else -1 after a message naming the file found (the two would mix in one folder)
+int qwt_folder_check(const char* dir, qwt_folder kind, int force, const char* cmd, int say);
 
 
 #endif

@@ -6,7 +6,7 @@
 static const char* const usage_run =
     "usage: quadwind run [FILE] [--set KEY=VALUE]... [--seed N] [--out DIR]\n"
     "                    [--preset hover|track] [--case none|flapping|drag|both]\n"
-    "                    [--max-output SIZE]\n"
+    "                    [--max-output SIZE] [--force]\n"
     "\n"
     "Flies one scenario and writes DIR/timeseries.csv, DIR/scenario.cfg and\n"
     "DIR/model.json (every parameter used) and DIR/summary.json (docs/output.md).\n"
@@ -18,6 +18,7 @@ static const char* const usage_run =
     "  --out DIR         output folder (default results/run)\n"
     "  --max-output SIZE refuse a time series larger than SIZE (e.g. 500M, 2G; none: no\n"
     "                    limit; default 1G, or QUADWIND_MAX_OUTPUT)\n"
+    "  --force           write into a DIR that holds a campaign's files (refused without)\n"
     "Every option also as --opt=value; docs/cli.md describes them all.\n";
 
 int qwt_cmd_run(int argc, char** argv) {
@@ -26,7 +27,9 @@ int qwt_cmd_run(int argc, char** argv) {
                         "results/run", &a);
   if (rc >= 0) return rc;
   qw_model m;
-  if (qwt_model_build(&a, "run", &m) || qwt_output_check(&m, "run", 1)) return 2;
+  if (qwt_model_build(&a, "run", &m) || qwt_output_check(&m, "run", 1) ||
+      qwt_folder_check(a.out, QWT_FOLDER_RUN, a.force, "run", 1))
+    return 2;
   char err[1024];
   qwio_result r;
   if (qwio_run(&m, a.seed, a.out, &r, err, sizeof err)) {

@@ -11,7 +11,7 @@
 static const char* const usage_sitl =
     "usage: quadwind sitl px4|ardupilot [FILE] [--set KEY=VALUE]... [--seed N] [--out DIR]\n"
     "                    [--preset hover|track] [--case none|flapping|drag|both]\n"
-    "                    [--address ADDR] [--port N] [--max-output SIZE]\n"
+    "                    [--address ADDR] [--port N] [--max-output SIZE] [--force]\n"
     "\n"
     "Flies the scenario with PX4 or ArduPilot as the vehicle's autopilot (software in the\n"
     "loop) and writes DIR as quadwind run does (timeseries.csv, summary.json, ...) with\n"
@@ -23,7 +23,8 @@ static const char* const usage_sitl =
     "  --address ADDR    the address to listen on (default 127.0.0.1: this machine only;\n"
     "                    0.0.0.0 or :: for every interface)\n"
     "  --port N          the port (default 4560 for px4, 9002 for ardupilot)\n"
-    "  --set, --seed, --out (default results/sitl), --preset, --case, --max-output: as run\n"
+    "  --set, --seed, --out (default results/sitl), --preset, --case, --max-output,\n"
+    "  --force: as run\n"
     "Exit codes: 0 scenario.duration flown, 2 bad input, 3 diverged, 4 the peer went away\n"
     "(closed, silent for sitl.timeout, or none within sitl.wait), 130/143 interrupted; the\n"
     "files are written in every case but 2. docs/sitl.md has the procedures for PX4 and\n"
@@ -144,7 +145,9 @@ int qwt_cmd_sitl(int argc, char** argv) {
   o.seed = a.seed;
   qw_model m;
   qws_config c;
-  if (build(&a, &m, &c) || qwt_output_check(&m, "sitl", 1)) return 2;
+  if (build(&a, &m, &c) || qwt_output_check(&m, "sitl", 1) ||
+      qwt_folder_check(a.out, QWT_FOLDER_RUN, a.force, "sitl", 1))
+    return 2;
   signal(SIGINT, on_int);
   signal(SIGTERM, on_int);
   signal(SIGPIPE, SIG_IGN);

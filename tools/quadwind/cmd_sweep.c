@@ -32,8 +32,8 @@ static const char* const usage_sweep =
     "               machine shared among its ranks)\n"
     "  --out DIR    output folder (default results/sweep/NAME)\n"
     "  --resume     continue the campaign in DIR from its checkpoint\n"
-    "  --force      allow more than 100000 runs, and start over in a DIR that holds\n"
-    "               a campaign\n"
+    "  --force      allow more than 100000 runs, start over in a DIR that holds a\n"
+    "               campaign, or write into one that holds a run's files\n"
     "  --dry-run    check FILE, print the number of runs, fly nothing\n"
     "  --format F   the per-run results: csv (runs.csv, the default), hdf5 (runs.h5)\n"
     "               or both; --resume keeps the folder's\n"
@@ -278,10 +278,11 @@ static int sweep_main(int argc, char** argv, const qwc_mpi* mp) {
   if (root) {
     // out of memory: 1; a bad folder name: 2; the folder: 0, 1 or 2
     double t_open = qwio_now_s();
-    int ir = qwc_results_init(&u.res, c, dir, err, sizeof err);
-    code = ir == -2 ? 2 : ir ? 1 : qwc_results_open(&u.res, o.resume, o.force, format, err, sizeof err);
+    int ir = qwt_folder_check(dir, QWT_FOLDER_CAMPAIGN, o.force, "sweep", 1) ? -3
+             : qwc_results_init(&u.res, c, dir, err, sizeof err);
+    code = ir == -2 || ir == -3 ? 2 : ir ? 1 : qwc_results_open(&u.res, o.resume, o.force, format, err, sizeof err);
     u.open_s = qwio_now_s() - t_open;
-    if (code) fprintf(stderr, "quadwind sweep: %s\n", err);
+    if (code && ir != -3) fprintf(stderr, "quadwind sweep: %s\n", err);
     if (!code && u.res.restarted)
       fprintf(stderr, "quadwind sweep: %s has no checkpoint to resume runs.h5 from: every run "
               "is flown again\n", dir);
