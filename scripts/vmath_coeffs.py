@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Constants and minimax polynomials of the vector maths (src/vmath.h).
+"""Constants and minimax polynomials of the vector maths (src/lane/vmath.h).
 
 Prints, as C, every constant the kernels use: the split constants of the range
 reductions (ln 2, pi/2, pi/4) and the polynomial coefficients, each rounded to

@@ -1,6 +1,6 @@
 // Fixed-step integrators, the stage (docs/model.md, "Integration"): RK4 (default), explicit
-// Euler, and RK4 with Richardson extrapolation (order 5, the reference); the scalar entry
-// point is src/integrator.c.
+// Euler, and RK4 with Richardson extrapolation (order 5, the reference); qw_step (src/sim.c)
+// and the batch's kernel (src/batch/batch_kernel.h) call qs_integrate.
 #ifndef QUADWIND_INTEGRATOR_H
 #define QUADWIND_INTEGRATOR_H
 
@@ -67,7 +67,7 @@ static inline __attribute__((always_inline)) void qs_normalize_quat(vd q[4]) {
 }
 
 // the state x over one step of scenario.dt with the step's inputs (the plan from the step's
-// start, qw_wind_plan)
+// start, qs_wind_plan)
 static inline __attribute__((always_inline)) void qs_integrate(const qs_ctx* c, const qs_step_in* in,
                                                                vd x[QS_NX]) {
   const double h = c->m->scenario.dt;

@@ -9,7 +9,7 @@
 
 #include "quadwind/quadwind.h"
 #include "quadwind/util.h"
-#include "quadwind/wind.h"  // the wind pipeline (src/wind.c)
+#include "quadwind/wind.h"  // the wind pipeline (src/wind/wind.c)
 
 // in a compile function with (key, key_sz, err, err_sz): name the key, format the
 // message, return -1

@@ -460,7 +460,7 @@ int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t er
     QW_FAIL("vehicle.omega_max", "vehicle.omega_max (%g rad/s) cannot lift the vehicle (the rotors "
          "give at most %g N, the weight is %g N)", v->omega_max, der->par.thrust_max,
          v->mass * m->env.gravity);
-  // the wind's checks and derived fields (src/wind.c)
+  // the wind's checks and derived fields (src/wind/wind.c)
   if (qw_wind_compile(m, key, key_sz, err, err_sz)) return -1;
   if (steps_of(m->controller.frequency, s->dt, &der->ctrl_every))
     QW_FAIL("controller.frequency", "controller.frequency (%g Hz) must divide the step rate (%g Hz) into a "

@@ -40,7 +40,7 @@ static const char* const on_limit_names[] = {"clamp", "stop", NULL};
 #define EXPAND(r) UNPACK3 r
 
 // a parameter every vehicle of a batch shares; with V: one each may have of its own
-// (qw_batch_compatible, src/batch_params.c)
+// (qw_batch_compatible, src/batch/batch_params.c)
 #define D(k, f, n, unit, range, help) {k, QW_P_DOUBLE, OFF(f), n, NULL, unit, EXPAND(range), help, 0}
 #define A(k, f, n, unit, range, help) {k, QW_P_ANGLE, OFF(f), n, NULL, unit, EXPAND(range), help, 0}
 #define B(k, f, help) {k, QW_P_BOOL, OFF(f), 1, bool_names, "", 0, 1, 0, help, 0}

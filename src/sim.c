@@ -1,7 +1,7 @@
 // One step of one vehicle: sensors and reference (qw_step1); controller, rotors, integration,
 // turbulence, outputs, divergence checks (qw_step2) (docs/model.md, "Time step"). The
 // single-vehicle driver of the step's stages (src/stage.h): its state is qw_data itself;
-// the batch's kernel (src/batch_kernel.h) drives the same stages over its rows.
+// the batch's kernel (src/batch/batch_kernel.h) drives the same stages over its rows.
 #include <math.h>
 #include <string.h>
 
@@ -40,7 +40,7 @@ int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   }
   d->seed = seed;
   qw_rng_seed(&d->rng, seed);
-  qw_wind_reset(m, d);  // turbulence due at once: a stationary draw (src/wind.c)
+  qw_wind_reset(m, d);  // turbulence due at once: a stationary draw (src/wind/wind.c)
   update_outputs(m, d);
   for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
   d->u[0] = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->vehicle.mass * m->env.gravity;
@@ -94,7 +94,7 @@ static inline __attribute__((always_inline)) void fly(const qw_model* m, qw_data
   qs_integrate(&c, &in, d->body.x);
   d->step++;
   d->time = (double)d->step * m->scenario.dt;
-  // distance-domain gusts, turbulence filters or their onset (src/wind.c)
+  // distance-domain gusts, turbulence filters or their onset (src/wind/wind.c)
   qw_wind_advance(m, d);
   update_outputs(m, d);
 }

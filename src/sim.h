@@ -1,6 +1,6 @@
 // The step's own stages (docs/model.md, "Time step"): the rotors' lag, the outputs' Euler
 // angles, the divergence checks and the statistics' running sums. The single-vehicle step
-// (src/sim.c) and the batch's kernel (src/batch_kernel.h) are the drivers.
+// (src/sim.c) and the batch's kernel (src/batch/batch_kernel.h) are the drivers.
 #ifndef QUADWIND_SIM_H
 #define QUADWIND_SIM_H
 

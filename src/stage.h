@@ -1,10 +1,10 @@
 // The step's stages over lanes (docs/architecture.md, "One physics"): what every stage
-// header (aero.h, rigid_body.h, integrator.h, wind_stage.h, controller.h, control_indi.h,
-// control_se3.h, mixer.h, control.h, sim_stage.h) works on. A stage is a static inline
+// header (aero.h, rotation.h, rigid_body.h, integrator.h, wind/wind_stage.h,
+// control_cascade.h, control_indi.h, control_se3.h, mixer.h, control.h, sim.h) works on. A stage is a static inline
 // function of values: the per-vehicle values of its lanes (qs_par), what every lane shares
 // (the model's switches and timing), its inputs and its state, written once and compiled at
-// each lane width (src/lanes.h): at width 1 by src/sim.c for qw_step, at 1, 2, 4 and 8 by the
-// batch's kernel (src/batch_kernel.h). A stage reads a per-vehicle value only from qs_par and
+// each lane width (src/lane/lanes.h): at width 1 by src/sim.c for qw_step, at 1, 2, 4 and 8 by the
+// batch's kernel (src/batch/batch_kernel.h). A stage reads a per-vehicle value only from qs_par and
 // a shared one only from the model.
 #ifndef QUADWIND_STAGE_H
 #define QUADWIND_STAGE_H
@@ -53,7 +53,7 @@ typedef struct qs_ctx {
 // ---------------------------------------------------------------- the lanes' state
 // Each is the public struct at width 1 (the single step works in qw_data itself) and a
 // struct of lanes with the same fields, made of vd only, at the batch's widths (loaded from
-// and stored to consecutive rows, src/batch_internal.h).
+// and stored to consecutive rows, src/batch/batch_internal.h).
 
 #if QW_W == 1
 typedef qw_body qs_body;

@@ -2,7 +2,7 @@
 numpy giving an (n, 4) attitude action every controller instant, vehicles that end reset
 by mask (the vectorised environment does the same: quadwind.env.VecQuadwindEnv).
 
-    python examples/python/batched.py
+    python3 examples/python/batched.py
 """
 import os
 import time

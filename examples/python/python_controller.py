@@ -6,7 +6,7 @@ command at its level, closed to rotor speeds by the built-in loops below it.
 Here: a PD position loop written in Python that gives an attitude command (thrust, roll,
 pitch, yaw), flown beside the built-in cascade.
 
-    python examples/python/python_controller.py
+    python3 examples/python/python_controller.py
 """
 import math
 

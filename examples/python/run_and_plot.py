@@ -1,6 +1,6 @@
 """One run of the paper's hover in a stronger shear, its statistics, and a figure.
 
-    python examples/python/run_and_plot.py [out.png]
+    python3 examples/python/run_and_plot.py [out.png]
 
 The figure needs matplotlib (python3-matplotlib); without it the time series is written
 as CSV beside (the columns of timeseries.csv).

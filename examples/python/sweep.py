@@ -1,7 +1,7 @@
 """A campaign from Python: shear speed x aero case, 4 seeds each, on every core; the runs
 table as a pandas DataFrame (or a dict of numpy arrays without pandas).
 
-    python examples/python/sweep.py
+    python3 examples/python/sweep.py
 """
 import os
 

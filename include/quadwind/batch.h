@@ -56,6 +56,10 @@ qw_batch* qw_batch_new_each(const qw_model* const* ms, int n, int width, char* e
 // sensors' noise). The rest (the scenario's timing and reference, the gust schedule, which
 // models and controller are on, the rotor layout, the delay) must be the same. 0 otherwise.
 int qw_batch_compatible(const qw_model* a, const qw_model* b);
+// of two compiled models, the key of the first parameter they must share and do not (as
+// qw_params names it; "vehicle.motor_tau" where one has a rotor lag and the other none), or
+// NULL where they may fly in one batch
+const char* qw_batch_difference(const qw_model* a, const qw_model* b);
 // a 64-bit digest of what qw_batch_compatible compares: compatible models have equal keys
 // (models with equal keys still need qw_batch_compatible), for grouping many points quickly
 uint64_t qw_batch_key(const qw_model* m);

@@ -466,7 +466,7 @@ typedef struct qw_derived {
   double ctrl_dt;           // controller period, s
   double ctrl_inv_dt;       // 1/ctrl_dt, 1/s
   int pos_every;            // steps between position fixes (sensors.pos_rate)
-  // wind (src/wind.c, qw_wind_compile)
+  // wind (src/wind/wind.c, qw_wind_compile)
   int n_gust_time;          // enabled time-domain gusts
   qw_gust_packed gust_time[QW_GUST_MAX];  // them, in schedule order
   int n_gust_dist;          // enabled distance-domain gusts
@@ -532,7 +532,7 @@ typedef struct qw_wind_sample {
                        // (generated, not applied to the dynamics)
 } qw_wind_sample;
 
-// the turbulence's state in one run (src/turbulence.c; part of qw_wind_state)
+// the turbulence's state in one run (src/wind/turbulence.c; part of qw_wind_state)
 typedef struct qw_turb_state {
   int started;          // the turbulence has begun (its onset drawn)
   double h;             // height the parameters are for, m (-1: none yet)
@@ -551,7 +551,7 @@ typedef struct qw_turb_state {
   double earth[3];      // uvw in earth NED, m/s
 } qw_turb_state;
 
-// the wind pipeline's per-run state (src/wind.c): what a step keeps between its start,
+// the wind pipeline's per-run state (src/wind/wind.c): what a step keeps between its start,
 // its integrator stages and its end
 typedef struct qw_wind_state {
   double held[3];       // the wind held over a step, earth NED, m/s: turbulence V_wd plus
@@ -563,7 +563,7 @@ typedef struct qw_wind_state {
   double log_h[3];      // shear log cache: height h0 (m), 1/h0 (1/m), ln(h0 / 1 m)
   double gust_dist[QW_GUST_MAX];  // distance flown through the air since each gust of the
                                   // schedule began, m (distance-domain gusts only)
-  qw_turb_state turb;   // the turbulence (src/turbulence.c)
+  qw_turb_state turb;   // the turbulence (src/wind/turbulence.c)
 } qw_wind_state;
 
 // one command to the vehicle, at one of the levels (units and frames: qw_cmd_level)
@@ -650,7 +650,7 @@ typedef struct qw_data {
   qw_sensed sensed;     // what the controller saw at the last step (src/sensors.c)
   qw_sensor_state sensor;
   qw_indi_state indi;
-  qw_wind_state wind_state;  // the wind pipeline's state (src/wind.c)
+  qw_wind_state wind_state;  // the wind pipeline's state (src/wind/wind.c)
   qw_rng rng;
   uint64_t seed;
   // outputs of the last step

@@ -31,7 +31,7 @@ qw_wind qw_wind_default(void);
 // 0 on success, else -1 with the offending key and a message
 int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz);
 
-// ---------------------------------------------------------------- the pipeline (src/wind.c)
+// ---------------------------------------------------------------- the pipeline (src/wind/wind.c)
 
 // the wind's state at d->time after a reset of d (turbulence due at once started with a
 // stationary draw from d->rng); qw_reset calls it

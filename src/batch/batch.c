@@ -249,10 +249,12 @@ static int check_models(const qw_model* one, const qw_model* const* ms, int n, c
     const qw_model* mj = model_arg(one, ms, j);
     if (!mj || mj->derived.compiled != QW_COMPILED)
       return snprintf(err, err_sz, "vehicle %d: the model is not compiled (qw_model_compile)", j), -1;
-    if (j > 0 && mj != model_arg(one, ms, j - 1) && !qw_batch_compatible(model_arg(one, ms, 0), mj))
+    const char* key = j > 0 && mj != model_arg(one, ms, j - 1)
+                          ? qw_batch_difference(model_arg(one, ms, 0), mj) : NULL;
+    if (key)
       return snprintf(err, err_sz,
-                      "vehicle %d: its model differs from vehicle 0's in more than the values a batch "
-                      "lets each vehicle have (qw_batch_compatible)", j), -1;
+                      "vehicle %d: its %s differs from vehicle 0's, and a batch's vehicles share "
+                      "it (qw_batch_compatible)", j, key), -1;
   }
   return 0;
 }
@@ -414,7 +416,7 @@ int qw_batch_reset(qw_batch* b, const uint64_t* seeds) {
   return QW_OK;
 }
 
-// what every vehicle shares this step, before the kernel (src/sim.c, qw_step1; src/wind.c)
+// what every vehicle shares this step, before the kernel (src/sim.c, qw_step1; src/wind/wind.c)
 static void step_shared(qw_batch* b) {
   const qw_model* m = &b->m;
   const qw_scenario* s = &m->scenario;

@@ -1,4 +1,4 @@
-// The batched step's internals (src/batch.c, src/batch_kernel.h): the structure of arrays
+// The batched step's internals (src/batch/batch.c, src/batch/batch_kernel.h): the structure of arrays
 // and what the kernels of each width share. Not installed.
 #ifndef QUADWIND_BATCH_INTERNAL_H
 #define QUADWIND_BATCH_INTERNAL_H
@@ -80,7 +80,7 @@ struct qw_batch {
   int alive;              // vehicles still flying
   double ref_pos[3], ref_vel[3], ref_acc[3];  // the reference at the step's start, earth NED
   qw_cmd_level cmd_level;  // the last instant's command's (its values: QB_CMD)
-  qs_wplan plan;          // the mean wind at the step's stage times (qw_wind_plan)
+  qs_wplan plan;          // the mean wind at the step's stage times (qs_wind_plan)
   double gust_end[3];     // the time-domain gusts at the step's end, earth NED, m/s
   // statistics: the window's samples so far (the same for every vehicle flying)
   double stats_n, stats_t0, stats_t1;
@@ -116,7 +116,7 @@ typedef struct qb_cmd {
 } qb_cmd;
 
 // the kernels: one step of vehicles [j0, j1) (multiples of the width); shared state is
-// read from b and updated by the caller (src/batch.c)
+// read from b and updated by the caller (src/batch/batch.c)
 void qb_step_w1(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w2(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w4(qw_batch* b, int j0, int j1, const qb_cmd* c);
@@ -126,13 +126,13 @@ void qb_step_w2_lanes(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w4_lanes(qw_batch* b, int j0, int j1, const qb_cmd* c);
 void qb_step_w8_lanes(qw_batch* b, int j0, int j1, const qb_cmd* c);
 
-// per-vehicle work the kernels hand to scalar code (src/batch.c)
+// per-vehicle work the kernels hand to scalar code (src/batch/batch.c)
 void qb_lane_turb(qw_batch* b, int j);                        // turbulence step or onset
 int qb_lane_check(qw_batch* b, int j, qw_command* c);         // the command check
 void qb_lane_benign(const qw_batch* b, int j, qw_cmd_level level, qw_command* q);
 // end vehicle j's flight with code after `steps` steps (its lane then flies on masked)
 void qb_lane_diverged(qw_batch* b, int j, int code, uint64_t steps);
-// vehicle values p into lane `lane` of a block of qs_par at `width` (src/batch_params.c)
+// vehicle values p into lane `lane` of a block of qs_par at `width` (src/batch/batch_params.c)
 void qb_params_fill(const qw_step_par* p, double* block, int lane, int width);
 // the lanes' own values, lane by lane (qs_ctx.lp) for the chunk at j
 void qb_lane_pars(const qw_batch* b, int j, int width, const qw_step_par** lp);

@@ -1,10 +1,10 @@
 // The batched step's kernel: the batch's driver of the step's stages (src/stage.h) over
-// chunks of QW_W vehicles, their state in the batch's rows (src/batch_internal.h). It calls
-// the stages in the order of the single-vehicle driver (src/sim.c, src/wind.c), so that at
-// width 1 a vehicle's flight is bit-identical to qw_step's; the vector maths (src/vmath.h)
+// chunks of QW_W vehicles, their state in the batch's rows (src/batch/batch_internal.h). It calls
+// the stages in the order of the single-vehicle driver (src/sim.c, src/wind/wind.c), so that at
+// width 1 a vehicle's flight is bit-identical to qw_step's; the vector maths (src/lane/vmath.h)
 // is the only difference at widths 2, 4 and 8. What is the same for every vehicle (time,
-// controller instants, reference, the mean wind's plan) is src/batch.c's, once per step.
-// Compiled at each width by src/batch_w1.c, _w2.c, _w4.c, _w8.c.
+// controller instants, reference, the mean wind's plan) is src/batch/batch.c's, once per step.
+// Compiled at each width by src/batch/batch_w1.c, _w2.c, _w4.c, _w8.c.
 #include "batch/batch_internal.h"
 #include "control.h"
 #include "integrator.h"
@@ -47,7 +47,7 @@ static inline void st_pids(const chunk* k, int f, const qs_pid s[3]) {
 
 // ---------------------------------------------------------------- the controller
 
-// what the controller sees: the sensors' rows (src/batch.c, lane_sense) or the true state;
+// what the controller sees: the sensors' rows (src/batch/batch.c, lane_sense) or the true state;
 // the rotor speeds for INDI
 static inline void sensed(const chunk* k, qs_sensed* y) {
   const int sense = k->b->lane_sense;
@@ -144,8 +144,8 @@ static inline void control(const chunk* k, const qb_cmd* cmd) {
 
 // ---------------------------------------------------------------- the step's end
 
-// the turbulence over the step (src/wind.c, qw_wind_advance): the paper's Dryden in the
-// lanes (its normals drawn in every flying lane at once, src/vrng.h, or lane by lane where
+// the turbulence over the step (src/wind/wind.c, qw_wind_advance): the paper's Dryden in the
+// lanes (its normals drawn in every flying lane at once, src/lane/vrng.h, or lane by lane where
 // the lanes disagree on the spare), or vehicle by vehicle (the other models, the MIL
 // parameters, every onset)
 QB_RARE void turbulence_lanes(const chunk* k, vd speed, vd h0) {
@@ -186,7 +186,7 @@ static inline void turbulence(const chunk* k, vd speed, vd h0) {
   stn(k, QB_TEARTH, earth, 3);
 }
 
-// the wind held over the next step and the outputs at t1 (src/wind.c: hold, qw_wind_eval;
+// the wind held over the next step and the outputs at t1 (src/wind/wind.c: hold, qw_wind_eval;
 // src/sim.c: update_outputs): Euler angles, shear and gusts
 static inline void outputs(const chunk* k, const qs_body* x, const vd lc[3], vd eu[3]) {
   const qw_batch* b = k->b;
@@ -270,7 +270,7 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* k, con
   qs_body x;
   ldn(k, QB_BODY, &x, 13);
   stn(k, QB_VPREV, x.vel, 3);
-  // the wind's V and the log cache at the step's start (src/wind.c, qw_wind_prepare)
+  // the wind's V and the log cache at the step's start (src/wind/wind.c, qw_wind_prepare)
   const vd h0 = -x.pos[2];
   st(k, QB_H, h0);
   vd lc[3], held[3];
@@ -293,7 +293,7 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* k, con
   qs_rotor_wrench(c, fly, in.U);
   qs_integrate(c, &in, x.x);
   stn(k, QB_BODY, &x, 13);
-  // the step's end (src/wind.c, qw_wind_advance): distance gusts, turbulence, the held wind
+  // the step's end (src/wind/wind.c, qw_wind_advance): distance gusts, turbulence, the held wind
   if (der->n_gust_dist > 0) {
     const double t1 = (double)(b->step + 1) * m->scenario.dt;
     vd gd[QW_GUST_MAX];

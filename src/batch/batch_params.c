@@ -27,18 +27,22 @@ static int values(const qw_param* p) { return p->type == QW_P_FLAGS ? 0 : p->cou
 // what two compatible models share besides the table's shared parameters: a rotor lag or none
 static int lag(const qw_model* m) { return m->vehicle.motor_tau > 0.0; }
 
-int qw_batch_compatible(const qw_model* a, const qw_model* b) {
-  if (!a || !b || a->derived.compiled != QW_COMPILED || b->derived.compiled != QW_COMPILED) return 0;
-  if (a == b) return 1;
-  if (lag(a) != lag(b)) return 0;
+const char* qw_batch_difference(const qw_model* a, const qw_model* b) {
+  if (a == b) return NULL;
+  if (lag(a) != lag(b)) return "vehicle.motor_tau";  // a rotor lag in one, none in the other
   int n;
   const qw_param* tab = qw_params(&n);
   for (int i = 0; i < n; i++) {
     if (tab[i].own) continue;
     for (int k = 0; k < values(&tab[i]); k++)
-      if (raw(a, &tab[i], k) != raw(b, &tab[i], k)) return 0;
+      if (raw(a, &tab[i], k) != raw(b, &tab[i], k)) return tab[i].key;
   }
-  return 1;
+  return NULL;
+}
+
+int qw_batch_compatible(const qw_model* a, const qw_model* b) {
+  if (!a || !b || a->derived.compiled != QW_COMPILED || b->derived.compiled != QW_COMPILED) return 0;
+  return qw_batch_difference(a, b) == NULL;
 }
 
 uint64_t qw_batch_key(const qw_model* m) {

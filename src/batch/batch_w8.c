@@ -1,6 +1,6 @@
-// The batched step's kernel at lane width 8 (src/batch_kernel.h), for AVX-512F/DQ. The target
+// The batched step's kernel at lane width 8 (src/batch/batch_kernel.h), for AVX-512F/DQ. The target
 // is set here, not by the build, so that every build of the library (CMake, the Python
-// package) has it; src/batch.c calls it only where the processor has AVX-512F and DQ.
+// package) has it; src/batch/batch.c calls it only where the processor has AVX-512F and DQ.
 #if defined(__x86_64__) || defined(_M_X64)
 #if defined(__clang__)
 #pragma clang attribute push(__attribute__((target("avx512f,avx512dq"))), apply_to = function)

@@ -4,7 +4,7 @@
 //   QW_W 1: vd is a plain double, vi an int mask (0 or 1), libm: the single-vehicle step
 //           (qw_step) and the batch's width 1, the same arithmetic and the same bits;
 //   QW_W 2, 4, 8: GCC/Clang generic vectors (masks -1 or 0), the batch's wider kernels
-//           (src/batch_w2.c, _w4.c with AVX2, _w8.c with AVX-512F), whose includer sets the
+//           (src/batch/batch_w2.c, _w4.c with AVX2, _w8.c with AVX-512F), whose includer sets the
 //           instruction set.
 // Everything but the few operations below is plain C arithmetic, rounded lane by lane as the
 // scalar code rounds it. Masks are combined with & and |, negated with vnot (not ~).
@@ -49,7 +49,7 @@ static inline vi visfinite(vd x) { return fabs(x) <= DBL_MAX; }
 #else
 
 // the instruction set: the compiler's (-m flags, #pragma GCC target) or the includer's
-// QW_ISA_AVX512 / QW_ISA_AVX (src/batch_w8.c, batch_w4.c: clang's target attribute sets no macro)
+// QW_ISA_AVX512 / QW_ISA_AVX (src/batch/batch_w8.c, batch_w4.c: clang's target attribute sets no macro)
 #if defined(__AVX512F__) || defined(QW_ISA_AVX512)
 #define QW_AVX512 1
 #endif

@@ -1,5 +1,5 @@
 // Vector maths of the batched step: exp, log, atan2, asin, sin, cos (and sin and cos
-// together) lane by lane on the lanes of src/lanes.h, which the includer includes first.
+// together) lane by lane on the lanes of src/lane/lanes.h, which the includer includes first.
 //
 // QW_W == 1: each function is the libm call on the one lane, so the batch at width 1 is
 // bit for bit the single-vehicle code.

@@ -1,6 +1,6 @@
 // Vector normals for the batched step: src/rng.c's qw_rng_next (xoshiro256**),
 // qw_rng_uniform and qw_rng_normal (the Marsaglia polar method with a spare) in each lane of
-// src/lanes.h at once, on each lane's own generator. The includer includes lanes.h and
+// src/lane/lanes.h at once, on each lane's own generator. The includer includes lanes.h and
 // vmath.h first.
 //
 // Every lane's generator goes through exactly the states of its qw_rng_normal calls (the

@@ -3,7 +3,7 @@
 //   G_x = K_x / (T_x s + 1), K = sigma sqrt(L / (pi V)), T_x = L/V, T_y = T_z = 2L/(3V)
 // Stationary variance K^2 pi / (2T): sigma^2/2 (x), 3 sigma^2/4 (y, z), whatever V.
 // Exact step: x <- a x + sqrt(var (1 - a^2)) eta, a = exp(-dt/T) (qs_dryden_paper,
-// src/wind_stage.h, the step's stage for one vehicle and the batch).
+// src/wind/wind_stage.h, the step's stage for one vehicle and the batch).
 #include <math.h>
 
 #include "wind/wind_internal.h"

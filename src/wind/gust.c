@@ -1,7 +1,7 @@
 // 1-cosine discrete gusts V_wt (docs/wind.md, "Gusts"): the rise over t_m (the paper's
 // time-domain form) or over d_m of distance flown through the air (MIL), an optional
 // hold at the peak and an optional 1-cosine fall, by the one evaluator qs_one_cosine
-// (src/wind_stage.h) that the step's gusts use too.
+// (src/wind/wind_stage.h) that the step's gusts use too.
 #include "wind/wind_internal.h"
 #include "wind/wind_stage.h"
 

@@ -1,5 +1,5 @@
 // Mean wind over height V_wq (docs/wind.md, "Wind shear"): the log law of the paper and
-// MIL-F-8785C, or a power law, by the one evaluator qs_shear_profile (src/wind_stage.h)
+// MIL-F-8785C, or a power law, by the one evaluator qs_shear_profile (src/wind/wind_stage.h)
 // with the logs taken directly; the step takes them from the compiled model and its cache.
 #include <math.h>
 

@@ -11,7 +11,7 @@
 
 // block edges x_i (x_0 = V / f(R) for the base block, x_1 = R, x_128 = 0) and x_{i+1}/x_i,
 // from the setup of Doornik (2005) with V = 9.91256303526217e-3; the fast path that reads
-// them is qw_turb_normal in src/wind_internal.h
+// them is qw_turb_normal in src/wind/wind_internal.h
 const double qw_zig_x[129] = {
     3.7130862467425505, 3.4426198558990002, 3.2230849845811416, 3.0832288582168683,
     2.9786962526477803, 2.8943440070215289, 2.8231253505489105, 2.7611693723871769,
@@ -102,7 +102,7 @@ double qw_turb_normal_slow(qw_rng* r, double u, int i) {
     double f0 = exp(-0.5 * (qw_zig_x[i] * qw_zig_x[i] - x * x));
     double f1 = exp(-0.5 * (qw_zig_x[i + 1] * qw_zig_x[i + 1] - x * x));
     if (f1 + uniform53(r) * (f0 - f1) < 1.0) return x;  // under the curve in the wedge
-    // rejected: a new draw (the fast path of qw_turb_normal, src/wind_internal.h)
+    // rejected: a new draw (the fast path of qw_turb_normal, src/wind/wind_internal.h)
     uint64_t b = qw_rng_next(r);
     u = 2.0 * ((double)(b >> 11) * 0x1.0p-53) - 1.0;
     i = (int)(b & 0x7F);

@@ -1,6 +1,6 @@
 // Turbulence: the models' names, their normalised filters and the derived fields, their
 // exact discretisation, the per-run cache of the discrete matrices, start-up and stepping
-// (docs/wind.md, "Discretisation"). Called by the wind pipeline (src/wind.c), which owns
+// (docs/wind.md, "Discretisation"). Called by the wind pipeline (src/wind/wind.c), which owns
 // the step order; nothing here calls back into it.
 //
 // Every standard channel is a filter H(s) = sigma sqrt(T) k N(z)/D(z), z = T s, T = L/V,
@@ -208,7 +208,7 @@ static void discretise(const qw_model* m, qw_turb_state* ts, double ds) {
   ts->n_discretise++;
 }
 
-// the turbulence axes to earth NED (src/wind_stage.h)
+// the turbulence axes to earth NED (src/wind/wind_stage.h)
 static inline void rotate(const qw_model* m, qw_turb_state* ts) {
   qs_turb_earth(&m->derived.par, ts->uvw, ts->earth);
 }

@@ -2,11 +2,12 @@
 // order"). V_w = V_wq + V_wt + V_wd, earth NED:
 //   qw_wind_reset    at a reset: turbulence due at once, the held wind, the log cache
 //   qw_wind_prepare  at a step's start: height, log cache, the wind's V
-//   qw_wind_plan     the mean wind's time-dependent parts at the step's stage times
+//   qw_wind_plan_stages  the mean wind's time-dependent parts at the step's stage times
+//                    (qs_wind_plan, wind_stage.h, calls it where they change)
 //   qw_wind_stage    the mean wind at an integrator stage plus the held wind
 //   qw_wind_advance  at the step's end: distance-domain gusts, turbulence, the held wind
 //   qw_wind_eval     the full sample at any time and point (outputs, `quadwind wind`)
-// The stages themselves are src/wind_stage.h's (the batch's kernel runs the same ones). The
+// The stages themselves are src/wind/wind_stage.h's (the batch's kernel runs the same ones). The
 // sources (shear, gusts, turbulence models) are called from here and never call back.
 #include <math.h>
 

@@ -1,5 +1,5 @@
 // The wind's description: the paper's defaults, validation and the derived fields the
-// pipeline reads (docs/wind.md). The per-step order is src/wind.c.
+// pipeline reads (docs/wind.md). The per-step order is src/wind/wind.c.
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-// The wind's internals: shared by the wind sources (src/wind.c, shear.c, gust.c,
+// The wind's internals: shared by the wind sources (src/wind/wind.c, shear.c, gust.c,
 // turbulence.c and the models) and included by the wind tests; not installed.
 #ifndef QUADWIND_WIND_INTERNAL_H
 #define QUADWIND_WIND_INTERNAL_H
@@ -25,22 +25,22 @@ typedef struct qw_tf {
   double k;        // gain
 } qw_tf;
 
-// MIL-F-8785C Dryden channels 0 u, 1 v, 2 w, 3 p (src/dryden_mil.c)
+// MIL-F-8785C Dryden channels 0 u, 1 v, 2 w, 3 p (src/wind/dryden_mil.c)
 qw_tf qw_dryden_mil_tf(int ch);
 double qw_dryden_mil_psd(int i, double sigma, double L, double V, double omega);
 
-// von Karman rational approximations, channels 0 u, 1 v, 2 w, 3 p (src/von_karman.c)
+// von Karman rational approximations, channels 0 u, 1 v, 2 w, 3 p (src/wind/von_karman.c)
 qw_tf qw_von_karman_tf(int ch);
 double qw_von_karman_psd_rational(int i, double sigma, double L, double V, double omega);
 
-// the paper's filters with the run's sigma and length (src/dryden_paper.c): the
+// the paper's filters with the run's sigma and length (src/wind/dryden_paper.c): the
 // stationary draw at the onset, and one exact step of dt at speed v (ts->uvw are the states)
 void qw_dryden_paper_start(qw_turb_state* ts, qw_rng* r);
 void qw_dryden_paper_step(qw_turb_state* ts, double v, double dt, qw_rng* r);
 double qw_dryden_paper_psd(int i, double sigma, double L, double V, double omega);
 
 // one exact step of the paper's filters of length dt at speed v with the compiled
-// (explicit) sigma and length: the core's step, bit for bit (src/dryden_paper.c)
+// (explicit) sigma and length: the core's step, bit for bit (src/wind/dryden_paper.c)
 void qw_turb_advance(const qw_model* m, double v, double dt, double state[3], qw_rng* r);
 
 // stationary variance of each axis of the paper's Dryden filters, (m/s)^2
@@ -50,14 +50,14 @@ void qw_turb_variance(const qw_turbulence* tb, double var[3]);
 double qw_turb_speed_of(const qw_turbulence* tb, double v_rel);
 
 // the filter lengths of a standard model from lengths given in its own convention
-// (MIL-HDBK-1797: v and w doubled); the paper's lengths unchanged (src/turb_params.c)
+// (MIL-HDBK-1797: v and w doubled); the paper's lengths unchanged (src/wind/turb_params.c)
 void qw_turb_filter_lengths(qw_turb_model model, const double given[3], double out[3]);
 
 // the p intensity (rad/s) for sigma_w (m/s), filter length L_w (m), span b (m)
 double qw_turb_sigma_p(double sigma_w, double L_w, double b);
 
 // the rate filters' span ratios for span b (m) at filter lengths length (m):
-// beta_u = 0, beta_v = 3b/(pi L_v), beta_w = 4b/(pi L_w) (src/turbulence.c)
+// beta_u = 0, beta_v = 3b/(pi L_v), beta_w = 4b/(pi L_w) (src/wind/turbulence.c)
 void qw_turb_rate_betas(double b, const double length[3], double beta[3]);
 
 // build the normalised filter of channel ch (0 u, 1 v, 2 w, 3 p) of a standard model;
@@ -76,7 +76,7 @@ void qw_turb_start(const qw_model* m, qw_turb_state* ts, double h, qw_rng* r);
 void qw_turb_step(const qw_model* m, qw_turb_state* ts, double h, double v, double dt,
                   qw_rng* r);
 
-// a standard normal deviate from the run's stream, ziggurat method (src/turb_noise.c):
+// a standard normal deviate from the run's stream, ziggurat method (src/wind/turb_noise.c):
 // the rectangle test inline (about 99 % of the draws), the wedges and the tail out of line
 extern const double qw_zig_x[129], qw_zig_r[128];
 double qw_turb_normal_slow(qw_rng* r, double u, int i);

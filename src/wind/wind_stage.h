@@ -1,8 +1,8 @@
 // The wind in the step, the stages (docs/wind.md, "Step order"): the shear's profile and its
 // log cache, the 1-cosine profile, the mean wind at an integrator stage, the turbulence
 // filters' speed V, the paper's Dryden step, the turbulence axes, the distance-domain gusts
-// and the sample of the outputs. The pipeline's order is src/wind.c; the sources' scalar
-// entry points are src/shear.c, gust.c, dryden_paper.c.
+// and the sample of the outputs. The pipeline's order is src/wind/wind.c; the sources' scalar
+// entry points are src/wind/shear.c, gust.c, dryden_paper.c.
 #ifndef QUADWIND_WIND_STAGE_H
 #define QUADWIND_WIND_STAGE_H
 
@@ -109,7 +109,7 @@ typedef struct qs_wplan {
   qs_wstage at[3][3];
   double val[3][3][QW_GUST_MAX][3];
 } qs_wplan;
-// the plan where something changes inside the step (src/wind.c)
+// the plan where something changes inside the step (src/wind/wind.c)
 void qw_wind_plan_stages(const qw_model* m, double t, double h, qs_wplan* plan);
 // the time-domain gusts at t (the same for every vehicle) added to out, earth NED
 void qw_time_gusts(const qw_model* m, double t, double out[3]);

@@ -261,7 +261,19 @@ static void test_points_refused(void** state) {
     char err[256] = "";
     assert_null(qw_batch_new_each(ms, 3, 0, err, sizeof err));
     assert_non_null(strstr(err, "vehicle 2"));
+    // the key named is one the case set (aero.case: the flags it spans)
+    const char* key = qw_batch_difference(&a, &b);
+    assert_non_null(key);
+    int ours = 0;
+    for (int i = 0; apart[k][i]; i++) {
+      const size_t len = strcspn(apart[k][i], "=");
+      ours |= strlen(key) == len && strncmp(key, apart[k][i], len) == 0;
+    }
+    if (!strncmp(apart[k][0], "aero.case", 9)) ours |= !strcmp(key, "aero.flapping");
+    if (!ours) fail_msg("%s: the difference named is %s", apart[k][0], key);
+    assert_non_null(strstr(err, key));
   }
+  assert_null(qw_batch_difference(&a, &a));
   // a point that moves only values of its own is taken
   qw_model c = base_with(NULL);
   perturb(&c, 3);

@@ -1,4 +1,4 @@
-// Vector maths (src/vmath.h). At width 4 (generic vectors, no instruction-set flags: the
+// Vector maths (src/lane/vmath.h). At width 4 (generic vectors, no instruction-set flags: the
 // arithmetic is the same, nothing is contracted): the error of each function against the
 // long double libm (64-bit mantissa) in ulps of the correctly rounded double, over sweeps
 // of 10^6 points or more per domain, within the bounds vmath.h states; the special values

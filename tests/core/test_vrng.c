@@ -1,4 +1,4 @@
-// The batched step's vector normals (src/vrng.h) against src/rng.c's qw_rng_normal, at
+// The batched step's vector normals (src/lane/vrng.h) against src/rng.c's qw_rng_normal, at
 // widths 1, 4 (AVX2) and 8 (AVX-512F/DQ), each where the processor has it: lanes of
 // generators seeded apart, three normals per lane and step as the paper's Dryden draws them,
 // over enough steps that the polar method rejects in some lanes and not in others; some
@@ -10,7 +10,7 @@
 //
 // This file is compiled five times (tests/core/CMakeLists.txt): with QWT_VRNG_W = 1, 2, 4,
 // 8, the draw at that width (qwt_vrng_w1, _w2, _w4, _w8, with that width's instruction set, as
-// src/batch_w4.c and batch_w8.c set it), and once without, the tests.
+// src/batch/batch_w4.c and batch_w8.c set it), and once without, the tests.
 #include <stdint.h>
 #include <string.h>
 
@@ -251,7 +251,7 @@ static void test_spare_disagrees(void** state) {
   }
 }
 
-// the batched step's own draws (src/batch_kernel.h) in the paper's hover: every vehicle's
+// the batched step's own draws (src/batch/batch_kernel.h) in the paper's hover: every vehicle's
 // generator as its flight alone's, bit for bit at every width; then one vehicle draws one
 // normal more (in the batch and alone), so its spare disagrees with the others' from then on
 // and the kernel draws lane by lane: still every generator as alone, the state bit for bit at

@@ -10,7 +10,7 @@
 // The autopilot's sensors (barometer, magnetometer, GPS) are computed here from the true
 // state with their own generator; the IMU is the core's (d->sensed, sensors.*). The rotor
 // commands go in through qw_step2 at QW_CMD_ROTOR. Link: -lquadwind_sitl -lquadwind_io
-// -lquadwind -lconfig -lm.
+// -lquadwind -lconfig -ljansson -lm.
 #ifndef QUADWIND_SITL_H
 #define QUADWIND_SITL_H
 
