@@ -77,7 +77,7 @@ static void dump(qwio_json_out* o, json_t* v, int digits) {
     return;
   }
   size_t flags = JSON_ENCODE_ANY | o->flags;
-  flags |= JSON_REAL_PRECISION(digits > 0 ? digits : digits_of(v));
+  flags |= (size_t)JSON_REAL_PRECISION(digits > 0 ? digits : digits_of(v));
   if (json_dumpf(v, o->f, flags) != 0) o->failed = 1;
   json_decref(v);
 }
@@ -229,7 +229,7 @@ int qwio_json_text(const json_t* root, const char* path, char* out, size_t out_s
   // read as a real) at 17, not to be taken for a rounded 9-digit number
   double v = json_is_real(x) ? fabs(json_real_value(x)) : 0.0;
   int digits = v >= 9007199254740992.0 && v == floor(v) ? 17 : 9;
-  char* s = json_dumps(x, JSON_ENCODE_ANY | JSON_REAL_PRECISION(digits));
+  char* s = json_dumps(x, (size_t)(JSON_ENCODE_ANY | JSON_REAL_PRECISION(digits)));
   if (!s) return -1;
   snprintf(out, out_sz, "%s", s);
   free(s);

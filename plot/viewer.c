@@ -20,7 +20,7 @@
 
 // v (taken) as such JSON; 0 or -1
 static int put_json(FILE* f, json_t* v, int digits) {
-  return qwio_json_dump_tree(f, v, QWP_SCRIPT_JSON | JSON_COMPACT | JSON_REAL_PRECISION(digits));
+  return qwio_json_dump_tree(f, v, (size_t)(QWP_SCRIPT_JSON | JSON_COMPACT | JSON_REAL_PRECISION(digits)));
 }
 
 // a file of the folder as such JSON (null if it is missing or not JSON)
