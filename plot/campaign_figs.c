@@ -373,7 +373,8 @@ static void hist_script(const camp* c, void* arg, const char* name, FILE* f) {
   for (int s = 0; s < c->nstat; s++) {
     fprintf(f, "set xlabel ");
     gq(f, c->stat[s]);
-    fprintf(f, "\n%s", s ? "unset key\n" : "");
+    // the first panel's key (up to 8 lines): the top half kept for it above the bars
+    fprintf(f, "\n%s", s ? "unset key\nset offsets 0, 0, 0, 0\n" : "set offsets 0, 0, graph 1.0, 0\n");
     fprintf(f, "plot for [g=1:%d] '%s.dat' index (g - 1) using %d:%d with histeps "
                "lc rgb C[(g - 1) %% 8 + 1] lw 1.5 title T[g]\n",
             h->np > 0 ? h->np : 1, name, 1 + 2 * s, 2 + 2 * s);

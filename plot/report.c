@@ -86,13 +86,13 @@ static void m_out(const qwp_rep* r, const char* fmt, ...) {
 // value is rounding noise, shown as 0 (docs/figures.md, "The report")
 #define QWP_REPORT_FLOOR 1e-9
 
-// v as shown: "0" for a number below the floor (6.79642e-18, -4.08549e-31),
-// else v itself
+// v as shown: "0" for a number below the floor (6.79642e-18, -4.08549e-31), another number
+// at 4 significant digits (the CSV files keep every digit), else v itself
 static const char* shown(const char* v, char* buf, size_t sz) {
   char* end = NULL;
   double x = strtod(v, &end);
-  if (end == v || *end || !isfinite(x) || x == 0.0 || fabs(x) >= QWP_REPORT_FLOOR) return v;
-  snprintf(buf, sz, "0");
+  if (end == v || *end || !isfinite(x)) return v;
+  snprintf(buf, sz, "%.4g", fabs(x) < QWP_REPORT_FLOOR ? 0.0 : x);
   return buf;
 }
 
@@ -182,9 +182,10 @@ static int write_table(qwp_rep* r, const qwp_table* t, const char* path, char* e
     fprintf(r->m, "|");
     for (int k = 0; k < 12; k++) {
       int col = k < 10 ? order[k] : (k == 10 ? SR : MAXE);
-      char b0[8];
-      const char* v = shown(qwio_csv_cell(t, row, ix[col]), b0, sizeof b0);
-      int paper = col >= PX;
+      char b0[32];
+      int paper = col >= PX;  // the paper's figures as the paper prints them
+      const char* cell = qwio_csv_cell(t, row, ix[col]);
+      const char* v = paper ? cell : shown(cell, b0, sizeof b0);
       if (paper && !v[0]) v = "–";
       h_out(r, "<td%S>%s</td>", k < 2 ? "" : paper ? " class=\"num paper\"" : " class=\"num\"", v);
       m_out(r, " %s |", v);
@@ -221,7 +222,7 @@ static void write_summary(qwp_rep* r, const json_t* js) {
     for (int k = 0; k < 3; k++) {
       snprintf(path, sizeof path, "%s.%s", rows[i].key, rows[i].sub[k]);
       if (qwio_json_text(js, path, v, sizeof v) != 0) snprintf(v, sizeof v, "–");
-      char b0[8];
+      char b0[32];
       h_out(r, "<td class=\"num\">%s</td>", shown(v, b0, sizeof b0));
       m_out(r, " %s |", shown(v, b0, sizeof b0));
     }
@@ -251,7 +252,7 @@ static void write_summary(qwp_rep* r, const json_t* js) {
   int first = 1;
   for (size_t i = 0; i < sizeof facts / sizeof facts[0]; i++) {
     if (qwio_json_text(js, facts[i].key, v, sizeof v) != 0) continue;
-    char b0[8];
+    char b0[32];
     const char* sv = strcmp(facts[i].key, "max_position_error_m") ? v : shown(v, b0, sizeof b0);
     h_out(r, "%S%S: <b>%s</b>", first ? "" : " · ", facts[i].label, sv);
     m_out(r, "%S%S: **%s**", first ? "" : " · ", facts[i].label, sv);
@@ -345,7 +346,7 @@ static int write_run(qwp_rep* r, const char* prefix, const char* heading, const 
 
 static const char* const k_css =
     "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;"
-    "max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}"
+    "max-width:1240px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}"
     "h1{margin-bottom:.2em}h2{border-bottom:1px solid #ddd;padding-bottom:.2em;margin-top:2em}"
     "table{border-collapse:collapse;margin:.8em 0;display:block;overflow-x:auto;max-width:100%}th,td{border:1px solid #ccc;padding:.25em .6em}"
     "th{background:#f4f4f4}td.num{text-align:right;font-variant-numeric:tabular-nums}"

@@ -17,12 +17,14 @@
   });
 
   var app = document.getElementById("qw-app");
+  // "1 point", "3 points", "? seeds"
+  function count(n, word) { return (n === undefined || n === null ? "?" : n) + " " + word + (n === 1 ? "" : "s"); }
   var title = "quadwind campaign: " + (M.campaign || "");
   document.title = title;
   app.appendChild(QW.el("h1", {text: title}));
   app.appendChild(QW.el("p", {class: "qw-meta", text: [
     "quadwind " + (M.quadwind_version || version),
-    (M.points || rows) + " points × " + (M.seeds || "?") + " seeds = " + (M.runs || "?") + " runs",
+    count(M.points || rows, "point") + " × " + count(M.seeds, "seed") + " = " + count(M.runs, "run"),
     "combine " + (M.combine || "grid"),
     "swept: " + (axes.length ? axes.join(", ") : "nothing")].join(" · ")}));
   app.appendChild(QW.el("p", {class: "qw-help", text:

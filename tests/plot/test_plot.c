@@ -437,13 +437,14 @@ static void test_report_numbers(void** state) {
       q += len;
       if (*q == ',') q++;
     }
-    // the html row, cell by cell: ours beside the paper's
-    // numbers below the report's floor (1e-9: rounding noise) are shown as 0
+    // the html row, cell by cell: ours beside the paper's (as the paper prints them);
+    // ours at 4 significant digits, below the report's floor (1e-9: rounding noise) as 0
     char g[12][64];
     for (int k = 0; k < 12; k++) {
       char* end = NULL;
       double x = strtod(f[k], &end);
-      snprintf(g[k], sizeof g[k], "%s", k >= 2 && end != f[k] && !*end && x != 0.0 && fabs(x) < 1e-9 ? "0" : f[k]);
+      if (k >= 2 && k < 8 && end != f[k] && !*end) snprintf(g[k], sizeof g[k], "%.4g", fabs(x) < 1e-9 ? 0.0 : x);
+      else snprintf(g[k], sizeof g[k], "%s", f[k]);
     }
     const char* order[12] = {g[0], g[1], g[2], g[8], g[3], g[9], g[4], g[10], g[5], g[11], g[6], g[7]};
     char row[2048];
@@ -471,12 +472,13 @@ static void test_report_numbers(void** state) {
     expect_close(atof(f[5]), summary_num(js, "attitude_std_deg", "pitch"), "std pitch");
     expect_close(atof(f[6]), summary_num(js, "attitude_std_deg", "roll"), "std roll");
     expect_close(atof(f[7]), summary_num(js, "max_position_error_m", NULL), "max error");
-    // and each run's section shows summary.json's own numbers as written
+    // and each run's section shows summary.json's own numbers at 4 significant digits
     static const char* const subs[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; k++) {
       char tok[64], cell[96];
       summary_tok(js, "position_std_m", subs[k], tok, sizeof tok);
-      if (fabs(atof(tok)) < 1e-9) snprintf(tok, sizeof tok, "0");  // the floor
+      double x = atof(tok);
+      snprintf(tok, sizeof tok, "%.4g", fabs(x) < 1e-9 ? 0.0 : x);  // 4 digits, the floor
       snprintf(cell, sizeof cell, "<td class=\"num\">%s</td>", tok);
       if (!strstr(html, cell)) fail_msg("report.html lacks %s of %s", cell, sp);
       snprintf(cell, sizeof cell, "| %s |", tok);

@@ -325,6 +325,11 @@ def main():
     profile = tempfile.mkdtemp(prefix="qw-chromium-")
     b = Browser(exe, profile)
     try:
+        # the study table fits a 1400 px window (no sideways scrolling inside it either)
+        b.open("file://" + os.path.join(study, "report.html"), 1400, 900)
+        tw = b.js("(function (t) { return [t.scrollWidth, t.clientWidth]; })"
+                  "(document.querySelector('table.study'))")
+        check(tw[0] <= tw[1] + 1, "study table at 1400 px: %d px of table in %d px" % (tw[0], tw[1]))
         for width in (320, 1920):
             b.open("file://" + os.path.join(study, "report.html"), width, 900)
             check(not b.errors(), "study report at %d px: no console errors %s" % (width, b.errors()))

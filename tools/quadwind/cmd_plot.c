@@ -3,6 +3,8 @@
 
 #include "cmd.h"
 #include "quadwind/plot.h"
+#include "quadwind/viewer.h"
+#include "qwio_util.h"
 
 static const char* const usage_plot =
     "usage: quadwind plot DIR\n"
@@ -31,6 +33,10 @@ int qwt_cmd_plot(int argc, char** argv) {
     fprintf(stderr, "quadwind plot: report: %s\n", err);
     return 2;
   }
-  printf("figures in %s/figures/, report in %s/report.html\n", dir, dir);
+  char viewer[QWIO_PATH];
+  const int has_viewer = qwio_join(viewer, sizeof viewer, dir, QWP_VIEWER_PAGE) == 0 &&
+                         qwio_exists(viewer);
+  printf("figures in %s/figures/, report in %s/report.html%s%s\n", dir, dir,
+         has_viewer ? ", viewer in " : "", has_viewer ? viewer : "");
   return 0;
 }

@@ -200,8 +200,9 @@ static int finish(ui* u, const qwt_args* o, const qwc_mpi* mp, int jobs, int rc,
     snprintf(where, sizeof where, "%d ranks x %d threads", mp->size, jobs);
   else
     snprintf(where, sizeof where, "%d thread%s", jobs, jobs > 1 ? "s" : "");
-  printf("%s: %lld runs (%lld points x %lld seeds), %lld diverged", qwc_campaign_name(c),
-         (long long)runs, (long long)qwc_campaign_points(c), (long long)qwc_campaign_seeds(c),
+  const long long np = (long long)qwc_campaign_points(c), ns = (long long)qwc_campaign_seeds(c);
+  printf("%s: %lld run%s (%lld point%s x %lld seed%s), %lld diverged", qwc_campaign_name(c),
+         (long long)runs, runs == 1 ? "" : "s", np, np == 1 ? "" : "s", ns, ns == 1 ? "" : "s",
          (long long)k->ndiverged);
   if (k->nresumed)
     printf(", %lld from an earlier invocation (picked up in %.2f s)", (long long)k->nresumed,
