@@ -101,9 +101,11 @@ int qwio_write_atomic(const char* path, int (*fn)(const void* arg, FILE* f), con
 
 // ---------------------------------------------------------------- numbers in CSV
 
-// v as "%.9g" with ".0" after a whole number (timeseries.csv, the wind export);
-// returns the length written into buf
-size_t qwio_fmt_float(char* buf, size_t sz, double v);
+// v at digits significant digits ("%.9g" for 9) with ".0" after a whole number
+// (timeseries.csv, the wind export: scenario.log_digits); returns the length written
+size_t qwio_fmt_float(char* buf, size_t sz, double v, int digits);
+// most bytes a value at digits takes in a row, its comma included
+#define QWIO_VALUE_MAX(digits) ((size_t)(digits) + 8)
 
 // ---------------------------------------------------------------- JSON (io/json.c)
 // Through jansson: every key, string and number is jansson's text (one escaper);

@@ -42,15 +42,15 @@ int qwio_series_index(const qw_model* m, int id) {
   return id < QWIO_COL_X_CMD ? id : id + m->derived.n_rotor;
 }
 
-static void write_header(FILE* f, const qw_model* m) {
+void qwio_series_write_header(FILE* f, const qw_model* m) {
   char b[64];
   for (int i = 0; i < qwio_series_cols(m); i++)
     fprintf(f, "%s%s", i ? "," : "", qwio_series_name(m, i, b, sizeof b));
   fputc('\n', f);
 }
 
-size_t qwio_fmt_float(char* buf, size_t sz, double v) {
-  int w = snprintf(buf, sz, "%.9g", v + 0.0);  // + 0.0: no -0
+size_t qwio_fmt_float(char* buf, size_t sz, double v, int digits) {
+  int w = snprintf(buf, sz, "%.*g", digits, v + 0.0);  // + 0.0: no -0
   if (w < 0 || (size_t)w >= sz) return w < 0 ? 0 : sz - 1;
   // "%.9g" writes 0 or 12 for whole numbers: give them a '.0', so that every
   // column reads as floating point (pandas reads an all-integer column as int)
@@ -97,15 +97,15 @@ void qwio_series_row(const qw_model* m, const qw_data* d, double* v) {
   qw_aero_parts(m, d, v + k, v + k + 6);
 }
 
-static void write_row(FILE* f, const qw_model* m, const qw_data* d) {
+void qwio_series_write_row(FILE* f, const qw_model* m, const qw_data* d) {
   double v[QWIO_SERIES_FIXED + QW_ROTOR_MAX];
   qwio_series_row(m, d, v);
   const int k = qwio_series_cols(m);
-  char line[(QWIO_SERIES_FIXED + QW_ROTOR_MAX) * 24];
+  char line[(QWIO_SERIES_FIXED + QW_ROTOR_MAX) * QWIO_VALUE_MAX(17) + 2];
   size_t n = 0;
   for (int i = 0; i < k; i++) {
     if (i) line[n++] = ',';
-    n += qwio_fmt_float(line + n, sizeof line - n, v[i]);
+    n += qwio_fmt_float(line + n, sizeof line - n, v[i], m->scenario.log_digits);
   }
   line[n++] = '\n';
   fwrite(line, 1, n, f);
@@ -118,8 +118,8 @@ typedef struct series {
   uint64_t every;  // a row every this many steps
 } series;
 
-// a row every this many steps at scenario.log_rate (> 0)
-static uint64_t log_every(const qw_model* m) {
+uint64_t qwio_log_every(const qw_model* m) {
+  if (!(m->scenario.log_rate > 0.0) || !(m->scenario.dt > 0.0)) return 0;
   double ev = 1.0 / (m->scenario.log_rate * m->scenario.dt);
   return ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
 }
@@ -152,8 +152,8 @@ static int open_folder(const qw_model* m, const char* out_dir, series* ts, char*
   }
   ts->buf = malloc(1 << 16);
   if (ts->buf) setvbuf(ts->f, ts->buf, _IOFBF, 1 << 16);
-  write_header(ts->f, m);
-  ts->every = log_every(m);
+  qwio_series_write_header(ts->f, m);
+  ts->every = qwio_log_every(m);
   return 0;
 }
 
@@ -170,9 +170,6 @@ static int close_series(series* ts, const char* out_dir, char* err, size_t err_s
 }
 
 // ---------------------------------------------------------------- its size
-
-// most bytes a value takes in a row: "%.9g" (at most 16 characters) and its comma
-#define QWIO_ROW_VALUE_MAX 17
 
 int qwio_parse_size(const char* s, double* bytes) {
   if (!s || !*s) return -1;
@@ -207,9 +204,9 @@ static int output_limit(double* lim, char* err, size_t err_sz) {
 double qwio_series_bytes(const qw_model* m) {
   if (!(m->scenario.log_rate > 0.0) || !(m->scenario.dt > 0.0)) return 0.0;
   double steps = nearbyint(m->scenario.duration / m->scenario.dt);
-  double rows = floor(steps / (double)log_every(m)) + 1.0;
+  double rows = floor(steps / (double)qwio_log_every(m)) + 1.0;
   double cols = QWIO_SERIES_FIXED + (double)m->derived.n_rotor;
-  return rows * cols * QWIO_ROW_VALUE_MAX;
+  return rows * cols * (double)QWIO_VALUE_MAX(m->scenario.log_digits);
 }
 
 int qwio_check_output(const qw_model* m, char* err, size_t err_sz) {
@@ -219,7 +216,7 @@ int qwio_check_output(const qw_model* m, char* err, size_t err_sz) {
   double bytes = qwio_series_bytes(m);
   if (bytes <= lim) return 0;
   double steps = nearbyint(m->scenario.duration / m->scenario.dt);
-  double rows = floor(steps / (double)log_every(m)) + 1.0;
+  double rows = floor(steps / (double)qwio_log_every(m)) + 1.0;
   double cols = QWIO_SERIES_FIXED + (double)m->derived.n_rotor;
   qwio_set_err(err, err_sz, "timeseries.csv would take up to %.3g GB (%.4g rows of %.0f columns: "
                "scenario.log_rate = %g Hz over scenario.duration = %g s), above the limit of "
@@ -282,12 +279,12 @@ int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result*
   qw_reset(m, &d, seed);
   qw_stats_init(&r->stats);
   uint64_t n = (uint64_t)llround(m->scenario.duration / m->scenario.dt);
-  if (ts.f) write_row(ts.f, m, &d);
+  if (ts.f) qwio_series_write_row(ts.f, m, &d);
   double t0 = qwio_now_s();
   int rc = QW_OK;
   for (uint64_t i = 1; i <= n; i++) {
     rc = qw_step(m, &d);
-    if (ts.f && (i % ts.every == 0 || rc)) write_row(ts.f, m, &d);
+    if (ts.f && (i % ts.every == 0 || rc)) qwio_series_write_row(ts.f, m, &d);
     if (rc) break;
     qw_stats_add(m, &d, &r->stats);
   }

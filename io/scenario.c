@@ -352,7 +352,7 @@ int qwio_apply_set(const char* a, qw_model* m, qwio_origin* o, char* err, size_t
   }
   char msg[384];
   if (qw_param_apply(m, a, msg, sizeof msg)) {
-    char dym[160] = "";
+    char dym[200] = "";
     if (strncmp(msg, "unknown key '", 13) == 0) {
       // the key as the library read it (trimmed), and its likely spelling
       char k2[96];
@@ -360,6 +360,8 @@ int qwio_apply_set(const char* a, qw_model* m, qwio_origin* o, char* err, size_t
       char* q = strrchr(k2, '\'');
       if (q) *q = '\0';
       qwio_did_you_mean(dym, sizeof dym, qwio_suggest_key(k2));
+      // as for a key in a file
+      snprintf(dym + strlen(dym), sizeof dym - strlen(dym), " (quadwind params lists them all)");
     }
     qwio_set_err(err, err_sz, "--set %s: %s%s", a, qwio_after_key(msg, key), dym);
     return -1;

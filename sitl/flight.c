@@ -12,23 +12,9 @@
 
 // ---------------------------------------------------------------- the time series
 
-static void write_row(qws_flight* f) {
-  double v[64 + QW_ROTOR_MAX];
-  char line[(64 + QW_ROTOR_MAX) * 24];
-  int k = qwio_series_cols(f->m);
-  size_t n = 0;
-  qwio_series_row(f->m, &f->d, v);
-  for (int i = 0; i < k; i++) {
-    if (i) line[n++] = ',';
-    n += qwio_fmt_float(line + n, sizeof line - n, v[i]);
-  }
-  line[n++] = '\n';
-  fwrite(line, 1, n, f->ts);
-}
-
 static int open_series(qws_flight* f, char* err, size_t err_sz) {
   if (!f->out_dir || !(f->m->scenario.log_rate > 0.0)) return 0;
-  char path[QWIO_PATH], name[64];
+  char path[QWIO_PATH];
   qwio_join(path, sizeof path, f->out_dir, "timeseries.csv");
   if (f->ts) fclose(f->ts);
   f->ts = fopen(path, "w");
@@ -38,12 +24,9 @@ static int open_series(qws_flight* f, char* err, size_t err_sz) {
   }
   if (!f->ts_buf) f->ts_buf = malloc(1 << 16);
   if (f->ts_buf) setvbuf(f->ts, f->ts_buf, _IOFBF, 1 << 16);
-  int k = qwio_series_cols(f->m);
-  for (int i = 0; i < k; i++)
-    fprintf(f->ts, "%s%s", qwio_series_name(f->m, i, name, sizeof name), i + 1 < k ? "," : "\n");
-  double ev = 1.0 / (f->m->scenario.log_rate * f->m->scenario.dt);
-  f->every = ev < 1.0 ? 1 : (uint64_t)llround(ev);
-  write_row(f);
+  qwio_series_write_header(f->ts, f->m);
+  f->every = qwio_log_every(f->m);
+  qwio_series_write_row(f->ts, f->m, &f->d);
   return 0;
 }
 
@@ -164,7 +147,7 @@ int qws_flight_fly(qws_flight* f, int steps) {
     if (rc == QW_OK) rc = qw_step2(f->m, &f->d, &f->cmd);
     f->pending = 0;
     if (rc == QW_OK && f->c->stand) stand(f);
-    if (f->ts && (f->d.step % f->every == 0 || rc)) write_row(f);
+    if (f->ts && (f->d.step % f->every == 0 || rc)) qwio_series_write_row(f->ts, f->m, &f->d);
     if (rc) return f->r.diverged = rc;
     qw_stats_add(f->m, &f->d, &f->r.stats);
   }

@@ -106,6 +106,7 @@ static void scenario_default(const qw_vehicle* v, double gravity, qw_scenario* s
   s->stats_t0 = 20.0;
   s->stats_t1 = 0.0;
   s->log_rate = 100.0;
+  s->log_digits = 9;
   s->max_tilt = 80.0 * QW_DEG;
   s->max_pos_error = 50.0;
   s->max_rate = 1000.0 * QW_DEG;

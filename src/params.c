@@ -204,6 +204,7 @@ static const qw_param table[] = {
     D("scenario.stats_t0", scenario.stats_t0, 1, "s", NNEG, "statistics window start"),
     D("scenario.stats_t1", scenario.stats_t1, 1, "s", NNEG, "statistics window end (0: end of run)"),
     D("scenario.log_rate", scenario.log_rate, 1, "Hz", NNEG, "time series rate (0: none)"),
+    I("scenario.log_digits", scenario.log_digits, 9, 17, "time series digits (17: every double exactly)"),
     VA("scenario.max_tilt", scenario.max_tilt, 1, "deg", RANGE(0.0, 180.0, 1), "divergence: tilt bound"),
     VD("scenario.max_pos_error", scenario.max_pos_error, 1, "m", POS, "divergence: position error bound"),
     VA("scenario.max_rate", scenario.max_rate, 1, "deg/s", POS, "divergence: body rate bound"),

@@ -133,6 +133,9 @@ int qwio_series_index(const qw_model* m, int id);
 int qwio_series_cols(const qw_model* m);
 const char* qwio_series_name(const qw_model* m, int i, char* buf, size_t sz);
 void qwio_series_row(const qw_model* m, const qw_data* d, double* v);
+// timeseries.csv's header line, and the line of d's row at scenario.log_digits, into f
+void qwio_series_write_header(FILE* f, const qw_model* m);
+void qwio_series_write_row(FILE* f, const qw_model* m, const qw_data* d);
 
 // ---------------------------------------------------------------- the wind alone (io/wind_series.c)
 // what `quadwind wind` writes (docs/wind.md): QWIO_WIND_COLS columns, named by qwio_wind_name
@@ -163,6 +166,9 @@ int qwio_wind_fly(const qw_model* m, const qwio_wind_path* p, uint64_t seed, qw_
 
 // the most bytes timeseries.csv of m can take (0 without a time series)
 double qwio_series_bytes(const qw_model* m);
+
+// a row of the time series every this many steps at scenario.log_rate; 0 at log_rate 0 (none)
+uint64_t qwio_log_every(const qw_model* m);
 
 // the limit qwio_run puts on timeseries.csv, in bytes, without QUADWIND_MAX_OUTPUT
 #define QWIO_MAX_OUTPUT_DEFAULT 1e9

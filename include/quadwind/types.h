@@ -338,6 +338,7 @@ typedef struct qw_scenario {
   double stats_t0;       // statistics window start, s
   double stats_t1;       // window end, s (<= 0: to the end of the run)
   double log_rate;       // time series samples per second (0: no time series)
+  int log_digits;        // significant digits of its values (9; 17: every double exactly)
   // divergence bounds
   double max_tilt;       // rad
   double max_pos_error;  // m

@@ -215,8 +215,9 @@ class Sim(_core.Sim):
     def run(self, seed=None, controller=None, every=0):
         """Reset (seed: the last one if None) and fly to scenario.duration or a divergence.
 
-        Rows every `every` steps (0: at scenario.log_rate, every step if it is 0), plus the
-        row of a divergence, as timeseries.csv. controller: see Sim.step.
+        Rows every `every` steps (0: at scenario.log_rate; none when that is 0, as the tool
+        then writes no timeseries.csv), plus the row of a divergence, as timeseries.csv.
+        controller: see Sim.step.
         """
         names, data, summary, code = self._run(seed=seed, controller=controller, every=every)
         return Run(names, data, summary, code)

@@ -241,14 +241,8 @@ static PyObject* Sim_act(SimObject* self, PyObject* a) {
   return PyLong_FromLong(r);
 }
 
-// a row every this many steps at scenario.log_rate (as io/run.c); 1 without a rate
-static uint64_t log_every(const qw_model* m) {
-  if (!(m->scenario.log_rate > 0.0)) return 1;
-  double ev = 1.0 / (m->scenario.log_rate * m->scenario.dt);
-  return ev < 1.0 ? 1 : (ev > 1e18 ? UINT64_MAX : (uint64_t)llround(ev));
-}
-
-// the run's rows into out (rows: those kept); the code, or -100 with an exception
+// the run's rows into out (rows: those kept; every 0: none, each step's row in row 0); the
+// code, or -100 with an exception
 static int run_rows(SimObject* self, const ctl* k, uint64_t every, double* row, npy_intp cols,
                     npy_intp* rows) {
   const uint64_t n = qwpy_steps(&self->m);
@@ -258,13 +252,13 @@ static int run_rows(SimObject* self, const ctl* k, uint64_t every, double* row, 
     Py_BEGIN_ALLOW_THREADS
     for (uint64_t i = 1; i <= n && !rc; i++) {
       rc = sim_step(self, NULL, row + *rows * cols);
-      if (i % every == 0 || rc) (*rows)++;
+      if (every && (i % every == 0 || rc)) (*rows)++;
     }
     Py_END_ALLOW_THREADS
   } else {
     for (uint64_t i = 1; i <= n && !rc; i++) {
       rc = sim_step(self, k, row + *rows * cols);
-      if (rc != -100 && (i % every == 0 || rc)) (*rows)++;
+      if (every && rc != -100 && (i % every == 0 || rc)) (*rows)++;
     }
   }
   return rc;
@@ -293,14 +287,14 @@ static PyObject* Sim_run(SimObject* self, PyObject* args, PyObject* kw) {
   ctl k;
   if (ctl_from(c, &k)) return NULL;
   const qw_model* m = &self->m;
-  const uint64_t every = every_in > 0 ? (uint64_t)every_in : log_every(m);
-  npy_intp dims[2] = {(npy_intp)(qwpy_steps(m) / every + 2), qwio_series_cols(m)};
+  const uint64_t every = every_in > 0 ? (uint64_t)every_in : qwio_log_every(m);
+  npy_intp dims[2] = {every ? (npy_intp)(qwpy_steps(m) / every + 2) : 1, qwio_series_cols(m)};
   PyArrayObject* out = (PyArrayObject*)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
   if (!out) {
     Py_XDECREF(k.fn);
     return NULL;
   }
-  npy_intp rows = 1;
+  npy_intp rows = every ? 1 : 0;
   sim_reset(self, seed, PyArray_DATA(out));
   const double t0 = qwio_now_s();
   const int rc = run_rows(self, &k, every, PyArray_DATA(out), dims[1], &rows);

@@ -137,3 +137,41 @@ def test_wind_along_a_path_equals_quadwind_wind(cli, tmp_path):
     # and the wind the run flew in, at full precision (one row per step)
     assert np.array_equal(w["wind_x_mps"], run["wind_x_mps"]) or \
         np.max(np.abs(w["wind_x_mps"] - run["wind_x_mps"])) < 1e-6  # the path is 9-digit text
+
+
+def test_log_rate_zero_as_the_tool(cli, tmp_path):
+    # scenario.log_rate = 0: no time series, in the tool (no timeseries.csv) and in Sim.run()
+    # (no rows), the same summary; every=k still keeps rows
+    out = tmp_path / "run"
+    subprocess.run([cli, "run", "--out", str(out), "--set", "scenario.duration=22", "--set",
+                    "scenario.log_rate=0"], check=True, capture_output=True)
+    assert not (out / "timeseries.csv").exists()
+    m = qw.Model.hover()
+    m["scenario.duration"] = 22
+    m["scenario.log_rate"] = 0
+    run = qw.Sim(m).run(seed=1)
+    assert run.data.shape == (0, len(run.names))
+    tool = json.loads((out / "summary.json").read_text())
+    assert run.summary["position_std_m"]["x"] == pytest.approx(tool["position_std_m"]["x"], rel=1e-8)
+    assert run.summary["steps"] == tool["steps"] == 22000
+    assert qw.Sim(m).run(seed=1, every=1000).data.shape[0] == 23
+
+
+@pytest.mark.parametrize("file,preset,sets,seed", CASES)
+def test_seventeen_digits_equal_every_bit(cli, tmp_path, file, preset, sets, seed):
+    """scenario.log_digits = 17: timeseries.csv carries every double of the run exactly, so
+    the files show full identity (the default 9 digits show it at 9)."""
+    sets = sets + ["scenario.log_digits=17"]
+    out = tmp_path / "run"
+    args = [cli, "run"] + ([file] if file else []) + ["--preset", preset, "--seed", str(seed),
+                                                      "--out", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=True, capture_output=True)
+    header, rows = read_csv_text(out / "timeseries.csv")
+    run = qw.Sim(model_of(file, preset, sets)).run(seed=seed)
+    assert run.names == header
+    tool = np.array([[float(x) for x in r] for r in rows])
+    assert tool.shape == run.data.shape
+    assert np.array_equal(tool, run.data)  # == on doubles: every bit
+    assert any(len(x.lstrip("-").replace(".", "").split("e")[0]) > 9 for x in rows[-1])

@@ -72,7 +72,7 @@ did_you_mean)
   grep -q -- "--jobs is not an option of run" err.txt || fail "another command's option: $(cat err.txt)"
   # keys: --set, scenario files, campaign sweeps
   expect 2 "$QW" run --set wind.shear.vref=8 --out k1
-  grep -q "unknown key 'wind.shear.vref'; did you mean 'wind.shear.v_ref'?" err.txt || fail "--set: $(cat err.txt)"
+  grep -q "unknown key 'wind.shear.vref'; did you mean 'wind.shear.v_ref'? (quadwind params lists them all)" err.txt || fail "--set: $(cat err.txt)"
   expect 2 "$QW" check --set mass=2
   grep -q "did you mean 'vehicle.mass'?" err.txt || fail "--set leaf: $(cat err.txt)"
   printf 'vehicle = {\n  mas = 1.2;\n};\n' > k.cfg
@@ -115,6 +115,7 @@ EOF
 wind_out)
   expect 0 "$QW" wind --duration 1 --rate 10 --out wdir
   [ "$(wc -l < wdir/wind.csv)" -eq 12 ] || fail "wind --out DIR: no DIR/wind.csv"
+  grep -qx "wind in wdir/wind.csv" out.txt || fail "wind --out DIR: does not say where: $(cat out.txt)"
   expect 0 "$QW" wind --duration 1 --rate 10 --out wdir/sub
   [ -s wdir/sub/wind.csv ] || fail "wind --out DIR/sub: folders not made"
   expect 0 "$QW" wind --duration 1 --rate 10 --out -

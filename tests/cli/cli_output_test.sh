@@ -144,6 +144,10 @@ t_big_output() {
   # statistics only: nothing to limit
   QUADWIND_MAX_OUTPUT=1 expect 0 "$QW" run $short --set scenario.log_rate=0 --out nolog
   [ ! -e nolog/timeseries.csv ] && [ -s nolog/summary.json ] || fail "log_rate 0: wrong files: $(ls nolog)"
+  # 17 digits: up to 25 bytes a value, in the estimate (60 s at 100 Hz: about 7.8 MB)
+  QUADWIND_MAX_OUTPUT=6M expect 2 "$QW" run --set scenario.log_digits=17 --out d17
+  grep -q "timeseries.csv would take up to 0.00" err.txt || fail "17 digits: no estimate: $(cat err.txt)"
+  QUADWIND_MAX_OUTPUT=6M expect 0 "$QW" run --out d9
 }
 
 # a run's folder and a campaign's are not mixed (issue 23.12): sweep into a run's folder,
@@ -170,9 +174,22 @@ t_mixed_folders() {
   [ -s arun/runs.csv ] && [ -s arun/summary.json ] || fail "sweep --force: $(ls arun)"
 }
 
+# the counts said in the singular where one (issue 23.16)
+t_counts() {
+  cat > one.cfg <<'EOF1'
+name = "one";
+seeds = 1;
+base = { scenario = { duration = 2.0; stats_t0 = 1.0; }; };
+EOF1
+  expect 0 "$QW" sweep one.cfg --out one --jobs 1
+  grep -q "one: 1 run (1 point x 1 seed), 0 diverged" out.txt || fail "sweep counts: $(cat out.txt)"
+  expect 0 "$QW" sweep tiny.cfg --out three --jobs 1
+  grep -q "tiny: 6 runs (2 points x 3 seeds)" out.txt || fail "sweep counts: $(cat out.txt)"
+}
+
 case $T in
-  long_out | write_errors | atomic | lock | big_output | mixed_folders) t_$T ;;
-  all) for t in long_out write_errors atomic lock big_output mixed_folders; do echo "== $t"; t_$t; done ;;
+  long_out | write_errors | atomic | lock | big_output | mixed_folders | counts) t_$T ;;
+  all) for t in long_out write_errors atomic lock big_output mixed_folders counts; do echo "== $t"; t_$t; done ;;
   *) echo "unknown test $T"; exit 1 ;;
 esac
 [ $fails -eq 0 ] || { echo "$fails failure(s) in $T"; exit 1; }

@@ -104,6 +104,8 @@ bad_input)
   check_bad 1 "wind.shear.z0" 'wind = { shear = { z0 = -0.1; }; };\n'
   check_bad 1 "scenario.stats_t1" 'scenario = { stats_t0 = 30.0; stats_t1 = 25.0; };\n'
   check_bad 1 "scenario.log_rate" 'scenario = { log_rate = 5000.0; };\n'
+  check_bad 1 "scenario.log_digits" 'scenario = { log_digits = 18; };\n'
+  check_bad 1 "scenario.log_digits" 'scenario = { log_digits = 8; };\n'
   check_bad 1 "" 'vehicle = { mass = 1.0; mass = 2.0; };\n'
   check_bad 1 "wind.gust.t_peak" 'wind = { gust = { t_peak = 0.0; }; };\n'
   check_bad 1 "controller.tilt_max" 'controller = { tilt_max = 95.0; };\n'
@@ -204,6 +206,7 @@ plot)
     [ -s r/figures/$f.png ] && [ -s r/figures/$f.gp ] || fail "r/figures/$f missing"
   done
   [ -s r/report.html ] || fail "no report for a run folder"
+  grep -q "viewer in r/viewer.html" out.txt && [ -s r/viewer.html ] || fail "plot does not say where the viewer is: $(cat out.txt)"
   expect 2 "$QW" plot
   expect 2 "$QW" plot nowhere
   ;;

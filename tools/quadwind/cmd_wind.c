@@ -135,18 +135,24 @@ done:
   return rc;
 }
 
-// one row, formatted as timeseries.csv's values (the ctx of qwio_wind_fly: the file)
+// the ctx of qwio_wind_fly: the file and scenario.log_digits
+typedef struct sink {
+  FILE* f;
+  int digits;
+} sink;
+
+// one row, formatted as timeseries.csv's values
 static int write_row(void* ctx, const double* v) {
-  FILE* f = ctx;
-  char line[QWIO_WIND_COLS * 24];
+  const sink* s = ctx;
+  char line[QWIO_WIND_COLS * QWIO_VALUE_MAX(17) + 2];
   size_t n = 0;
   for (int i = 0; i < QWIO_WIND_COLS; i++) {
     if (i) line[n++] = ',';
-    n += qwio_fmt_float(line + n, sizeof line - n, v[i]);
+    n += qwio_fmt_float(line + n, sizeof line - n, v[i], s->digits);
   }
   line[n++] = '\n';
-  fwrite(line, 1, n, f);
-  return ferror(f) ? -1 : 0;  // reported by the caller
+  fwrite(line, 1, n, s->f);
+  return ferror(s->f) ? -1 : 0;  // reported by the caller
 }
 
 // a path as qwio_wind_fly reads it
@@ -273,7 +279,8 @@ static int fly(const qw_model* m, const path* p, uint64_t seed, FILE* f) {
   for (int i = 0; i < QWIO_WIND_COLS; i++) fprintf(f, "%s%s", i ? "," : "", qwio_wind_name(i));
   fputc('\n', f);
   qwio_wind_path w = as_wind_path(p);
-  qwio_wind_fly(m, &w, seed, d, write_row, f);  // a write error: the caller's message
+  sink s = {f, m->scenario.log_digits};
+  qwio_wind_fly(m, &w, seed, d, write_row, &s);  // a write error: the caller's message
   free(d);
   return 0;
 }
@@ -323,8 +330,10 @@ int qwt_cmd_wind(int argc, char** argv) {
   f = open_out(o.out, file, sizeof file);
   if (f) {
     errno = 0;
+    const int to_stdout = f == stdout;
     if (fly(&m, &p, o.seed, f) == 0) rc = 0;
     if (close_out(f, file)) rc = 2;
+    if (rc == 0 && !to_stdout) printf("wind in %s\n", file);  // as run's "results in DIR/"
   }
 done:
   path_free(&p);
