@@ -1,6 +1,6 @@
 """Speed of the Python package beside the C library (figures for docs/performance.md).
 
-    python python/bench.py [--vehicles 1000] [--duration 60] [--threads N] [--no-c]
+    .venv/bin/python python/bench.py [--vehicles 1000] [--duration 60] [--threads N] [--no-c]
 
 1. Batched from Python: N vehicles of the paper's hover (60 s, dt 1 ms, all wind and aero
    on) flown by Batch.run() on 1 and on N threads, vehicle-steps per second, beside the C
