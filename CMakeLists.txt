@@ -22,6 +22,11 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-format-truncation)
 endif()
+# the stages' masks (src/lane/lanes.h) are combined with & and | at every width: at width 1
+# they are C comparisons, which clang would have joined with && and ||
+if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-Wno-bitwise-instead-of-logical)
+endif()
 if(QUADWIND_WERROR)
   add_compile_options(-Werror)
 endif()
