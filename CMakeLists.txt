@@ -52,7 +52,7 @@ set(QW_CORE_SOURCES
   src/control.c src/control_se3.c src/control_indi.c
   src/wind/shear.c src/wind/gust.c src/wind/dryden_paper.c src/wind/wind.c src/wind/wind_compile.c
   src/wind/turbulence.c src/wind/turb_noise.c src/wind/dryden_mil.c src/wind/von_karman.c
-  src/wind/turb_params.c
+  src/wind/turb_params.c src/wind/field.c
   src/batch/batch.c src/batch/batch_params.c src/batch/batch_w1.c src/batch/batch_w2.c
   src/batch/batch_w4.c src/batch/batch_w8.c src/batch/batch_w2_lanes.c src/batch/batch_w4_lanes.c
   src/batch/batch_w8_lanes.c)

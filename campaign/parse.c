@@ -15,8 +15,10 @@
 int qwc_axis_apply(const qwc_axis* a, int vi, qw_model* m, char* msg, size_t msz) {
   const char* text = a->vals[vi].text;
   if (a->alias) {
-    if (qwio_alias_apply(a->alias, m, text)) {
-      snprintf(msg, msz, "'%s': expected %s", text, a->alias->expect_q);
+    char why[1024];
+    if (qwio_alias_apply(a->alias, m, text, NULL, why, sizeof why)) {
+      if (strcmp(a->alias->key, "wind.field.file") == 0) snprintf(msg, msz, "%s", why);
+      else snprintf(msg, msz, "'%s': expected %s", text, a->alias->expect_q);
       return -1;
     }
     return 0;
@@ -251,7 +253,7 @@ typedef struct set_notes {
 } set_notes;
 
 static void note_set(set_notes* sn, const char* key, int line) {
-  if (sn->n >= 64) return;
+  if (sn->n >= 64 || !key) return;
   snprintf(sn->at[sn->n].key, sizeof sn->at[sn->n].key, "%s", key);
   sn->at[sn->n].line = line;
   sn->n++;

@@ -259,10 +259,10 @@ int qwio_param_revert(qw_model* m, const char* key);
 int qwio_blames(const qw_model* alt, const char* key, const char* msg);
 
 // ---------------------------------------------------------------- parameter aliases
-// Keys the command line accepts that the library's parameter table does not
-// (today one: aero.case, which sets aero.flapping and aero.drag). Every use in
-// io, campaign and the tool goes through these, so that the alias can go when
-// qw_param_apply accepts the key itself.
+// Keys the command line accepts that the library's parameter table does not:
+// aero.case, which sets aero.flapping and aero.drag, and wind.field.file, which reads
+// a field (io/field_attach.c) and hands it to the model. Every use in io, campaign and
+// the tool goes through these.
 
 typedef struct qwio_alias {
   const char* key;        // "aero.case"
@@ -277,8 +277,10 @@ typedef struct qwio_alias {
 const qwio_alias* qwio_alias_find(const char* key);
 // every alias (count in *n)
 const qwio_alias* qwio_aliases(int* n);
-// set the alias's parameters from value; 0, or -1 if value is not one of its names
-int qwio_alias_apply(const qwio_alias* a, qw_model* m, const char* value);
+// set the alias's parameters from value (a path relative to base_file's folder, if given);
+// 0, or -1 with a message "KEY: ..." (value not one of its names, a field not read)
+int qwio_alias_apply(const qwio_alias* a, qw_model* m, const char* value, const char* base_file,
+                     char* err, size_t err_sz);
 // 1 if the alias sets the parameter key
 int qwio_alias_sets(const qwio_alias* a, const char* key);
 // note in o that each parameter the alias sets was set at line

@@ -64,12 +64,17 @@ size_t qwio_fmt_float(char* buf, size_t sz, double v, int digits) {
   return (size_t)w;
 }
 
-int qwio_series_cols(const qw_model* m) { return QWIO_SERIES_FIXED + m->derived.n_rotor; }
+int qwio_series_cols(const qw_model* m) {
+  return QWIO_SERIES_FIXED + m->derived.n_rotor + (m->wind.field.enabled ? 3 : 0);
+}
 
 const char* qwio_series_name(const qw_model* m, int i, char* buf, size_t sz) {
   const int n = m->derived.n_rotor;
   if (i < 0 || i >= qwio_series_cols(m) || sz == 0) return NULL;
-  if (i >= QWIO_COL_X_CMD && i < QWIO_COL_X_CMD + n)
+  static const char* const field[3] = QWIO_SERIES_FIELD_NAMES;
+  if (i >= QWIO_SERIES_FIXED + n)
+    snprintf(buf, sz, "%s", field[i - QWIO_SERIES_FIXED - n]);
+  else if (i >= QWIO_COL_X_CMD && i < QWIO_COL_X_CMD + n)
     snprintf(buf, sz, QWIO_SERIES_ROTOR_FMT, i - QWIO_COL_X_CMD + 1);
   else
     snprintf(buf, sz, "%s", k_series[i < QWIO_COL_X_CMD ? i : i - n]);
@@ -95,13 +100,15 @@ void qwio_series_row(const qw_model* m, const qw_data* d, double* v) {
   for (int i = 0; i < 3; i++) v[k++] = d->airspeed[i];
   _Static_assert(QWIO_COL_FLAP_FX == QWIO_SERIES_FIXED - 12, "the aero columns come last");
   qw_aero_parts(m, d, v + k, v + k + 6);
+  if (m->wind.field.enabled)
+    for (int i = 0; i < 3; i++) v[k + 12 + i] = d->wind.field[i];
 }
 
 void qwio_series_write_row(FILE* f, const qw_model* m, const qw_data* d) {
-  double v[QWIO_SERIES_FIXED + QW_ROTOR_MAX];
+  double v[QWIO_SERIES_MAX];
   qwio_series_row(m, d, v);
   const int k = qwio_series_cols(m);
-  char line[(QWIO_SERIES_FIXED + QW_ROTOR_MAX) * QWIO_VALUE_MAX(17) + 2];
+  char line[QWIO_SERIES_MAX * QWIO_VALUE_MAX(17) + 2];
   size_t n = 0;
   for (int i = 0; i < k; i++) {
     if (i) line[n++] = ',';
@@ -205,7 +212,7 @@ double qwio_series_bytes(const qw_model* m) {
   if (!(m->scenario.log_rate > 0.0) || !(m->scenario.dt > 0.0)) return 0.0;
   double steps = nearbyint(m->scenario.duration / m->scenario.dt);
   double rows = floor(steps / (double)qwio_log_every(m)) + 1.0;
-  double cols = QWIO_SERIES_FIXED + (double)m->derived.n_rotor;
+  double cols = (double)qwio_series_cols(m);
   return rows * cols * (double)QWIO_VALUE_MAX(m->scenario.log_digits);
 }
 
@@ -217,7 +224,7 @@ int qwio_check_output(const qw_model* m, char* err, size_t err_sz) {
   if (bytes <= lim) return 0;
   double steps = nearbyint(m->scenario.duration / m->scenario.dt);
   double rows = floor(steps / (double)qwio_log_every(m)) + 1.0;
-  double cols = QWIO_SERIES_FIXED + (double)m->derived.n_rotor;
+  double cols = (double)qwio_series_cols(m);
   qwio_set_err(err, err_sz, "timeseries.csv would take up to %.3g GB (%.4g rows of %.0f columns: "
                "scenario.log_rate = %g Hz over scenario.duration = %g s), above the limit of "
                "%.3g GB: lower scenario.log_rate (0: no time series), or raise the limit with "
@@ -262,6 +269,13 @@ int qwio_write_model_json(FILE* f, const qw_model* m) {
     qwio_json_put(&o, "value", v, 0);  // each number the shortest that reads back
     qwio_json_str(&o, "unit", p->unit ? p->unit : "");
     qwio_json_close(&o);
+    if (strcmp(p->key, "wind.field.enabled") == 0) {  // the alias naming the field's file
+      const char* path = m->wind.field.data ? qwio_field_path(m->wind.field.data) : NULL;
+      qwio_json_open(&o, "wind.field.file", '{', 0);
+      qwio_json_str(&o, "value", path ? path : "");
+      qwio_json_str(&o, "unit", "");
+      qwio_json_close(&o);
+    }
   }
   qwio_json_close(&o);
   return qwio_json_end(&o);
@@ -284,7 +298,7 @@ int qwio_run(const qw_model* m, uint64_t seed, const char* out_dir, qwio_result*
   int rc = QW_OK;
   for (uint64_t i = 1; i <= n; i++) {
     rc = qw_step(m, &d);
-    if (ts.f && (i % ts.every == 0 || rc)) qwio_series_write_row(ts.f, m, &d);
+    if (ts.f && (rc || (ts.every && i % ts.every == 0))) qwio_series_write_row(ts.f, m, &d);
     if (rc) break;
     qw_stats_add(m, &d, &r->stats);
   }

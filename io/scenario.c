@@ -275,8 +275,11 @@ static int walk(const config_setting_t* g, const char* prefix, const char* file,
     }
     const qwio_alias* al = qwio_alias_find(key);
     if (al) {
-      if (t != CONFIG_TYPE_STRING || qwio_alias_apply(al, m, config_setting_get_string(s)))
+      char why[1024];
+      if (t != CONFIG_TYPE_STRING)
         return qwio_fail_at(err, err_sz, sfile, line, "%s%s: expected %s", label, key, al->expect_q);
+      if (qwio_alias_apply(al, m, config_setting_get_string(s), sfile, why, sizeof why))
+        return qwio_fail_at(err, err_sz, sfile, line, "%s%s", label, why);
       qwio_alias_note(al, o, line);
       continue;
     }
@@ -343,8 +346,9 @@ int qwio_apply_set(const char* a, qw_model* m, qwio_origin* o, char* err, size_t
   key[kl] = '\0';
   const qwio_alias* al = eq ? qwio_alias_find(key) : NULL;
   if (al) {
-    if (qwio_alias_apply(al, m, eq + 1)) {
-      qwio_set_err(err, err_sz, "--set %s: expected %s", a, al->expect);
+    char why[1024];
+    if (qwio_alias_apply(al, m, eq + 1, NULL, why, sizeof why)) {
+      qwio_set_err(err, err_sz, "--set %s: %s", a, qwio_after_key(why, key));
       return -1;
     }
     qwio_alias_note(al, o, 0);

@@ -48,6 +48,19 @@ static int key_parts(const char* key, char parts[8][48]) {
   return np;
 }
 
+// the field's file (the alias wind.field.file), after wind.field.enabled: its real path in
+// quotes, \ and " escaped as libconfig reads them
+static void write_field_file(FILE* f, const qw_model* m, int depth) {
+  const char* path = m->wind.field.data ? qwio_field_path(m->wind.field.data) : NULL;
+  if (!path) return;
+  fprintf(f, "%*sfile = \"", 2 * depth, "");
+  for (const char* c = path; *c; c++) {
+    if (*c == '"' || *c == '\\') fputc('\\', f);
+    fputc(*c, f);
+  }
+  fprintf(f, "\";  # the gridded field's file\n");
+}
+
 int qwio_write_scenario(FILE* f, const qw_model* m) {
   int n;
   const qw_param* tab = qw_params(&n);
@@ -79,6 +92,7 @@ int qwio_write_scenario(FILE* f, const qw_model* m) {
     }
     if (p->count > 1) fputc(']', f);
     fprintf(f, ";  # %s%s%s%s\n", p->help, p->unit[0] ? " (" : "", p->unit, p->unit[0] ? ")" : "");
+    if (strcmp(p->key, "wind.field.enabled") == 0) write_field_file(f, m, depth);
   }
   while (depth > 0) {
     depth--;

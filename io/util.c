@@ -54,6 +54,9 @@ static const qwio_alias k_aliases[] = {
     {"aero.case", {"aero.flapping", "aero.drag"}, "both",
      "sets aero.flapping and aero.drag: none, flapping, drag, both", "none, flapping, drag or both",
      "\"none\", \"flapping\", \"drag\" or \"both\""},
+    {"wind.field.file", {"wind.field.enabled", NULL}, "",
+     "the gridded field's file: NetCDF or a CSV series (docs/wind-fields.md)", "a file's path",
+     "a file's path in quotes"},
 };
 #define QWIO_N_ALIASES ((int)(sizeof k_aliases / sizeof k_aliases[0]))
 
@@ -68,9 +71,13 @@ const qwio_alias* qwio_alias_find(const char* key) {
   return NULL;
 }
 
-int qwio_alias_apply(const qwio_alias* a, qw_model* m, const char* value) {
-  (void)a;  // the one alias: aero.case
-  return qw_aero_set_case(&m->aero, value) ? -1 : 0;
+int qwio_alias_apply(const qwio_alias* a, qw_model* m, const char* value, const char* base_file,
+                     char* err, size_t err_sz) {
+  if (strcmp(a->key, "wind.field.file") == 0)
+    return qwio_model_field_file(m, value, base_file, err, err_sz);
+  if (qw_aero_set_case(&m->aero, value) == 0) return 0;
+  qwio_set_err(err, err_sz, "%s: expected %s", a->key, a->expect);
+  return -1;
 }
 
 int qwio_alias_sets(const qwio_alias* a, const char* key) {

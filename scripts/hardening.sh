@@ -22,7 +22,7 @@ clang_build() {  # warnings as errors under clang too, and the same golden bits
   cmake --build build-clang -j"$J"
   ctest --test-dir build-clang --output-on-failure -R 'determinism|core_' -j"$J"
 }
-fuzz() {  # libFuzzer on the scenario loader and --set, and the SITL parsers, bounded in time
+fuzz() {  # libFuzzer on the scenario loader and --set, the SITL parsers and the wind-field reader, bounded in time
   step "libFuzzer, ${FUZZ_SECONDS:-60} s"
   CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DQUADWIND_FUZZ=ON -DQUADWIND_SANITIZE=ON >/dev/null
   cmake --build build-fuzz -j"$J" --target fuzz_scenario
@@ -38,6 +38,13 @@ fuzz() {  # libFuzzer on the scenario loader and --set, and the SITL parsers, bo
   build-fuzz/tests/sitl/fuzz_sitl -max_total_time="${FUZZ_SECONDS:-60}" -max_len=4096 \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
     build-fuzz/corpus-sitl 2>&1 | tail -n 25
+  # the wind-field reader (NetCDF classic files through nc_open_mem; tests/fuzz/fuzz_field.c)
+  cmake --build build-fuzz -j"$J" --target fuzz_field
+  rm -rf build-fuzz/corpus-field && mkdir -p build-fuzz/corpus-field
+  cp tests/fuzz/corpus_field/*.nc build-fuzz/corpus-field/
+  build-fuzz/tests/fuzz/fuzz_field -max_total_time="${FUZZ_SECONDS:-60}" -max_len=4096 \
+    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=build-fuzz/crashes/ \
+    build-fuzz/corpus-field 2>&1 | tail -n 25
   if ls build-fuzz/crashes/* >/dev/null 2>&1; then
     echo "fuzz: crash, leak or hang found; inputs kept in build-fuzz/crashes/"; exit 1
   fi

@@ -147,7 +147,7 @@ int qws_flight_fly(qws_flight* f, int steps) {
     if (rc == QW_OK) rc = qw_step2(f->m, &f->d, &f->cmd);
     f->pending = 0;
     if (rc == QW_OK && f->c->stand) stand(f);
-    if (f->ts && (f->d.step % f->every == 0 || rc)) qwio_series_write_row(f->ts, f->m, &f->d);
+    if (f->ts && (rc || (f->every && f->d.step % f->every == 0))) qwio_series_write_row(f->ts, f->m, &f->d);
     if (rc) return f->r.diverged = rc;
     qw_stats_add(f->m, &f->d, &f->r.stats);
   }

@@ -30,6 +30,7 @@ static const char* const aero_case_names[] = {"none", "flapping", "drag", "both"
 static const char* const kind_names[] = {"hover", "track", "open-loop", NULL};
 static const char* const ctrl_type_names[] = {"cascade", "se3", "indi", NULL};
 static const char* const on_limit_names[] = {"clamp", "stop", NULL};
+static const char* const field_outside_names[] = {"clamp", "zero", "stop", NULL};
 
 // positive, non-negative, any
 #define POS (0.0, INF, 1)
@@ -142,6 +143,14 @@ static const qw_param table[] = {
     B("wind.turbulence.rates", wind.turb.rates, "angular-rate turbulence p, q, r (generated, not applied)"),
     VD("wind.turbulence.span", wind.turb.span, 1, "m", POS, "b, span for p, q, r"),
     VD("wind.turbulence.v_tol", wind.turb.v_tol, 1, "", RANGE(0.0, 0.1, 0), "relative change of V dt that recomputes the discrete filters"),
+    B("wind.field.enabled", wind.field.enabled, "gridded wind field on (wind.field.file: the file)"),
+    VD("wind.field.origin", wind.field.origin, 3, "m", RANGE(-1e7, 1e7, 0), "field axes' origin, earth NED"),
+    VA("wind.field.heading", wind.field.heading, 1, "deg", RANGE(-720.0, 720.0, 0), "azimuth of the field's x axis (90: east)"),
+    VD("wind.field.scale", wind.field.scale, 1, "m", RANGE(0.0, 1e6, 1), "metres per field length unit"),
+    VD("wind.field.gain", wind.field.gain, 1, "", RANGE(-1e3, 1e3, 0), "factor on the field's velocities"),
+    VD("wind.field.t_start", wind.field.t_start, 1, "s", RANGE(-1e7, 1e7, 0), "the field blows from then"),
+    VD("wind.field.t_offset", wind.field.t_offset, 1, "s", RANGE(-1e9, 1e9, 0), "field time at t_start"),
+    E("wind.field.outside", wind.field.outside, field_outside_names, "beyond the grid or frames: clamp, zero, stop"),
 
     F("aero.case", aero.flapping, aero_case_names, "the paper's aero cases: sets aero.flapping and aero.drag"),
     B("aero.flapping", aero.flapping, "blade flapping on"),

@@ -16,7 +16,7 @@ void qw_body_deriv(const qw_model* m, const qw_body* b, const double* omega,
 static inline __attribute__((always_inline)) void qs_rotor_wrench_n(const qs_par* p, const int n,
                                                                     const vd* om, vd U[4]) {
   vd w2[QW_ROTOR_MAX];
-  w2[0] = om[0] * om[0];  // n >= 4 (qw_model_compile)
+  w2[0] = om[0] * om[0];  // NOLINT(clang-analyzer-core.UndefinedBinaryOperatorResult): n >= 4 speeds set
   for (int i = 1; i < n; i++) w2[i] = om[i] * om[i];
   for (int k = 0; k < 4; k++) {
     vd s = QP(p, mix[k][0]) * w2[0];

@@ -15,10 +15,14 @@
 _Static_assert(sizeof(qw_body) == 13 * sizeof(double), "qw_body must be 13 packed doubles");
 _Static_assert(sizeof(qw_ctl_trace) == 13 * sizeof(double), "qw_ctl_trace: 13 doubles");
 
-static inline __attribute__((always_inline)) void update_outputs(const qw_model* m, qw_data* d) {
+// the outputs at d->time (field: the gridded field's too); 1 if the vehicle is beyond it
+static inline __attribute__((always_inline)) int update_outputs(const qw_model* m, qw_data* d,
+                                                                const int field) {
   qs_euler(d->body.quat, d->euler);
   qw_wind_outputs(m, d, d->time, d->body.pos, &d->wind);
+  const int out = field && qw_wind_field_outputs(m, d->time, d->body.pos, &d->wind);
   for (int i = 0; i < 3; i++) d->airspeed[i] = d->body.vel[i] - d->wind.total[i];
+  return out;
 }
 
 int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
@@ -41,7 +45,7 @@ int qw_reset(const qw_model* m, qw_data* d, uint64_t seed) {
   d->seed = seed;
   qw_rng_seed(&d->rng, seed);
   qw_wind_reset(m, d);  // turbulence due at once: a stationary draw (src/wind/wind.c)
-  update_outputs(m, d);
+  (void)update_outputs(m, d, m->wind.field.enabled);  // beyond the field: the first step ends
   for (int i = 0; i < 3; i++) d->ref_pos[i] = s->ref_offset[i];
   d->u[0] = s->kind == QW_SCN_OPEN_LOOP ? 0.0 : m->vehicle.mass * m->env.gravity;
   d->att_cmd[2] = s->yaw_cmd;
@@ -70,8 +74,9 @@ int qw_step1(const qw_model* m, qw_data* d) {
   return QW_OK;
 }
 
-// the rotors, the wind's V and the integration of one step, then the step's end
-static inline __attribute__((always_inline)) void fly(const qw_model* m, qw_data* d) {
+// the rotors, the wind's V and the integration of one step, then the step's end (field: the
+// gridded field blows; a constant in each of the step's two copies)
+static inline __attribute__((always_inline)) void fly(const qw_model* m, qw_data* d, const int field) {
   const qs_ctx c = QS_CTX1(m);
   double w_buf[QW_ROTOR_MAX];
   const double* w_fly = d->omega;
@@ -89,14 +94,16 @@ static inline __attribute__((always_inline)) void fly(const qw_model* m, qw_data
   qs_wplan plan;
   qs_wind_plan(m, d->time, m->scenario.dt, &d->wind_state.mean_final, &plan);
   const qw_wind_state* ws = &d->wind_state;
-  qs_step_in in = {.lc = ws->log_h, .held = ws->held, .held_live = ws->held_live, .plan = &plan};
+  qs_step_in in = {.lc = ws->log_h, .held = ws->held, .held_live = ws->held_live, .plan = &plan,
+                   .t = d->time, .field = field};
   qs_rotor_wrench(&c, w_fly, in.U);
   qs_integrate(&c, &in, d->body.x);
   d->step++;
   d->time = (double)d->step * m->scenario.dt;
   // distance-domain gusts, turbulence filters or their onset (src/wind/wind.c)
   qw_wind_advance(m, d);
-  update_outputs(m, d);
+  // beyond the field with outside = stop: the run ends, unless a check of qw_step2 says why first
+  if (update_outputs(m, d, field) && m->wind.field.outside == QW_FIELD_STOP) d->diverged = QW_DIV_FIELD;
 }
 
 int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
@@ -107,7 +114,7 @@ int qw_step2(const qw_model* m, qw_data* d, const qw_command* cmd) {
     d->ctrl_count = m->derived.ctrl_every;
   }
   d->ctrl_count--;
-  fly(m, d);
+  fly(m, d, m->wind.field.enabled);
   const qs_ctx c = QS_CTX1(m);
   vi code = QW_OK;
   if (qs_diverged(&c, d->body.x, d->ref_pos, &code)) d->diverged = (int)code;

@@ -10,7 +10,7 @@
 //
 // Errors go into the caller's buffer as "file:line: key: message" (the shape of
 // MuJoCo's mj_loadXML(file, vfs, error, error_sz)); every function returns 0 on
-// success and -1 on failure. Link: -lquadwind_io -lquadwind -lconfig -ljansson -lm.
+// success and -1 on failure. Link: -lquadwind_io -lquadwind -lconfig -ljansson -lnetcdf -lpthread -lm.
 // File formats: docs/output.md (run folders), the README (scenario files).
 #ifndef QUADWIND_IO_H
 #define QUADWIND_IO_H
@@ -121,6 +121,10 @@ enum { QWIO_SERIES_LIST(QWIO_SERIES_ENUM_) QWIO_SERIES_FIXED };
 
 // the name of rotor speed i (1-based): printf format, and its sscanf reading
 #define QWIO_SERIES_ROTOR_FMT "omega%d_radps"
+// with wind.field on, three more columns at the end: the gridded field's wind, earth NED
+#define QWIO_SERIES_FIELD_NAMES {"field_x_mps", "field_y_mps", "field_z_mps"}
+// the most columns a model's series has
+#define QWIO_SERIES_MAX (QWIO_SERIES_FIXED + QW_ROTOR_MAX + 3)
 
 // the name of column id (QWIO_COL_*), or NULL
 const char* qwio_series_col_name(int id);
@@ -269,6 +273,19 @@ void qwio_key_msg(char* out, size_t sz, const char* key, const char* msg);
 const char* qwio_suggest_key(const char* key);
 // "; did you mean 'best'?" into buf, or "" when best is NULL; returns buf
 const char* qwio_did_you_mean(char* buf, size_t sz, const char* best);
+
+// ---------------------------------------------------------------- wind fields (io/field_attach.c)
+// The key wind.field.file: each file's field read once per process (by its real path,
+// include/quadwind/field_io.h's reader) and kept until the process ends, shared by every
+// model and thread.
+
+// the field of the file path (relative: to base_file's folder, if given); NULL with a message
+const qw_field* qwio_field_get(const char* path, const char* base_file, char* err, size_t err_sz);
+// the real path the field f was read from, or NULL (not read by qwio_field_get)
+const char* qwio_field_path(const qw_field* f);
+// m's field from the file path (qwio_field_get), wind.field.enabled left as it is; 0 or -1
+int qwio_model_field_file(qw_model* m, const char* path, const char* base_file, char* err,
+                          size_t err_sz);
 
 #ifdef __cplusplus
 }

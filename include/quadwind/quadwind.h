@@ -32,6 +32,11 @@ const char* qw_aero_case_name(const qw_aero* a);
 // (dotted, as in qw_param_set) and a message in err
 int qw_model_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err_sz);
 
+// hand m the gridded wind field f (include/quadwind/field.h; not copied: it must outlive m
+// and its copies) and turn wind.field on, or (f NULL) take it away and turn it off; f is
+// checked first (qw_field_check). 0, or -1 with a message (m unchanged). Compile m after.
+int qw_model_set_field(qw_model* m, const qw_field* f, char* err, size_t err_sz);
+
 // ---------------------------------------------------------------- parameters by name
 
 // parameter value types; QW_P_FLAGS: a choice by name whose index i is stored as its

@@ -6,6 +6,8 @@
 
 #include <stdint.h>
 
+#include "quadwind/field.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -222,6 +224,28 @@ typedef struct qw_gust {
   double decay;      // length of the 1-cosine fall, s or m (0: the gust stays at its peak)
 } qw_gust;
 
+// a gridded wind field's placement in earth NED and its use (docs/wind.md, "Wind fields");
+// the field itself (include/quadwind/field.h) is handed to the model by qw_model_set_field or
+// by the io library's reader (wind.field.file)
+typedef enum qw_field_outside {
+  QW_FIELD_CLAMP,  // beyond the grid or the frames: the nearest edge's value
+  QW_FIELD_ZERO,   // no field wind there
+  QW_FIELD_STOP    // the run ends (QW_DIV_FIELD)
+} qw_field_outside;
+
+typedef struct qw_wind_field {
+  int enabled;
+  double origin[3];    // the field axes' origin, earth NED, m
+  double heading;      // azimuth of the field's x axis from north, rad (pi/2: x east, y north,
+                       // z up: the files' east-north-up); its y axis is 90 deg to its left
+  double scale;        // metres per field length unit (the field's geometric scale)
+  double gain;         // factor on the field's velocities
+  double t_start;      // the field blows from this time on, s (before it: none)
+  double t_offset;     // field time at t_start, s
+  qw_field_outside outside;
+  const qw_field* data;  // the field (not owned; shared by every copy of the model)
+} qw_wind_field;
+
 // turbulence V_wd (fields after v_fixed left at zero keep the paper model's behaviour)
 typedef struct qw_turbulence {
   int enabled;
@@ -252,6 +276,7 @@ typedef struct qw_wind {
     qw_gust gusts[QW_GUST_MAX];    // the schedule; gusts[0] is gust
   };
   qw_turbulence turb;
+  qw_wind_field field;
 } qw_wind;
 
 // aerodynamic effects switched on
@@ -411,6 +436,12 @@ typedef struct qw_gust_packed {
   X(ln_h_ref_z0, )                   /* ln(h'/Z0) */                                        \
   X(v_vertical, )                    /* vertical mean wind, up, m/s (+0 for none) */        \
   X(shear_dir, [3])                  /* unit vector, earth NED */                           \
+  /* the gridded field (wind.field) */                                                      \
+  X(field_origin, [3])               /* its axes' origin, earth NED, m */                   \
+  X(field_axes, [3][3])              /* row a: field axis a in earth NED, divided by scale */ \
+  X(field_gain, [3][3])              /* column a: field axis a in earth NED times gain */    \
+  X(field_t0, )                      /* wind.field.t_start, s */                            \
+  X(field_toff, )                    /* wind.field.t_offset, s */                           \
   /* turbulence (the paper's filters with explicit sigma and length) */                     \
   X(turb_tau_l, [3])                 /* T_i V: L_u, 2/3 L_v, 2/3 L_w, m */                  \
   X(turb_var, [3])                   /* stationary variance of each axis, (m/s)^2 */        \
@@ -527,6 +558,7 @@ typedef struct qw_wind_sample {
   double shear[3];   // V_wq (with the vertical component)
   double gust[3];    // V_wt, every gust of the schedule
   double turb[3];    // V_wd
+  double field[3];   // the gridded field's wind (wind.field)
   double total[3];   // V_w
   double turb_uvw[3];  // V_wd in the turbulence axes (u, v, w), m/s
   double turb_pqr[3];  // angular-rate turbulence p, q, r about the turbulence axes, rad/s
@@ -675,7 +707,8 @@ typedef struct qw_data {
   X(QW_DIV_RATE, 4, "rate", "body rate past scenario.max_rate")                                \
   X(QW_DIV_GROUND, 5, "ground", "reached the ground (scenario.ground_h)")                      \
   X(QW_DIV_COMMAND, 6, "command",                                                              \
-    "command not finite, past a limit (controller.on_limit stop) or refused")
+    "command not finite, past a limit (controller.on_limit stop) or refused")                  \
+  X(QW_DIV_FIELD, 7, "field", "left the wind field's grid or frames (wind.field.outside stop)")
 
 // the codes (and QW_ERR_NOT_COMPILED: a usage error, not a flight's)
 #define QW_DIVERGENCE_ENUM_(e, v, name, text) e = v,

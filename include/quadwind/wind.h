@@ -41,9 +41,10 @@ void qw_wind_reset(const qw_model* m, qw_data* d);
 // (d->wind_state.speed) from d->body and d->wind; call before the body moves
 void qw_wind_prepare(const qw_model* m, qw_data* d);
 
-// the wind at an integrator stage at time t (s) and height h (m), earth NED, m/s: the
-// mean wind (shear and time-domain gusts) plus the part held over the step
-void qw_wind_stage(const qw_model* m, const qw_data* d, double t, double h, double out[3]);
+// the wind at an integrator stage at time t (s) and the point pos (earth NED, m), earth NED,
+// m/s: the mean wind (shear, the gridded field, time-domain gusts) plus the part held over
+// the step
+void qw_wind_stage(const qw_model* m, const qw_data* d, double t, const double pos[3], double out[3]);
 
 // the step's end (d->time already advanced): distance-domain gusts, the turbulence (or
 // its onset), then the held wind

@@ -49,7 +49,36 @@ static PyObject* param_value(const qw_model* m, const qw_param* p, int j) {
   }
 }
 
+// the key wind.field.file (an io alias, not a parameter of the table): 1 if key is it
+static int is_field_file(PyObject* key) {
+  const char* k = PyUnicode_Check(key) ? PyUnicode_AsUTF8(key) : NULL;
+  return k && strcmp(k, "wind.field.file") == 0;
+}
+
+static PyObject* field_file(const qw_model* m) {
+  const char* path = m->wind.field.data ? qwio_field_path(m->wind.field.data) : NULL;
+  return PyUnicode_FromString(path ? path : "");
+}
+
+// m's field from the file named by v (str or os.PathLike), read once per process
+static int set_field_file(qw_model* m, PyObject* v) {
+  PyObject* s = PyOS_FSPath(v);
+  if (!s) return -1;
+  const char* path = PyUnicode_Check(s) ? PyUnicode_AsUTF8(s) : NULL;
+  if (!path) {
+    Py_DECREF(s);
+    if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "wind.field.file: give the path as str");
+    return -1;
+  }
+  char err[1024];
+  int rc = qwio_model_field_file(m, path, NULL, err, sizeof err);
+  Py_DECREF(s);
+  if (rc) PyErr_SetString(strstr(err, "No such file") ? PyExc_FileNotFoundError : PyExc_ValueError, err);
+  return rc;
+}
+
 static PyObject* Model_subscript(ModelObject* self, PyObject* key) {
+  if (is_field_file(key)) return field_file(&self->m);
   const qw_param* p = find_key(key);
   if (!p) return NULL;
   if (p->count == 1) return param_value(&self->m, p, 0);
@@ -182,6 +211,13 @@ static int Model_ass_subscript(ModelObject* self, PyObject* key, PyObject* v) {
     PyErr_SetString(PyExc_TypeError, "parameters cannot be deleted");
     return -1;
   }
+  if (is_field_file(key)) {
+    qw_model tmp = self->m;
+    if (set_field_file(&tmp, v)) return -1;
+    tmp.derived.compiled = 0;
+    self->m = tmp;
+    return 0;
+  }
   const qw_param* p = find_key(key);
   if (!p) return -1;
   qw_model tmp = self->m;  // a failed set leaves the model as it was
@@ -203,7 +239,7 @@ static int Model_contains(ModelObject* self, PyObject* key) {
   (void)self;
   if (!PyUnicode_Check(key)) return 0;
   const char* k = PyUnicode_AsUTF8(key);
-  return k && qw_param_find(k) != NULL;
+  return k && (qw_param_find(k) != NULL || strcmp(k, "wind.field.file") == 0);
 }
 
 static PySequenceMethods Model_as_sequence = {.sq_contains = (objobjproc)Model_contains};

@@ -30,7 +30,8 @@ def fly_c(tmp_path_factory):
     exe = str(tmp_path_factory.mktemp("flyc") / "fly_c")
     src = os.path.join(os.path.dirname(__file__), "fly_c.c")
     subprocess.run(["cc", "-std=c11", "-O2", "-o", exe, src, "-I" + os.path.join(ROOT, "include"),
-                    "-I" + os.path.join(ROOT, "io", "include")] + libs + ["-lconfig", "-lm"],
+                    "-I" + os.path.join(ROOT, "io", "include")] + libs +
+                   ["-lconfig", "-ljansson", "-lnetcdf", "-lpthread", "-lm"],
                    check=True)
 
     def fly(file, seed, steps, sets=(), n_rotor=4):

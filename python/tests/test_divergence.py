@@ -1,5 +1,9 @@
 """Every divergence code comes through Sim, Batch, sweep and the summaries with its code and
 its name in the files (the library's one list, QW_DIVERGENCE_LIST)."""
+import atexit
+import os
+import tempfile
+
 import numpy as np
 import pytest
 
@@ -23,6 +27,18 @@ OWN = {
     "ground": {"scenario.ground_h": 4.9, "scenario.init_vel": [0.0, 0.0, 2.0]},
     "nonfinite": {"wind.shear.v_vertical": 1e200},  # a wind whose drag overflows the state
 }
+
+
+# a measured wind series of 1 s (a field of one point): past its last frame, outside = stop
+def _series():
+    fd, path = tempfile.mkstemp(suffix=".csv")
+    with os.fdopen(fd, "w") as f:
+        f.write("t,u,v,w\n0,1,0,0\n1,2,0,0\n")
+    atexit.register(os.remove, path)
+    return path
+
+
+OWN["field"] = {"wind.field.file": _series(), "wind.field.enabled": True, "wind.field.outside": "stop"}
 
 
 def model(name):

@@ -86,6 +86,7 @@ static const qb_map qb_maps[] = {
     {QB_INDI, 6, QB_D(indi.rate_f)}, {QB_INDI + 6, 6, QB_D(indi.moment_f)},
     {QB_SHEAR, 3, QB_D(wind.shear)},
     {QB_GUST, 3, QB_D(wind.gust)},
+    {QB_FIELD, 3, QB_D(wind.field)},
     {QB_HELD, 3, QB_D(wind_state.held)},
     {QB_SPEED, 1, QB_D(wind_state.speed)},
     {QB_H, 1, QB_D(wind_state.h)},
@@ -261,7 +262,7 @@ static int check_models(const qw_model* one, const qw_model* const* ms, int n, c
 
 // the distinct models (by address), vehicle 0's first, into b->models and b->mi
 static int distinct_models(qw_batch* b, const qw_model* one, const qw_model* const* ms) {
-  const qw_model** seen = calloc((size_t)b->n, sizeof *seen);
+  const qw_model** seen = calloc((size_t)b->n, sizeof *seen);  // NOLINT(bugprone-sizeof-expression)
   if (!seen) return -1;
   b->nmodels = 0;
   for (int j = 0, k = 0; j < b->n; j++) {

@@ -27,6 +27,7 @@
   X(VPREV, 3)               /* the velocity at the last step's start (the accelerometer's) */ \
   X(SHEAR, 3)               /* outputs of the last step: shear, earth NED, m/s */            \
   X(GUST, 3)                /* gusts, earth NED, m/s */                                      \
+  X(FIELD, 3)               /* the gridded field's wind, earth NED, m/s */                   \
   X(HELD, 3)                /* the wind held over a step, earth NED, m/s */                  \
   X(SPEED, 1)               /* V of the turbulence filters this step, m/s */                 \
   X(H, 1)                   /* height at the step's start, m */                              \

@@ -187,8 +187,9 @@ static inline void turbulence(const chunk* k, vd speed, vd h0) {
 }
 
 // the wind held over the next step and the outputs at t1 (src/wind/wind.c: hold, qw_wind_eval;
-// src/sim.c: update_outputs): Euler angles, shear and gusts
-static inline void outputs(const chunk* k, const qs_body* x, const vd lc[3], vd eu[3]) {
+// src/sim.c: update_outputs): Euler angles, shear, gusts and the gridded field; the lanes
+// beyond the field where that ends the run (wind.field.outside = stop)
+static inline vi outputs(const chunk* k, const qs_body* x, const vd lc[3], vd eu[3]) {
   const qw_batch* b = k->b;
   const qw_derived* der = &k->c.m->derived;
   const double t1 = (double)(b->step + 1) * k->c.m->scenario.dt;
@@ -204,6 +205,11 @@ static inline void outputs(const chunk* k, const qs_body* x, const vd lc[3], vd 
   qs_mean_sample(&k->c, t1, lc, -x->pos[2], b->gust_end, gd, sw, gw);
   stn(k, QB_SHEAR, sw, 3);
   stn(k, QB_GUST, gw, 3);
+  if (!k->c.m->wind.field.enabled) return vi1(0);
+  vd fw[3];
+  const vi out = qs_field_wind(&k->c, x->pos, t1, fw);
+  stn(k, QB_FIELD, fw, 3);
+  return k->c.m->wind.field.outside == QW_FIELD_STOP ? out : vi1(0);
 }
 
 // the lanes that diverged ended, and the benign state they fly on from in x and eu
@@ -219,11 +225,16 @@ QB_RARE void diverged_lanes(const chunk* k, vi bad, vi code, qs_body* x, vd eu[3
   ldn(k, QB_EULER, eu, 3);
 }
 
-// the divergence checks (src/sim.c) and the statistics of the vehicles flying (src/stats.c)
-static inline void checks(const chunk* k, qs_body* x, vd eu[3]) {
+// the divergence checks (src/sim.c; beyond the field: fout) and the statistics of the
+// vehicles flying (src/stats.c)
+static inline void checks(const chunk* k, qs_body* x, vd eu[3], vi fout) {
   qw_batch* b = k->b;
   vi code = vi1(QW_OK);
-  const vi bad = qs_diverged(&k->c, x->x, b->ref_pos, &code);
+  vi bad = qs_diverged(&k->c, x->x, b->ref_pos, &code);
+  if (vany(fout)) {
+    code = visel(bad, code, vi1(QW_DIV_FIELD));
+    bad = bad | fout;
+  }
   if (vany(bad & flying(k))) diverged_lanes(k, bad, code, x, eu);
   if (!b->stats_due) return;
   vd xs[7], s[28];
@@ -285,11 +296,17 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* k, con
     vd sh[3], gu[3];
     ldn(k, QB_SHEAR, sh, 3);
     ldn(k, QB_GUST, gu, 3);
+    if (m->wind.field.enabled) {  // the mean wind besides the gusts: shear and field (src/wind/wind.c)
+      vd fw[3];
+      ldn(k, QB_FIELD, fw, 3);
+      for (int i = 0; i < 3; i++) sh[i] = sh[i] + fw[i];
+    }
     speed = qs_wind_speed(c, x.vel, sh, gu);
     st(k, QB_SPEED, speed);
   }
   ldn(k, QB_HELD, held, 3);
-  qs_step_in in = {.lc = lc, .held = held, .held_live = b->held_live, .plan = &b->plan};
+  qs_step_in in = {.lc = lc, .held = held, .held_live = b->held_live, .plan = &b->plan,
+                   .t = b->time, .field = m->wind.field.enabled};
   qs_rotor_wrench(c, fly, in.U);
   qs_integrate(c, &in, x.x);
   stn(k, QB_BODY, &x, 13);
@@ -303,8 +320,8 @@ static inline __attribute__((always_inline)) void chunk_step(const chunk* k, con
   }
   turbulence(k, speed, h0);
   vd eu[3];
-  outputs(k, &x, lc, eu);
-  checks(k, &x, eu);
+  const vi fout = outputs(k, &x, lc, eu);
+  checks(k, &x, eu, fout);
 }
 
 // the chunks from j0 to j1; nr: the rotor count, a constant in the quadrotor's copy

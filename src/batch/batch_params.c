@@ -30,6 +30,7 @@ static int lag(const qw_model* m) { return m->vehicle.motor_tau > 0.0; }
 const char* qw_batch_difference(const qw_model* a, const qw_model* b) {
   if (a == b) return NULL;
   if (lag(a) != lag(b)) return "vehicle.motor_tau";  // a rotor lag in one, none in the other
+  if (a->wind.field.data != b->wind.field.data) return "wind.field.file";  // one field a batch
   int n;
   const qw_param* tab = qw_params(&n);
   for (int i = 0; i < n; i++) {
@@ -57,7 +58,8 @@ uint64_t qw_batch_key(const qw_model* m) {
       for (int b = 0; b < 8; b++) h = (h ^ ((u >> (8 * b)) & 0xFF)) * 0x100000001b3u;
     }
   }
-  return (h ^ (uint64_t)lag(m)) * 0x100000001b3u;
+  h = (h ^ (uint64_t)lag(m)) * 0x100000001b3u;
+  return (h ^ (uint64_t)(uintptr_t)m->wind.field.data) * 0x100000001b3u;
 }
 
 void qb_params_fill(const qw_step_par* p, double* block, int lane, int width) {

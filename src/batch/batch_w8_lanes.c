@@ -1,3 +1,3 @@
 // The batched step's kernel at lane width 8, each lane its own values (src/batch/batch_kernel.h).
 #define QS_PAR_LANES 1
-#include "batch/batch_w8.c"
+#include "batch/batch_w8.c"  // NOLINT(bugprone-suspicious-include): the kernel again

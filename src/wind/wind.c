@@ -49,13 +49,15 @@ void qw_wind_plan_stages(const qw_model* m, double t, double h, qs_wplan* p) {
 
 // ---------------------------------------------------------------- the mean wind
 
-void qw_wind_stage(const qw_model* m, const qw_data* d, double t, double h, double out[3]) {
+void qw_wind_stage(const qw_model* m, const qw_data* d, double t, const double pos[3], double out[3]) {
   const qs_ctx c = ctx_of(m);
   qs_wstage st;
-  double val[QW_GUST_MAX][3];
+  double val[QW_GUST_MAX][3], fw[3];
   plan_at(m, t, &st, val);
   const qw_wind_state* ws = &d->wind_state;
-  qs_stage_wind(&c, &st, h, ws->log_h, ws->held_live, ws->held, out);
+  if (m->wind.field.enabled) qs_field_wind(&c, pos, t, fw);
+  qs_stage_wind(&c, &st, -pos[2], ws->log_h, ws->held_live, ws->held,
+                m->wind.field.enabled ? fw : NULL, out);
 }
 
 // ---------------------------------------------------------------- per-step state
@@ -84,8 +86,14 @@ void qw_wind_prepare(const qw_model* m, qw_data* d) {
   const qs_ctx c = ctx_of(m);
   ws->h = -d->body.pos[2];
   if (m->wind.shear.enabled) qs_log_cache(ws->h, ws->log_h);
-  if (qs_speed_due(m, ws->turb.started, d->time))
+  if (!qs_speed_due(m, ws->turb.started, d->time)) return;
+  if (m->wind.field.enabled) {
+    double mean[3];  // the shear and the gridded field: the mean wind besides the gusts
+    for (int i = 0; i < 3; i++) mean[i] = d->wind.shear[i] + d->wind.field[i];
+    ws->speed = qs_wind_speed(&c, d->body.vel, mean, d->wind.gust);
+  } else {
     ws->speed = qs_wind_speed(&c, d->body.vel, d->wind.shear, d->wind.gust);
+  }
 }
 
 void qw_wind_advance(const qw_model* m, qw_data* d) {
@@ -134,9 +142,23 @@ QW_HOT_EXTERN void qw_wind_outputs(const qw_model* m, const qw_data* d, double t
   }
 }
 
+int qw_wind_field_outputs(const qw_model* m, double t, const double pos[3], qw_wind_sample* w) {
+  const qs_ctx c = ctx_of(m);
+  double fw[3];
+  const int out = qs_field_wind(&c, pos, t, fw) != 0;
+  for (int i = 0; i < 3; i++) {
+    w->field[i] = fw[i];
+    w->total[i] = w->shear[i] + fw[i] + w->gust[i] + w->turb[i];  // as the stages sum them
+  }
+  return out;
+}
+
 void qw_wind_eval(const qw_model* m, const qw_data* d, double t, const double pos[3],
                   qw_wind_sample* w) {
   qw_wind_outputs(m, d, t, pos, w);
+  if (m->wind.field.enabled) (void)qw_wind_field_outputs(m, t, pos, w);
+  else
+    for (int i = 0; i < 3; i++) w->field[i] = 0.0;
 }
 
 void qw_time_gusts(const qw_model* m, double t, double out[3]) { time_gusts(m, t, out); }

@@ -56,7 +56,43 @@ qw_wind qw_wind_default(void) {
   tb->rates = 0;
   tb->span = 0.45;  // rotor to rotor of the paper's vehicle (2 d)
   tb->v_tol = 1e-3;
+  // no gridded field; placed as the files' east-north-up when one is given
+  qw_wind_field* f = &w.field;
+  f->heading = 0.5 * QW_PI;
+  f->scale = 1.0;
+  f->gain = 1.0;
+  f->outside = QW_FIELD_CLAMP;
   return w;
+}
+
+// the field's checks, and its placement into the step's values (field_axes: earth NED to
+// field axes, over the scale; field_gain: field velocities to earth NED, times the gain)
+static int field_compile(const qw_wind_field* f, qw_step_par* p, char* key, size_t key_sz,
+                         char* err, size_t err_sz) {
+  if (f->enabled && !f->data)
+    QW_FAIL("wind.field.enabled", "wind.field.enabled: no field given (wind.field.file names "
+         "its file; from C, qw_model_set_field)");
+  if (f->outside < QW_FIELD_CLAMP || f->outside > QW_FIELD_STOP)
+    QW_FAIL("wind.field.outside", "wind.field.outside: unknown choice %d", (int)f->outside);
+  const double ch = cos(f->heading), sh = sin(f->heading);
+  const double ax[3][3] = {{ch, sh, 0.0}, {sh, -ch, 0.0}, {0.0, 0.0, -1.0}};  // x, y, z (up)
+  for (int a = 0; a < 3; a++) {
+    p->field_origin[a] = f->origin[a];
+    for (int i = 0; i < 3; i++) {
+      p->field_axes[a][i] = ax[a][i] / f->scale;
+      p->field_gain[i][a] = ax[a][i] * f->gain;
+    }
+  }
+  p->field_t0 = f->t_start;
+  p->field_toff = f->t_offset;
+  return 0;
+}
+
+int qw_model_set_field(qw_model* m, const qw_field* f, char* err, size_t err_sz) {
+  if (f && qw_field_check(f, err, err_sz)) return -1;
+  m->wind.field.data = f;
+  m->wind.field.enabled = f != NULL;
+  return 0;
 }
 
 // ---------------------------------------------------------------- compile
@@ -141,6 +177,7 @@ int qw_wind_compile(qw_model* m, char* key, size_t key_sz, char* err, size_t err
       der->mean_final_sum[i] += v * g->dir[i];
     }
   }
+  if (field_compile(&w->field, p, key, key_sz, err, err_sz)) return -1;
   qw_turb_compile(m);
   return 0;
 }

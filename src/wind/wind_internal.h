@@ -10,9 +10,12 @@
 #define QW_FT 0.3048   // m per ft
 #define QW_KT 0.514444 // m/s per knot (1852 m / 3600 s)
 
-// qw_wind_eval, inlined into the single step's outputs (src/sim.c)
+// qw_wind_eval without the gridded field, inlined into the single step's outputs (src/sim.c)
 void qw_wind_outputs(const qw_model* m, const qw_data* d, double t, const double pos[3],
                      qw_wind_sample* w);
+// the gridded field's part of w at t and pos (wind.field on: w->field, added to w->total);
+// 1 if pos or t was beyond the field, else 0
+int qw_wind_field_outputs(const qw_model* m, double t, const double pos[3], qw_wind_sample* w);
 
 // ---------------------------------------------------------------- turbulence
 

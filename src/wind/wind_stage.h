@@ -89,6 +89,37 @@ static inline void qs_add_shear(const qs_ctx* c, const vd lc[3], vd h, vd w[3]) 
   if (vany(QP(p, v_vertical) != v1(0.0))) w[2] = w[2] - QP(p, v_vertical);  // x - +0 is x
 }
 
+// ---------------------------------------------------------------- the gridded field
+
+// the gridded field's wind (earth NED, m/s) at the earth-NED points pos of the lanes at time t
+// (the same for every lane), each lane with its vehicle's placement (docs/wind.md, "Wind
+// fields"); the lanes beyond the grid or the frames in the mask returned. Lane by lane in
+// scalar code (the grids' lookups), so every width gives a lane the bits of width 1; out of
+// line, so that the step without a field keeps its registers.
+static __attribute__((noinline, unused)) vi qs_field_wind(const qs_ctx* c, const vd pos[3], double t, vd w[3]) {
+  const qw_wind_field* wf = &c->m->wind.field;
+  vi outside = vi1(0);
+  for (int l = 0; l < QW_W; l++) {
+    const qw_step_par* p = c->lp[l];
+    double v[3] = {0.0, 0.0, 0.0};
+    int out = 0;
+    if (t >= p->field_t0) {
+      double d[3], x[3], u[3];
+      for (int i = 0; i < 3; i++) d[i] = QW_LANE(pos[i], l) - p->field_origin[i];
+      for (int a = 0; a < 3; a++)
+        x[a] = p->field_axes[a][0] * d[0] + p->field_axes[a][1] * d[1] + p->field_axes[a][2] * d[2];
+      const double tf = t - p->field_t0 + p->field_toff;
+      out = qw_field_sample(wf->data, x, tf, u);
+      if (!(out && wf->outside == QW_FIELD_ZERO))
+        for (int i = 0; i < 3; i++)
+          v[i] = p->field_gain[i][0] * u[0] + p->field_gain[i][1] * u[1] + p->field_gain[i][2] * u[2];
+    }
+    for (int i = 0; i < 3; i++) QW_LANE(w[i], l) = v[i];
+    if (out) QW_LANE(outside, l) = -1;
+  }
+  return outside;
+}
+
 // ---------------------------------------------------------------- the mean wind at a stage
 
 // the mean wind's time-dependent parts at one integrator stage time (the same for every
@@ -175,13 +206,17 @@ static inline void qs_wind_plan(const qw_model* m, double t, double h, int* fina
   *final = qs_mean_final(m, t);
 }
 
-// the wind at a stage of height h: mean wind plus the wind held over the step (held_live)
+// the wind at a stage of height h: mean wind (the shear, the gridded field's wind at the
+// stage: field, or NULL, the gusts) plus the wind held over the step (held_live)
 static inline __attribute__((always_inline)) void qs_stage_wind(const qs_ctx* c,
                                                                 const qs_wstage* st, vd h,
                                                                 const vd lc[3], int held_live,
-                                                                const vd held[3], vd out[3]) {
+                                                                const vd held[3],
+                                                                const vd* field, vd out[3]) {
   vd w[3] = {v1(0.0), v1(0.0), v1(0.0)};  // out written once (it might alias the inputs)
   if (st->shear) qs_add_shear(c, lc, h, w);
+  if (field)
+    for (int i = 0; i < 3; i++) w[i] = w[i] + field[i];
   if (st->n_gust > 0) {  // the first apart: the one-gust case without a loop
     for (int i = 0; i < 3; i++) w[i] = w[i] + v1(st->gust[0][i]);
     for (int k = 1; k < st->n_gust; k++)

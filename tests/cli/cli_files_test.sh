@@ -50,7 +50,7 @@ for k, e in model.items():
     v = e["value"]
     vs = v if isinstance(v, list) else [v]
     if isinstance(v, bool) or isinstance(v, str):
-        want = str(v).lower() if isinstance(v, bool) else v
+        want = str(v).lower() if isinstance(v, bool) else (v or '""')  # no file: ""
         if val != want: bad.append("%s: %r, table %r" % (k, v, val))
         continue
     tv = [float(x) for x in val.split(",")]

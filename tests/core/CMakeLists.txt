@@ -20,7 +20,8 @@ set(QW_CORE_TESTS
   batch
   batch_points
   vmath
-  vrng)
+  vrng
+  field)
 
 foreach(name IN LISTS QW_CORE_TESTS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.c)

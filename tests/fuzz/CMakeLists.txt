@@ -19,3 +19,18 @@ if(QUADWIND_FUZZ)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_scenario PRIVATE quadwind_io)
 endif()
+
+# The wind-field reader's harness (fuzz_field.c): its seed corpus (corpus_field/*.nc, made by
+# ncgen from the .cdl beside each) replayed always; libFuzzer's fuzz_field with
+# -DQUADWIND_FUZZ=ON
+add_executable(fuzz_field_replay replay.c fuzz_field.c)
+target_link_libraries(fuzz_field_replay PRIVATE quadwind_io)
+file(GLOB QW_FUZZ_FIELD_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/corpus_field/*.nc)
+add_test(NAME fuzz_field_replay COMMAND fuzz_field_replay ${QW_FUZZ_FIELD_INPUTS})
+set_tests_properties(fuzz_field_replay PROPERTIES TIMEOUT ${QW_T60} LABELS io)
+if(QUADWIND_FUZZ)
+  add_executable(fuzz_field fuzz_field.c)
+  target_compile_options(fuzz_field PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_field PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_field PRIVATE quadwind_io)
+endif()

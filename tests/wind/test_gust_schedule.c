@@ -163,7 +163,7 @@ static void test_stage_equals_sample(void** st) {
   for (int k = 0; k < 4000; k++) {
     wt_wind_step(&m, d, pos, vel);
     double w[3];
-    qw_wind_stage(&m, d, d->time, -pos[2], w);
+    qw_wind_stage(&m, d, d->time, pos, w);
     for (int i = 0; i < 3; i++) wt_near(w[i], d->wind.total[i], 1e-12);
     if (fabs(d->wind.turb[0]) > turb_max) turb_max = fabs(d->wind.turb[0]);
     if (d->wind_state.gust_dist[1] > dist_max) dist_max = d->wind_state.gust_dist[1];

@@ -64,7 +64,7 @@ static void test_direction_vertical_onset(void** st) {
       wt_near(w.shear[1], sp * sin(135.0 * WT_DEG), 1e-12);
       wt_near(w.shear[2], -0.8, 1e-15);
       double mean[3];
-      qw_wind_stage(&m, d, 2.0, hs[j], mean);
+      qw_wind_stage(&m, d, 2.0, pos, mean);
       for (int i = 0; i < 3; i++) wt_near(mean[i], w.shear[i] + w.gust[i], 1e-12);
     }
     free(d);

@@ -3,6 +3,7 @@
 // built-in defaults, or the model of a scenario file and the run options; as a
 // table or as the JSON of a run's model.json.
 #include <stdio.h>
+#include <string.h>
 
 #include "cmd.h"
 #include "qwio_util.h"
@@ -38,6 +39,11 @@ int qwt_cmd_params(int argc, char** argv) {
         k += (size_t)snprintf(def + k, sizeof def - k, "%s%.6g", j ? "," : "", v);
     }
     printf("%-34s %-14s %-28s %s\n", t[i].key, t[i].unit, def, t[i].help);
+    if (strcmp(t[i].key, "wind.field.enabled") == 0) {  // the alias beside its switch
+      const qwio_alias* al = qwio_alias_find("wind.field.file");
+      const char* path = m.wind.field.data ? qwio_field_path(m.wind.field.data) : NULL;
+      printf("%-34s %-14s %-28s %s\n", al->key, "", path ? path : "\"\"", al->help);
+    }
   }
   return 0;
 }
