@@ -380,9 +380,9 @@ div_codes)
   # every divergence code of the core's list, through runs.csv, runs.h5, --resume and
   # summary.json: a point for each (div_codes.cfg), none first
   need_h5
-  codes=("" tilt position rate ground nonfinite command)
+  codes=("" tilt position rate ground nonfinite command field)
   expect 0 "$QW" sweep "$C/div_codes.cfg" --jobs 2 --format both --out ref
-  grep -q "14 runs (7 points x 2 seeds), 12 diverged" out.txt || fail "campaign: $(cat out.txt)"
+  grep -q "16 runs (8 points x 2 seeds), 14 diverged" out.txt || fail "campaign: $(cat out.txt)"
   # runs.csv: each point's runs end on its code ("" for none), with a time for a divergence
   got=$("$PY" - ref/runs.csv <<'EOF2'
 import csv, sys
@@ -391,7 +391,7 @@ for r in csv.DictReader(open(sys.argv[1], newline="")):
 EOF2
 )
   want=""
-  for p in 0 1 2 3 4 5 6; do
+  for p in 0 1 2 3 4 5 6 7; do
     c=${codes[$p]}
     for s in 0 1; do
       if [ -z "$c" ]; then want+="$p 0 - -"$'\n'; else want+="$p 1 $c t"$'\n'; fi
@@ -426,8 +426,8 @@ EOF2
   # summary.json of each diverged run, flown alone by quadwind run: the code runs.csv has
   sets=(scenario.max_tilt scenario.max_pos_error scenario.max_rate scenario.ground_h
         "scenario.init_vel[2]" "scenario.init_pos[2]" wind.gust.v_peak vehicle.inertia
-        controller.type controller.on_limit)
-  for p in 1 2 3 4 5 6; do
+        controller.type controller.on_limit wind.field.enabled wind.field.outside)
+  for p in 1 2 3 4 5 6 7; do
     args=()
     for k in "${!sets[@]}"; do
       v=$("$PY" - ref/runs.csv "$p" "$k" <<'EOF2'
