@@ -30,15 +30,20 @@ def model_of(file, preset, sets):
     return m
 
 
-@pytest.mark.parametrize("file,preset,sets,seed", CASES)
-def test_timeseries_equals_quadwind_run(cli, tmp_path, file, preset, sets, seed):
-    out = tmp_path / "run"
+def tool_run(cli, out, file, preset, sets, seed):
+    """`quadwind run` of the case into out: timeseries.csv's header and rows as text."""
     args = [cli, "run"] + ([file] if file else []) + ["--preset", preset, "--seed", str(seed),
                                                       "--out", str(out)]
     for s in sets:
         args += ["--set", s]
     subprocess.run(args, check=True, capture_output=True)
-    header, rows = read_csv_text(out / "timeseries.csv")
+    return read_csv_text(out / "timeseries.csv")
+
+
+@pytest.mark.parametrize("file,preset,sets,seed", CASES)
+def test_timeseries_equals_quadwind_run(cli, tmp_path, file, preset, sets, seed):
+    out = tmp_path / "run"
+    header, rows = tool_run(cli, out, file, preset, sets, seed)
     run = qw.Sim(model_of(file, preset, sets)).run(seed=seed)
     assert run.names == header
     assert len(run) == len(rows)
@@ -163,12 +168,7 @@ def test_seventeen_digits_equal_every_bit(cli, tmp_path, file, preset, sets, see
     the files show full identity (the default 9 digits show it at 9)."""
     sets = sets + ["scenario.log_digits=17"]
     out = tmp_path / "run"
-    args = [cli, "run"] + ([file] if file else []) + ["--preset", preset, "--seed", str(seed),
-                                                      "--out", str(out)]
-    for s in sets:
-        args += ["--set", s]
-    subprocess.run(args, check=True, capture_output=True)
-    header, rows = read_csv_text(out / "timeseries.csv")
+    header, rows = tool_run(cli, out, file, preset, sets, seed)
     run = qw.Sim(model_of(file, preset, sets)).run(seed=seed)
     assert run.names == header
     tool = np.array([[float(x) for x in r] for r in rows])
